@@ -1,0 +1,108 @@
+# satflutter - the one entry point.  `make help` lists the targets.
+#
+# Host objects go to build/, sanitizer builds to build/san/ (ASan+UBSan) and
+# build/ubsan/ (UBSan only: ASan does not run inside the UML guest), cross
+# objects to build/arm/.
+
+# ---- settings ---------------------------------------------------------------
+CC      := gcc
+BUILD   := build
+PYTHON  := /usr/bin/python3
+
+WARN    := -Wall -Wextra -Werror -pedantic -Wconversion -Wsign-conversion -Wshadow \
+           -Wundef -Wdouble-promotion -Wstrict-prototypes
+CSTD    := -std=c11
+OPT     := -O2 -g
+DEPFLAGS = -MMD -MP
+CFLAGS  := $(CSTD) $(WARN) $(OPT)
+CPPFLAGS:= -Icommon
+ASAN    := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+UBSAN   := -fsanitize=undefined -fno-sanitize-recover=all
+
+# Debian packages the project uses; `make deps` installs the missing ones.
+DEB_PKGS := build-essential pkg-config libcmocka-dev liblapacke-dev libopenblas-dev \
+            libfftw3-dev libinih-dev can-utils iproute2 kmod procps user-mode-linux \
+            gcc-arm-none-eabi picolibc-arm-none-eabi libnewlib-arm-none-eabi \
+            qemu-system-arm gnuplot-nox python3-can python3-canmatrix python3-numpy \
+            clang libclang-rt-14-dev cppcheck clang-tidy
+DEPS_STAMP := $(BUILD)/.deps-$(shell echo $(DEB_PKGS) | cksum | cut -d' ' -f1)
+
+.DEFAULT_GOAL := all
+.PHONY: all test run firmware pil hil bench validate check deps clean dbc help
+
+# ---- modules ----------------------------------------------------------------
+include common/common.mk
+include hil/hil.mk
+include tests/tests.mk
+
+# ---- top-level targets ------------------------------------------------------
+all: $(DEPS_STAMP) $(COMMON_ALL) $(HIL_ALL)
+
+test: $(DEPS_STAMP) $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS) $(HIL_ALL)
+	@tests/run-suites host $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) \
+	                  vcan $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS)
+
+run:
+	@echo "make run: the closed-loop flutter-suppression demo is not built yet (HIL issue); nothing to run"
+
+firmware:
+	@echo "make firmware: the Cortex-M firmware does not exist yet (firmware issue)"
+
+pil:
+	@echo "make pil: processor-in-the-loop tests do not exist yet (firmware issue)"
+
+hil:
+	@echo "make hil: the hardware-in-the-loop harness does not exist yet (HIL issue)"
+
+bench:
+	@echo "make bench: no benchmarks yet (plant and firmware issues add them)"
+
+validate:
+	@echo "make validate: no physics to validate yet (plant issues add it)"
+
+check: $(DEPS_STAMP) check-cppcheck check-tidy check-fuzz
+
+deps: $(DEPS_STAMP)
+
+# Installs only what is missing; the stamp's name changes with the package
+# list, so adding a package re-runs the check.
+$(DEPS_STAMP):
+	@mkdir -p $(BUILD)
+	@missing=$$(for p in $(DEB_PKGS); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed$$' || echo $$p; \
+	done); \
+	if [ -n "$$missing" ]; then \
+	    echo "deps: installing $$missing"; \
+	    SUDO=; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
+	    $$SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -q && \
+	    $$SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends $$missing \
+	        || { echo "deps: apt-get failed" >&2; exit 1; }; \
+	fi
+	@touch $@
+
+clean:
+	rm -rf $(BUILD)
+
+help:
+	@echo "make [all]      build everything that exists"
+	@echo "make test       build and run every test suite (plain and sanitized)"
+	@echo "make run        closed-loop flutter-suppression demo on vcan, with plots"
+	@echo "make deps       install missing Debian packages"
+	@echo "make dbc        regenerate common/satflutter.dbc from the message table"
+	@echo "make check      cppcheck, clang-tidy and the decoder fuzzer"
+	@echo "make firmware | pil | hil | bench | validate | clean"
+
+# ---- generic rules ------------------------------------------------------------
+$(BUILD)/%.o: %.c | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(BUILD)/san/%.o: %.c | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(ASAN) $(DEPFLAGS) -c $< -o $@
+
+$(BUILD)/ubsan/%.o: %.c | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(UBSAN) $(DEPFLAGS) -c $< -o $@
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -1,0 +1,106 @@
+/*
+ * sf_msg_table.h - the satflutter CAN protocol, defined once.
+ *
+ * Everything about the bus comes from these two lists: CAN IDs, C structs,
+ * pack/unpack descriptors (sf_proto.c), printable names and the DBC file
+ * (sf_dbc.c, `make dbc`).  Edit here, then run `make dbc`; a test fails when
+ * common/satflutter.dbc no longer matches this table.
+ *
+ * Frame layout shared by every message (classic CAN, 11-bit ID, DLC 8,
+ * signals little-endian / Intel, bit 0 = LSB of byte 0):
+ *   bits 0..7   crc    CRC-8/SAE-J1850 over the two ID bytes (ID & 0xFF,
+ *                      ID >> 8, as AUTOSAR E2E's data ID) then bytes 1..7
+ *   bits 8..11  alive  4-bit counter, +1 per frame sent, modulo 16
+ * The signals below start at bit 12.
+ *
+ * X(NAME, name, id, sender, receiver, cycle_ms, comment)
+ *   cycle_ms 0 means "event driven" (WING_SENSE/CTRL_CMD run once per plant
+ *   step; CTRL_MODE is sent by the operator when needed).
+ *
+ * S(T, field, dbc_name, start_bit, bits, signed, scale, unit_exp, unit, min, max, comment)
+ *   T is the message's struct type (for offsetof).  The C struct field is an
+ *   int32_t in units of 10^unit_exp SI `unit` (unit_exp -6 with "rad" is
+ *   micro-radians: field y2_urad).  On the wire raw = field / scale, rounded
+ *   to nearest, so the DBC factor is scale * 10^unit_exp.  dbc_name is the
+ *   signal's name in the DBC, whose values are in SI units (y2 in rad).
+ *   min..max bound the field (not the raw value): pack saturates to them,
+ *   unpack rejects values outside them.
+ *
+ * Resolution (the HALE reference wing, Sec. V of the paper): the flutter LCO
+ * of the torsion-dominated mode 2 is expected at >= 5 mrad amplitude and
+ * ~11 Hz, i.e. y2 peak-to-peak >= 10 mrad (5000 LSB of 2 urad) and y2dot
+ * peak-to-peak >= 0.69 rad/s (13800 LSB of 50 urad/s): both above 12 bits.
+ * tests/common/test_proto.c checks these figures against the table.
+ */
+#ifndef SF_MSG_TABLE_H
+#define SF_MSG_TABLE_H
+
+#define SF_MESSAGES(X)                                                                        \
+    X(CTRL_MODE, ctrl_mode, 0x080u, "OPERATOR", "FW", 0u,                                     \
+      "Operator command: controller mode and gains, accepted only inside the firmware bounds") \
+    X(WING_SENSE, wing_sense, 0x100u, "PLANT", "FW", 0u,                                      \
+      "Mode-2 (fluttering mode) coordinate and rate, once per plant step")                    \
+    X(CTRL_CMD, ctrl_cmd, 0x110u, "FW", "PLANT", 0u,                                          \
+      "Actuator voltage for the step named by step, with the controller mode")               \
+    X(CTRL_STATUS, ctrl_status, 0x200u, "FW", "OPERATOR", 100u,                               \
+      "Controller telemetry: tracked flutter frequency, controller frequency, mode")          \
+    X(CTRL_FAULTS, ctrl_faults, 0x201u, "FW", "OPERATOR", 100u,                               \
+      "Firmware rejection and fault counters (free-running, wrap at their width)")           \
+    X(PLANT_HB, plant_hb, 0x700u, "PLANT", "FW", 100u, "Plant heartbeat")                      \
+    X(FW_HB, fw_hb, 0x701u, "FW", "PLANT", 100u, "Firmware heartbeat")
+
+/* Controller modes on the wire (CTRL_MODE.mode, CTRL_CMD.mode, CTRL_STATUS.mode). */
+#define SF_MODE_OFF 0
+#define SF_MODE_FIXED 1
+#define SF_MODE_TRACKING 2
+#define SF_MODE_FAILSAFE 3
+
+/* Node states in the heartbeats. */
+#define SF_NODE_INIT 0
+#define SF_NODE_RUNNING 1
+#define SF_NODE_STOPPING 2
+#define SF_NODE_FAULT 3
+
+#define SF_SIGNALS_CTRL_MODE(S, T)                                                                 \
+    S(T, mode, mode, 12, 4, 0, 1, 0, "", 0, 2, "Requested mode: 0 OFF, 1 FIXED, 2 TRACKING")             \
+    S(T, wc_fixed_mrad_s, wc_fixed, 16, 16, 0, 2, -3, "rad/s", 0, 131070,                                    \
+      "Controller frequency for FIXED mode")                                                    \
+    S(T, mu_c_milli_s, mu_c, 32, 16, 0, 1, -3, "1/s", 0, 65535, "Controller damping mu_c")               \
+    S(T, k3_centi_rad, K3, 48, 16, 1, 1, -2, "1/rad", -32767, 32767,                                   \
+      "Quadratic coupling gain K3 (sign convention: see firmware)")
+
+#define SF_SIGNALS_WING_SENSE(S, T)                                                                \
+    S(T, step, step, 12, 12, 0, 1, 0, "", 0, 4095, "Plant step counter, modulo 4096")                    \
+    S(T, y2_urad, y2, 24, 20, 1, 2, -6, "rad", -1000000, 1000000,                                      \
+      "Mode-2 coordinate (reads as tip twist: mode shapes scaled to unit peak)")               \
+    S(T, y2dot_urad_s, y2dot, 44, 20, 1, 50, -6, "rad/s", -26000000, 26000000, "Mode-2 coordinate rate")
+
+#define SF_SIGNALS_CTRL_CMD(S, T)                                                                  \
+    S(T, mode, mode, 12, 4, 0, 1, 0, "", 0, 3, "Controller mode that produced V")                        \
+    S(T, step, step, 16, 12, 0, 1, 0, "", 0, 4095, "WING_SENSE.step this command answers")               \
+    S(T, clamped, clamped, 28, 1, 0, 1, 0, "", 0, 1, "1 when V was clamped to the configured V_max")        \
+    S(T, v_uv, V, 32, 32, 1, 1, -6, "V", -100000000, 100000000, "Actuator voltage V")
+
+#define SF_SIGNALS_CTRL_STATUS(S, T)                                                               \
+    S(T, mode, mode, 12, 4, 0, 1, 0, "", 0, 3, "Controller mode: 0 OFF, 1 FIXED, 2 TRACKING, 3 FAILSAFE")\
+    S(T, f_flutter_mhz, f_flutter, 16, 16, 0, 1, -3, "Hz", 0, 65535, "Tracked flutter frequency")             \
+    S(T, wc_mrad_s, wc, 32, 16, 0, 2, -3, "rad/s", 0, 131070, "Controller frequency in use")           \
+    S(T, tracking_valid, tracking_valid, 48, 1, 0, 1, 0, "", 0, 1, "1 once the tracker has accepted a period")     \
+    S(T, clamped, clamped, 49, 1, 0, 1, 0, "", 0, 1, "1 when V was clamped in the last step")
+
+#define SF_SIGNALS_CTRL_FAULTS(S, T)                                                               \
+    S(T, crc_errors, crc_errors, 16, 8, 0, 1, 0, "", 0, 255, "Frames rejected for CRC")                        \
+    S(T, seq_errors, seq_errors, 24, 8, 0, 1, 0, "", 0, 255, "Frames rejected for a repeated or jumped counter") \
+    S(T, stale_events, stale_events, 32, 8, 0, 1, 0, "", 0, 255, "Entries into FAILSAFE for stale input")        \
+    S(T, rejected_cmds, rejected_cmds, 40, 8, 0, 1, 0, "", 0, 255, "CTRL_MODE frames rejected (bounds, range)")   \
+    S(T, clamp_steps, clamp_steps, 48, 16, 0, 1, 0, "", 0, 65535, "Steps with V clamped to V_max")
+
+#define SF_SIGNALS_PLANT_HB(S, T)                                                                  \
+    S(T, state, state, 12, 4, 0, 1, 0, "", 0, 3, "0 INIT, 1 RUNNING, 2 STOPPING, 3 FAULT")                \
+    S(T, uptime_ms, uptime, 16, 32, 0, 1, -3, "s", 0, 2147483647, "Simulated time")
+
+#define SF_SIGNALS_FW_HB(S, T)                                                                     \
+    S(T, state, state, 12, 4, 0, 1, 0, "", 0, 3, "0 INIT, 1 RUNNING, 2 STOPPING, 3 FAULT")                \
+    S(T, uptime_ms, uptime, 16, 32, 0, 1, -3, "s", 0, 2147483647, "Time since firmware start")
+
+#endif

@@ -1,0 +1,33 @@
+# tests/: cmocka suites mirroring the tree.
+#
+# Host suites run twice (plain, ASan+UBSan).  vcan suites need a real
+# SocketCAN interface and run through hil/uml-run (plain and UBSan: ASan does
+# not run inside the UML guest).
+
+TEST_LIBS := -lcmocka -lm
+TEST_CPPFLAGS := -Itests -DSF_SOURCE_DIR=\"$(CURDIR)\" -DSF_BUILD_DIR=\"$(CURDIR)/$(BUILD)\"
+
+TEST_HOST := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog \
+             tests/common/test_dbc
+TEST_VCAN := tests/common/test_vcan
+
+TEST_HOST_BINS       := $(TEST_HOST:%=$(BUILD)/%)
+TEST_HOST_SAN_BINS   := $(TEST_HOST:%=$(BUILD)/san/%)
+TEST_VCAN_BINS       := $(TEST_VCAN:%=$(BUILD)/%)
+TEST_VCAN_UBSAN_BINS := $(TEST_VCAN:%=$(BUILD)/ubsan/%)
+
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(COMMON_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ $(TEST_LIBS)
+
+$(BUILD)/san/tests/%: $(BUILD)/san/tests/%.o $(COMMON_SAN_OBJ)
+	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(TEST_LIBS)
+
+$(BUILD)/ubsan/tests/%: $(BUILD)/ubsan/tests/%.o $(COMMON_UBSAN_OBJ)
+	$(CC) $(CFLAGS) $(UBSAN) -o $@ $^ $(TEST_LIBS)
+
+$(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CPPFLAGS += $(TEST_CPPFLAGS)
+# Test code may use the whole C library and doubles freely.
+$(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CFLAGS += -D_GNU_SOURCE
+
+# Keep the test objects: they are cheap to keep and speed up rebuilds.
+.SECONDARY:
