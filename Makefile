@@ -32,13 +32,14 @@ DEPS_STAMP := $(BUILD)/.deps-$(shell echo $(DEB_PKGS) | cksum | cut -d' ' -f1)
 
 # ---- modules ----------------------------------------------------------------
 include common/common.mk
+include plant/plant.mk
 include hil/hil.mk
 include tests/tests.mk
 
 # ---- top-level targets ------------------------------------------------------
-all: $(DEPS_STAMP) $(COMMON_ALL) $(HIL_ALL)
+all: $(DEPS_STAMP) $(COMMON_ALL) $(PLANT_ALL) $(HIL_ALL)
 
-test: $(DEPS_STAMP) $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS) $(HIL_ALL)
+test: $(DEPS_STAMP) $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS) $(HIL_ALL) $(PLANT_ALL)
 	@tests/run-suites host $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) \
 	                  vcan $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS)
 
@@ -91,6 +92,28 @@ help:
 	@echo "make dbc        regenerate common/satflutter.dbc from the message table"
 	@echo "make check      cppcheck, clang-tidy and the decoder fuzzer"
 	@echo "make firmware | pil | hil | bench | validate | clean"
+
+# ---- make check ---------------------------------------------------------------
+CHECK_SRC := $(COMMON_SRC) common/sf_dbcgen.c $(HIL_SRC) \
+             $(PLANT_LIB_SRC) $(PLANT_CLI_SRC)
+FUZZ_SECONDS := 30
+
+.PHONY: check-cppcheck check-tidy check-fuzz
+check-cppcheck: $(DEPS_STAMP)
+	cppcheck --quiet --error-exitcode=1 --std=c11 --enable=warning,style,performance,portability \
+	    --inline-suppr --suppress=missingIncludeSystem -Icommon $(CHECK_SRC)
+
+check-tidy: $(DEPS_STAMP)
+	clang-tidy --quiet $(CHECK_SRC) -- $(CPPFLAGS) -std=c11 -D_GNU_SOURCE $(PLANT_CFLAGS)
+
+$(BUILD)/fuzz/fuzz_unpack: tests/fuzz/fuzz_unpack.c $(COMMON_CORE_SRC) | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	clang -std=c11 -g -O1 -Icommon -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+	    -o $@ $^
+
+check-fuzz: $(BUILD)/fuzz/fuzz_unpack
+	@mkdir -p $(BUILD)/fuzz/corpus
+	$(BUILD)/fuzz/fuzz_unpack -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 $(BUILD)/fuzz/corpus
 
 # ---- generic rules ------------------------------------------------------------
 $(BUILD)/%.o: %.c | $(DEPS_STAMP)

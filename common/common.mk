@@ -19,24 +19,3 @@ $(SF_DBCGEN): $(BUILD)/common/sf_dbcgen.o $(COMMON_OBJ)
 dbc: $(SF_DBCGEN)
 	$(SF_DBCGEN) > common/satflutter.dbc
 	@echo "wrote common/satflutter.dbc"
-
-# ---- make check ---------------------------------------------------------------
-CHECK_SRC := $(COMMON_SRC) common/sf_dbcgen.c hil/uml_launch.c hil/uml_insmod.c
-FUZZ_SECONDS := 30
-
-.PHONY: check-cppcheck check-tidy check-fuzz
-check-cppcheck: $(DEPS_STAMP)
-	cppcheck --quiet --error-exitcode=1 --std=c11 --enable=warning,style,performance,portability \
-	    --inline-suppr --suppress=missingIncludeSystem -Icommon $(CHECK_SRC)
-
-check-tidy: $(DEPS_STAMP)
-	clang-tidy --quiet $(CHECK_SRC) -- $(CPPFLAGS) -std=c11 -D_GNU_SOURCE
-
-$(BUILD)/fuzz/fuzz_unpack: tests/fuzz/fuzz_unpack.c $(COMMON_CORE_SRC) | $(DEPS_STAMP)
-	@mkdir -p $(@D)
-	clang -std=c11 -g -O1 -Icommon -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-	    -o $@ $^
-
-check-fuzz: $(BUILD)/fuzz/fuzz_unpack
-	@mkdir -p $(BUILD)/fuzz/corpus
-	$(BUILD)/fuzz/fuzz_unpack -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 $(BUILD)/fuzz/corpus

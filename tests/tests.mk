@@ -8,7 +8,9 @@ TEST_LIBS := -lcmocka -lm
 TEST_CPPFLAGS := -Itests -DSF_SOURCE_DIR=\"$(CURDIR)\" -DSF_BUILD_DIR=\"$(CURDIR)/$(BUILD)\"
 
 TEST_HOST := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog \
-             tests/common/test_dbc
+             tests/common/test_dbc \
+             tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
+             tests/plant/test_wingsim
 TEST_VCAN := tests/common/test_vcan
 
 TEST_HOST_BINS       := $(TEST_HOST:%=$(BUILD)/%)
@@ -24,6 +26,16 @@ $(BUILD)/san/tests/%: $(BUILD)/san/tests/%.o $(COMMON_SAN_OBJ)
 
 $(BUILD)/ubsan/tests/%: $(BUILD)/ubsan/tests/%.o $(COMMON_UBSAN_OBJ)
 	$(CC) $(CFLAGS) $(UBSAN) -o $@ $^ $(TEST_LIBS)
+
+# Plant suites link the plant library (the more specific pattern wins).
+$(BUILD)/tests/plant/%: $(BUILD)/tests/plant/%.o $(PLANT_LIB_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS) $(TEST_LIBS)
+
+$(BUILD)/san/tests/plant/%: $(BUILD)/san/tests/plant/%.o $(PLANT_LIB_SAN_OBJ)
+	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(PLANT_LIBS) $(TEST_LIBS)
+
+$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant
+$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CFLAGS += $(PLANT_CFLAGS)
 
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CPPFLAGS += $(TEST_CPPFLAGS)
 # Test code may use the whole C library and doubles freely.

@@ -1,0 +1,23 @@
+#include "cli.h"
+
+#include <stdio.h>
+
+int cli_load_config(const char *path, wing_config_t *cfg)
+{
+    char err[2 * WING_PATH_MAX + 256];
+    if (wing_config_load(path, cfg, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return CLI_EXIT_USAGE;
+    }
+    return CLI_EXIT_OK;
+}
+
+int cli_gnuplot(const char *script)
+{
+    FILE *gp = popen("gnuplot", "w");
+    if (gp == NULL) {
+        return -1;
+    }
+    fputs(script, gp);
+    return (pclose(gp) == 0) ? 0 : -1;
+}

@@ -1,0 +1,96 @@
+#include "linalg.h"
+
+#include <lapacke.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *la_status_name(la_status_t status)
+{
+    switch (status) {
+    case LA_OK: return "ok";
+    case LA_ERR_ARG: return "bad argument to LAPACK";
+    case LA_ERR_SINGULAR: return "singular matrix";
+    case LA_ERR_NOT_SPD: return "matrix not positive definite";
+    case LA_ERR_NO_CONVERGE: return "eigen solver did not converge";
+    case LA_ERR_NOMEM: return "out of memory";
+    default: return "unknown";
+    }
+}
+
+static int la_dim(size_t n)
+{
+    return (n > 0u && n <= 46340u) ? (int)n : -1; /* n*n must fit an int for LAPACK */
+}
+
+la_status_t la_sygv(size_t n, double *a, double *b, double *lambda)
+{
+    const int dim = la_dim(n);
+    if (dim < 0 || a == NULL || b == NULL || lambda == NULL) {
+        return LA_ERR_ARG;
+    }
+    const lapack_int info = LAPACKE_dsygvd(LAPACK_COL_MAJOR, 1, 'V', 'U', dim, a, dim, b, dim, lambda);
+    if (info == 0) {
+        return LA_OK;
+    }
+    if (info == LAPACK_WORK_MEMORY_ERROR || info == LAPACK_TRANSPOSE_MEMORY_ERROR) {
+        return LA_ERR_NOMEM;
+    }
+    if (info < 0) {
+        return LA_ERR_ARG;
+    }
+    /* info in 1..n: the eigen solver failed; info > n: B is not SPD. */
+    return (info > dim) ? LA_ERR_NOT_SPD : LA_ERR_NO_CONVERGE;
+}
+
+la_lu_t *la_lu_create(size_t n)
+{
+    if (la_dim(n) < 0) {
+        return NULL;
+    }
+    la_lu_t *lu = calloc(1, sizeof *lu);
+    if (lu == NULL) {
+        return NULL;
+    }
+    lu->n = n;
+    lu->lu = malloc(n * n * sizeof *lu->lu);
+    lu->pivots = malloc(n * sizeof *lu->pivots);
+    if (lu->lu == NULL || lu->pivots == NULL) {
+        la_lu_destroy(lu);
+        return NULL;
+    }
+    return lu;
+}
+
+void la_lu_destroy(la_lu_t *lu)
+{
+    if (lu != NULL) {
+        free(lu->lu);
+        free(lu->pivots);
+        free(lu);
+    }
+}
+
+la_status_t la_lu_factor(la_lu_t *lu, const double *a)
+{
+    if (lu == NULL || a == NULL) {
+        return LA_ERR_ARG;
+    }
+    const int dim = (int)lu->n;
+    memcpy(lu->lu, a, lu->n * lu->n * sizeof *a);
+    const lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, dim, dim, lu->lu, dim, lu->pivots);
+    if (info < 0) {
+        return LA_ERR_ARG;
+    }
+    return (info > 0) ? LA_ERR_SINGULAR : LA_OK;
+}
+
+la_status_t la_lu_solve(const la_lu_t *lu, double *b, size_t nrhs)
+{
+    if (lu == NULL || b == NULL || nrhs == 0u || nrhs > 46340u) {
+        return LA_ERR_ARG;
+    }
+    const int dim = (int)lu->n;
+    const lapack_int info =
+        LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', dim, (int)nrhs, lu->lu, dim, lu->pivots, b, dim);
+    return (info == 0) ? LA_OK : LA_ERR_ARG;
+}

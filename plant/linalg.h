@@ -1,0 +1,50 @@
+/*
+ * linalg - the one place that talks to LAPACKE.
+ *
+ * Dense, column-major (element (i,j) of an n x n matrix at a[i + j*n]),
+ * double precision.  Each call maps LAPACK's `info` to a la_status_t so the
+ * caller never interprets LAPACK codes.  Workspaces are the caller's: the
+ * *_create functions allocate, the solves never do.
+ */
+#ifndef LINALG_H
+#define LINALG_H
+
+#include <stddef.h>
+
+typedef enum {
+    LA_OK = 0,
+    LA_ERR_ARG = -1,         /* bad argument (LAPACK info < 0): a programming error */
+    LA_ERR_SINGULAR = -2,    /* LU: exactly singular pivot */
+    LA_ERR_NOT_SPD = -3,     /* generalized eigenproblem: B not positive definite */
+    LA_ERR_NO_CONVERGE = -4, /* eigen solver did not converge */
+    LA_ERR_NOMEM = -5,
+} la_status_t;
+
+const char *la_status_name(la_status_t status);
+
+/*
+ * Generalized symmetric-definite eigenproblem A x = lambda B x (LAPACK
+ * dsygvd, upper triangles used).  On LA_OK: lambda ascending, A overwritten
+ * by the eigenvectors (column k for lambda[k]), normalised so X^T B X = I;
+ * B is overwritten by its Cholesky factor.  Allocates its workspace.
+ */
+la_status_t la_sygv(size_t n, double *a, double *b, double *lambda);
+
+/* LU factorisation with partial pivoting, pivots preallocated (dgetrf). */
+typedef struct {
+    size_t n;
+    double *lu;   /* n*n, column-major */
+    int *pivots;  /* n */
+} la_lu_t;
+
+/* Allocate an LU workspace for n x n systems; NULL when out of memory. */
+la_lu_t *la_lu_create(size_t n);
+void la_lu_destroy(la_lu_t *lu);
+
+/* Factor a (copied; a is not modified). */
+la_status_t la_lu_factor(la_lu_t *lu, const double *a);
+
+/* Solve with the last factorisation, nrhs right-hand sides in b (n x nrhs). */
+la_status_t la_lu_solve(const la_lu_t *lu, double *b, size_t nrhs);
+
+#endif

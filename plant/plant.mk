@@ -1,0 +1,18 @@
+# plant/: the wing simulator wingsim.
+PLANT_PKGS := inih lapacke openblas
+PLANT_CFLAGS = $(shell pkg-config --cflags $(PLANT_PKGS) 2>/dev/null) -D_GNU_SOURCE
+PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -lm
+
+# The library part (everything but main), linked by wingsim and the tests.
+PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c
+PLANT_CLI_SRC := plant/cli.c plant/cmd_modes.c plant/wingsim.c
+
+PLANT_LIB_OBJ     := $(PLANT_LIB_SRC:%.c=$(BUILD)/%.o)
+PLANT_LIB_SAN_OBJ := $(PLANT_LIB_SRC:%.c=$(BUILD)/san/%.o)
+WINGSIM := $(BUILD)/wingsim
+PLANT_ALL := $(WINGSIM)
+
+$(BUILD)/plant/%.o $(BUILD)/san/plant/%.o $(BUILD)/ubsan/plant/%.o: CFLAGS += $(PLANT_CFLAGS)
+
+$(WINGSIM): $(PLANT_CLI_SRC:%.c=$(BUILD)/%.o) $(PLANT_LIB_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS)

@@ -1,0 +1,373 @@
+/*
+ * wing_config.c - a key table drives parsing, range checks and the
+ * required/default logic, so adding a key is one row.
+ *
+ * libinih (Debian's build) does not pass line numbers to the handler; our
+ * reader counts lines, and the handler runs right after the reader returns
+ * the line it is handling, so the count is that key's line.
+ */
+#include "wing_config.h"
+
+#include <errno.h>
+#include <ini.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "airfoil.h"
+
+double span_prop_at(span_prop_t p, double eta)
+{
+    return p.root + (p.tip - p.root) * eta;
+}
+
+typedef enum { KEY_DOUBLE, KEY_INT, KEY_BOOL, KEY_SPAN, KEY_AIRFOIL } cfg_key_type_t;
+
+typedef struct {
+    const char *section;
+    const char *name;
+    cfg_key_type_t type;
+    size_t offset;
+    double lo, hi;        /* allowed range (for KEY_SPAN: each value) */
+    bool lo_open;         /* lo itself is not allowed */
+    bool required;
+    double fallback;      /* default when not required (numbers) */
+    const char *unit;
+} cfg_key_t;
+
+#define F(field) offsetof(wing_config_t, field)
+static const cfg_key_t keys[] = {
+    {"planform", "semi_span", KEY_DOUBLE, F(semi_span_m), 0, 1000, true, true, 0, "m"},
+    {"planform", "root_chord", KEY_DOUBLE, F(root_chord_m), 0, 100, true, true, 0, "m"},
+    {"planform", "tip_chord", KEY_DOUBLE, F(tip_chord_m), 0, 100, true, true, 0, "m"},
+    {"planform", "sweep_deg", KEY_DOUBLE, F(sweep_deg), -60, 60, false, false, 0, "deg"},
+    {"planform", "twist_deg", KEY_DOUBLE, F(twist_deg), -30, 30, false, false, 0, "deg"},
+    {"planform", "airfoil", KEY_AIRFOIL, F(airfoil), 0, 0, false, false, 0, ""},
+    {"structure", "elements", KEY_INT, F(elements), 2, 1000, false, false, 15, ""},
+    {"structure", "modes", KEY_INT, F(modes), 1, 3000, false, false, 3, ""},
+    {"structure", "elastic_axis", KEY_DOUBLE, F(elastic_axis), 0, 1, false, true, 0, "chord fraction"},
+    {"structure", "EI", KEY_SPAN, F(EI), 0, 1e13, true, true, 0, "N m^2"},
+    {"structure", "GJ", KEY_SPAN, F(GJ), 0, 1e13, true, true, 0, "N m^2"},
+    {"structure", "mass", KEY_SPAN, F(mass), 0, 1e6, true, true, 0, "kg/m"},
+    {"structure", "Ip", KEY_SPAN, F(Ip), 0, 1e6, true, true, 0, "kg m"},
+    {"structure", "rx", KEY_SPAN, F(rx), -100, 100, false, true, 0, "m"},
+    {"aero", "chordwise_panels", KEY_INT, F(chordwise_panels), 1, 100, false, false, 5, ""},
+    {"aero", "spanwise_panels", KEY_INT, F(spanwise_panels), 1, 1000, false, false, 25, ""},
+    {"aero", "wake_chords", KEY_DOUBLE, F(wake_chords), 0, 1000, true, false, 10, "chords"},
+    {"aero", "rho", KEY_DOUBLE, F(rho), 0, 10, true, false, 1.225, "kg/m^3"},
+    {"aero", "symmetric", KEY_BOOL, F(symmetric), 0, 1, false, false, 1, ""},
+    {"flight", "speed", KEY_DOUBLE, F(speed), 0, 1000, false, false, 0, "m/s"},
+    {"flight", "alpha_deg", KEY_DOUBLE, F(alpha_deg), -45, 45, false, false, 0, "deg"},
+    {"actuator", "K1", KEY_DOUBLE, F(K1), -1e7, 1e7, false, false, 0, "N m/m"},
+    {"actuator", "K2", KEY_DOUBLE, F(K2), 0, 1e7, false, false, 0, "1/V^2"},
+};
+#undef F
+#define N_KEYS (sizeof keys / sizeof keys[0])
+
+static const char *const sections[] = {"planform", "structure", "aero", "flight", "actuator"};
+#define N_SECTIONS (sizeof sections / sizeof sections[0])
+
+typedef struct {
+    wing_config_t *cfg;
+    FILE *file;
+    int line;                  /* line the reader returned last */
+    int header_line;           /* line of the last [section] header read */
+    int key_line[N_KEYS];      /* 0: not given */
+    int section_line[N_SECTIONS];
+    char *err;
+    size_t err_size;
+    bool failed;
+} parse_t;
+
+static void fail(parse_t *p, int line, const char *what, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+static void fail(parse_t *p, int line, const char *what, const char *fmt, ...)
+{
+    if (p->failed) {
+        return; /* keep the first */
+    }
+    p->failed = true;
+    int n = snprintf(p->err, p->err_size, "%s:%d: %s: ", p->cfg->path, line, what);
+    if (n < 0 || (size_t)n >= p->err_size) {
+        return;
+    }
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(p->err + n, p->err_size - (size_t)n, fmt, ap);
+    va_end(ap);
+}
+
+static char *reader(char *str, int num, void *stream)
+{
+    parse_t *p = stream;
+    char *r = fgets(str, num, p->file);
+    if (r != NULL) {
+        p->line++;
+        const char *c = r + strspn(r, " \t");
+        if (*c == '[') {
+            p->header_line = p->line;
+        }
+    }
+    return r;
+}
+
+/* One number, the whole string; NaN, inf and trailing junk refused. */
+static bool parse_number(const char *s, double *out, const char **rest)
+{
+    char *end;
+    errno = 0;
+    const double v = strtod(s, &end);
+    if (end == s || errno == ERANGE || !isfinite(v)) {
+        return false;
+    }
+    *out = v;
+    *rest = end;
+    return true;
+}
+
+static bool only_space(const char *s)
+{
+    while (*s == ' ' || *s == '\t') {
+        s++;
+    }
+    return *s == '\0';
+}
+
+static bool in_range(const cfg_key_t *k, double v)
+{
+    return (k->lo_open ? v > k->lo : v >= k->lo) && v <= k->hi;
+}
+
+static void range_error(parse_t *p, const cfg_key_t *k, double v)
+{
+    fail(p, p->line, k->name, "%g is outside %s%g, %g] %s", v, k->lo_open ? "(" : "[", k->lo, k->hi, k->unit);
+}
+
+static void set_airfoil(parse_t *p, const char *value)
+{
+    wing_config_t *cfg = p->cfg;
+    if (strcmp(value, "flat") == 0) {
+        cfg->airfoil = AIRFOIL_FLAT;
+    } else if (strncmp(value, "naca4:", 6) == 0) {
+        const char *d = value + 6;
+        if (strlen(d) != 4 || strspn(d, "0123456789") != 4) {
+            fail(p, p->line, "airfoil", "'%s': NACA 4-digit takes exactly four digits (naca4:2412)", value);
+            return;
+        }
+        cfg->airfoil = AIRFOIL_NACA4;
+        cfg->naca4 = atoi(d);
+    } else if (strncmp(value, "file:", 5) == 0 && value[5] != '\0') {
+        const char *file = value + 5;
+        cfg->airfoil = AIRFOIL_FILE;
+        int n;
+        if (file[0] == '/') {
+            n = snprintf(cfg->airfoil_path, sizeof cfg->airfoil_path, "%s", file);
+        } else {
+            /* relative to the folder of the config file */
+            const char *slash = strrchr(cfg->path, '/');
+            const int dir_len = (slash != NULL) ? (int)(slash - cfg->path) + 1 : 0;
+            n = snprintf(cfg->airfoil_path, sizeof cfg->airfoil_path, "%.*s%s", dir_len, cfg->path, file);
+        }
+        if (n < 0 || (size_t)n >= sizeof cfg->airfoil_path) {
+            fail(p, p->line, "airfoil", "path too long");
+            return;
+        }
+        static airfoil_t check; /* large: keep it off the stack */
+        char why[WING_PATH_MAX + 128];
+        if (airfoil_load_selig(&check, cfg->airfoil_path, why, sizeof why) != 0) {
+            fail(p, p->line, "airfoil", "bad airfoil file: %s", why);
+        }
+    } else {
+        fail(p, p->line, "airfoil", "'%s': expected flat, naca4:XXXX or file:PATH", value);
+    }
+}
+
+static void set_value(parse_t *p, const cfg_key_t *k, const char *value)
+{
+    void *field = (char *)p->cfg + k->offset;
+    double v = 0.0;
+    const char *rest = value;
+    switch (k->type) {
+    case KEY_DOUBLE:
+    case KEY_INT:
+        if (!parse_number(value, &v, &rest) || !only_space(rest)) {
+            fail(p, p->line, k->name, "'%s' is not a number", value);
+            return;
+        }
+        if (k->type == KEY_INT && (v != floor(v) || fabs(v) > INT_MAX)) {
+            fail(p, p->line, k->name, "'%s' is not a whole number", value);
+            return;
+        }
+        if (!in_range(k, v)) {
+            range_error(p, k, v);
+            return;
+        }
+        if (k->type == KEY_INT) {
+            *(int *)field = (int)v;
+        } else {
+            *(double *)field = v;
+        }
+        return;
+    case KEY_SPAN: {
+        double root, tip;
+        if (!parse_number(value, &root, &rest)) {
+            fail(p, p->line, k->name, "'%s' is not a number (one value, or root and tip)", value);
+            return;
+        }
+        tip = root;
+        if (!only_space(rest) && (!parse_number(rest, &tip, &rest) || !only_space(rest))) {
+            fail(p, p->line, k->name, "'%s' is not one or two numbers (root tip)", value);
+            return;
+        }
+        if (!in_range(k, root)) {
+            range_error(p, k, root);
+            return;
+        }
+        if (!in_range(k, tip)) {
+            range_error(p, k, tip);
+            return;
+        }
+        ((span_prop_t *)field)->root = root;
+        ((span_prop_t *)field)->tip = tip;
+        return;
+    }
+    case KEY_BOOL:
+        if (strcasecmp(value, "true") == 0 || strcmp(value, "1") == 0 || strcasecmp(value, "yes") == 0) {
+            *(bool *)field = true;
+        } else if (strcasecmp(value, "false") == 0 || strcmp(value, "0") == 0 || strcasecmp(value, "no") == 0) {
+            *(bool *)field = false;
+        } else {
+            fail(p, p->line, k->name, "'%s' is not true or false", value);
+        }
+        return;
+    case KEY_AIRFOIL:
+        set_airfoil(p, value);
+        return;
+    default:
+        return;
+    }
+}
+
+static int handler(void *user, const char *section, const char *name, const char *value)
+{
+    parse_t *p = user;
+    size_t s = 0;
+    while (s < N_SECTIONS && strcmp(sections[s], section) != 0) {
+        s++;
+    }
+    if (s == N_SECTIONS) {
+        fail(p, section[0] != '\0' ? p->header_line : p->line, section[0] != '\0' ? section : "(no section)",
+             "unknown section");
+        return 0;
+    }
+    if (p->section_line[s] == 0) {
+        p->section_line[s] = p->header_line;
+    }
+    if (name == NULL) {
+        return 1; /* a section header (INI_CALL_HANDLER_ON_NEW_SECTION builds) */
+    }
+    for (size_t i = 0; i < N_KEYS; i++) {
+        if (strcmp(keys[i].section, section) == 0 && strcmp(keys[i].name, name) == 0) {
+            if (p->key_line[i] != 0) {
+                fail(p, p->line, name, "given twice (first at line %d)", p->key_line[i]);
+                return 0;
+            }
+            p->key_line[i] = p->line;
+            set_value(p, &keys[i], value);
+            return p->failed ? 0 : 1;
+        }
+    }
+    fail(p, p->line, name, "unknown key in [%s]", section);
+    return 0;
+}
+
+static void set_defaults(wing_config_t *cfg)
+{
+    for (size_t i = 0; i < N_KEYS; i++) {
+        void *field = (char *)cfg + keys[i].offset;
+        switch (keys[i].type) {
+        case KEY_DOUBLE: *(double *)field = keys[i].fallback; break;
+        case KEY_INT: *(int *)field = (int)keys[i].fallback; break;
+        case KEY_BOOL: *(bool *)field = keys[i].fallback != 0.0; break;
+        case KEY_SPAN: ((span_prop_t *)field)->root = ((span_prop_t *)field)->tip = keys[i].fallback; break;
+        case KEY_AIRFOIL: cfg->airfoil = AIRFOIL_FLAT; break;
+        default: break;
+        }
+    }
+}
+
+static int line_of(const parse_t *p, const char *section, const char *name)
+{
+    for (size_t i = 0; i < N_KEYS; i++) {
+        if (strcmp(keys[i].section, section) == 0 && strcmp(keys[i].name, name) == 0) {
+            return p->key_line[i];
+        }
+    }
+    return 0;
+}
+
+/* Checks that involve more than one key, after everything is read. */
+static void check_consistency(parse_t *p)
+{
+    const wing_config_t *c = p->cfg;
+    const int dofs = 3 * c->elements;
+    if (c->modes > dofs) {
+        fail(p, line_of(p, "structure", "modes"), "modes", "%d modes but the beam has only %d DOFs (3 per element)",
+             c->modes, dofs);
+    }
+    /* The mass matrix is positive definite only when Ip > mass rx^2
+     * (the section's inertia about its own centre of mass is positive). */
+    const double ends[2] = {0.0, 1.0};
+    for (int e = 0; e < 2; e++) {
+        const double m = span_prop_at(c->mass, ends[e]);
+        const double rx = span_prop_at(c->rx, ends[e]);
+        const double ip = span_prop_at(c->Ip, ends[e]);
+        if (ip <= m * rx * rx) {
+            fail(p, line_of(p, "structure", "Ip"), "Ip",
+                 "%g at the %s is not above mass*rx^2 = %g: inertia about the centre of mass would be <= 0", ip,
+                 e == 0 ? "root" : "tip", m * rx * rx);
+        }
+    }
+}
+
+int wing_config_load(const char *path, wing_config_t *cfg, char *err, size_t err_size)
+{
+    memset(cfg, 0, sizeof *cfg);
+    parse_t p = {.cfg = cfg, .err = err, .err_size = err_size};
+    if (snprintf(cfg->path, sizeof cfg->path, "%s", path) >= (int)sizeof cfg->path) {
+        snprintf(err, err_size, "%.64s...:0: path too long", path);
+        return -1;
+    }
+    p.file = fopen(path, "r");
+    if (p.file == NULL) {
+        snprintf(err, err_size, "%s:0: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    set_defaults(cfg);
+    const int rc = ini_parse_stream(reader, &p, handler, &p);
+    fclose(p.file);
+    if (rc > 0 && !p.failed) {
+        fail(&p, rc, "syntax", "expected '[section]' or 'key = value'");
+    } else if (rc < 0 && !p.failed) {
+        fail(&p, 0, "read", "cannot parse (out of memory)");
+    }
+    for (size_t i = 0; i < N_KEYS && !p.failed; i++) {
+        if (keys[i].required && p.key_line[i] == 0) {
+            size_t s = 0;
+            while (strcmp(sections[s], keys[i].section) != 0) {
+                s++;
+            }
+            fail(&p, p.section_line[s] != 0 ? p.section_line[s] : p.line, keys[i].name,
+                 "missing (required in [%s], unit %s)", keys[i].section, keys[i].unit);
+        }
+    }
+    if (!p.failed) {
+        check_consistency(&p);
+    }
+    return p.failed ? -1 : 0;
+}

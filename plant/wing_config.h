@@ -1,0 +1,77 @@
+/*
+ * wing_config - the wing configuration file (INI, read with libinih).
+ *
+ * Format and keys: DESIGN.md "Wing configuration"; plant/configs/ holds the
+ * reference wings.  Every key is checked for type, unit range and
+ * consistency; the first problem is reported as "FILE:LINE: key: what is
+ * wrong" and the load fails.  Spanwise properties (EI, GJ, mass, Ip, rx)
+ * take one value (uniform) or two (root tip, linear in span).
+ *
+ * Units: SI throughout (m, kg, N, s, rad) except angles given in degrees
+ * where the key name says _deg.
+ */
+#ifndef WING_CONFIG_H
+#define WING_CONFIG_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#define WING_PATH_MAX 1024
+
+/* A property linear in span: value(eta) = root + (tip - root) * eta, eta = y / semi_span. */
+typedef struct {
+    double root;
+    double tip;
+} span_prop_t;
+
+double span_prop_at(span_prop_t p, double eta);
+
+typedef enum { AIRFOIL_FLAT, AIRFOIL_NACA4, AIRFOIL_FILE } airfoil_kind_t;
+
+typedef struct {
+    char path[WING_PATH_MAX];     /* the file it came from */
+
+    /* [planform] */
+    double semi_span_m;           /* root (symmetry plane) to tip */
+    double root_chord_m;
+    double tip_chord_m;
+    double sweep_deg;             /* quarter-chord sweep */
+    double twist_deg;             /* tip relative to root, nose-up positive */
+    airfoil_kind_t airfoil;
+    int naca4;                    /* the four digits, AIRFOIL_NACA4 */
+    char airfoil_path[WING_PATH_MAX]; /* AIRFOIL_FILE, resolved against the config's folder */
+
+    /* [structure] */
+    int elements;
+    int modes;
+    double elastic_axis;          /* fraction of chord from the leading edge */
+    span_prop_t EI;               /* N m^2 */
+    span_prop_t GJ;               /* N m^2 */
+    span_prop_t mass;             /* kg/m */
+    span_prop_t Ip;               /* kg m (per unit span, about the elastic axis) */
+    span_prop_t rx;               /* m, inertial axis minus elastic axis, + aft */
+
+    /* [aero] */
+    int chordwise_panels;
+    int spanwise_panels;
+    double wake_chords;
+    double rho;                   /* kg/m^3 */
+    bool symmetric;
+
+    /* [flight] */
+    double speed;                 /* m/s */
+    double alpha_deg;             /* root angle of attack */
+
+    /* [actuator] T = K1 tanh(K2 V^2) */
+    double K1;                    /* N m per m of span */
+    double K2;                    /* 1/V^2 */
+} wing_config_t;
+
+/*
+ * Load and check `path`.  Returns 0 on success; -1 with a one-line message
+ * "FILE:LINE: key: what is wrong" in err (LINE 0 when the file cannot be
+ * read at all).  cfg is fully written on success and unspecified otherwise.
+ */
+int wing_config_load(const char *path, wing_config_t *cfg, char *err, size_t err_size);
+
+#endif

@@ -1,0 +1,31 @@
+/*
+ * wingsim - the wing simulator's command line: `wingsim SUBCOMMAND CONFIG
+ * [options]`.  CSV on stdout (header first), diagnostics on stderr; exit 0
+ * ok, 2 bad usage or configuration, 3 numerical failure (DESIGN.md).
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char usage[] =
+    "usage: wingsim SUBCOMMAND CONFIG [options]\n"
+    "  modes CONFIG [--shapes FILE [--plot]]   natural modes: mode,frequency_hz,kind\n"
+    "  steady | run | flutter                  (come with the aerodynamics and coupling)\n";
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        fputs(usage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? CLI_EXIT_USAGE : CLI_EXIT_OK;
+    }
+    if (strcmp(argv[1], "modes") == 0) {
+        return cmd_modes(argc - 2, argv + 2);
+    }
+    if (strcmp(argv[1], "steady") == 0 || strcmp(argv[1], "run") == 0 || strcmp(argv[1], "flutter") == 0) {
+        fprintf(stderr, "wingsim: '%s' is not implemented yet in this build\n", argv[1]);
+        return CLI_EXIT_USAGE;
+    }
+    fprintf(stderr, "wingsim: unknown subcommand '%s'\n%s", argv[1], usage);
+    return CLI_EXIT_USAGE;
+}

@@ -1,0 +1,85 @@
+/* The wingsim command line, run as a user runs it. */
+#include "sf_test.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+
+#define WINGSIM SF_BUILD_DIR "/wingsim"
+#define OUT SF_BUILD_DIR "/test-out"
+
+/* Run a shell command; returns its exit status, stdout+stderr in out. */
+static int run(const char *cmd, char *out, size_t size)
+{
+    char full[2048];
+    snprintf(full, sizeof full, "%s 2>&1", cmd);
+    FILE *p = popen(full, "r");
+    assert_non_null(p);
+    const size_t n = fread(out, 1, size - 1, p);
+    out[n] = '\0';
+    const int status = pclose(p);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static void test_modes_prints_csv(void **state)
+{
+    (void)state;
+    char out[4096];
+    assert_int_equal(run(WINGSIM " modes " SF_SOURCE_DIR "/plant/configs/goland.ini", out, sizeof out), 0);
+    assert_non_null(strstr(out, "mode,frequency_hz,kind\n1,7.66"));
+    assert_non_null(strstr(out, "\n2,15.2"));
+    assert_non_null(strstr(out, ",torsion\n"));
+}
+
+static void test_shapes_and_plot(void **state)
+{
+    (void)state;
+    char out[4096];
+    assert_int_equal(system("mkdir -p " OUT " && rm -f " OUT "/shapes.csv " OUT "/shapes.png"), 0);
+    assert_int_equal(run(WINGSIM " modes " SF_SOURCE_DIR "/plant/configs/hale.ini --shapes " OUT
+                                 "/shapes.csv --plot",
+                         out, sizeof out),
+                     0);
+    FILE *f = fopen(OUT "/shapes.csv", "r");
+    assert_non_null(f);
+    char line[512];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "y_m,w1_m,alpha1_rad,w2_m,alpha2_rad,w3_m,alpha3_rad\n");
+    int rows = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        rows++;
+    }
+    fclose(f);
+    assert_int_equal(rows, 15 * 4 + 1);
+    f = fopen(OUT "/shapes.png", "rb");
+    assert_non_null(f);
+    unsigned char magic[4];
+    assert_int_equal(fread(magic, 1, 4, f), 4);
+    fclose(f);
+    assert_memory_equal(magic, "\x89PNG", 4);
+}
+
+static void test_bad_input_exits_2(void **state)
+{
+    (void)state;
+    char out[4096];
+    assert_int_equal(system("mkdir -p " OUT " && printf '[planform]\\nsemi_span = -1\\n' > " OUT "/neg.ini"), 0);
+    assert_int_equal(run(WINGSIM " modes " OUT "/neg.ini", out, sizeof out), 2);
+    assert_non_null(strstr(out, OUT "/neg.ini:2: semi_span: -1 is outside (0, 1000] m"));
+    assert_int_equal(run(WINGSIM " modes", out, sizeof out), 2);
+    assert_non_null(strstr(out, "usage: wingsim modes CONFIG"));
+    assert_int_equal(run(WINGSIM " modes " SF_SOURCE_DIR "/plant/configs/goland.ini --bogus", out, sizeof out), 2);
+    assert_int_equal(run(WINGSIM " fly " SF_SOURCE_DIR "/plant/configs/goland.ini", out, sizeof out), 2);
+    assert_non_null(strstr(out, "unknown subcommand 'fly'"));
+    assert_int_equal(run(WINGSIM, out, sizeof out), 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_modes_prints_csv),
+        cmocka_unit_test(test_shapes_and_plot),
+        cmocka_unit_test(test_bad_input_exits_2),
+    };
+    return cmocka_run_group_tests_name("plant/wingsim", tests, NULL, NULL);
+}
