@@ -20,5 +20,6 @@ int cli_load_config(const char *path, wing_config_t *cfg);
 int cli_gnuplot(const char *script);
 
 int cmd_modes(int argc, char **argv);
+int cmd_steady(int argc, char **argv);
 
 #endif

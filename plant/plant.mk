@@ -1,11 +1,12 @@
 # plant/: the wing simulator wingsim.
 PLANT_PKGS := inih lapacke openblas
-PLANT_CFLAGS = $(shell pkg-config --cflags $(PLANT_PKGS) 2>/dev/null) -D_GNU_SOURCE
-PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -lm
+PLANT_CFLAGS = $(shell pkg-config --cflags $(PLANT_PKGS) 2>/dev/null) -D_GNU_SOURCE -fopenmp
+PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 
 # The library part (everything but main), linked by wingsim and the tests.
-PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c
-PLANT_CLI_SRC := plant/cli.c plant/cmd_modes.c plant/wingsim.c
+PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c plant/vortex.c plant/uvlm.c \
+                 plant/steady.c
+PLANT_CLI_SRC := plant/cli.c plant/cmd_modes.c plant/cmd_steady.c plant/wingsim.c
 
 PLANT_LIB_OBJ     := $(PLANT_LIB_SRC:%.c=$(BUILD)/%.o)
 PLANT_LIB_SAN_OBJ := $(PLANT_LIB_SRC:%.c=$(BUILD)/san/%.o)
@@ -16,3 +17,8 @@ $(BUILD)/plant/%.o $(BUILD)/san/plant/%.o $(BUILD)/ubsan/plant/%.o: CFLAGS += $(
 
 $(WINGSIM): $(PLANT_CLI_SRC:%.c=$(BUILD)/%.o) $(PLANT_LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS)
+
+# The Biot-Savart kernel: -O3 and the two flags that let its selects and
+# square roots vectorise.  Neither changes a result: nothing here reads errno
+# or unmasks floating-point traps (no -ffast-math: sums keep their order).
+$(BUILD)/plant/vortex.o $(BUILD)/san/plant/vortex.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math

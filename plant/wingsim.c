@@ -11,7 +11,9 @@
 static const char usage[] =
     "usage: wingsim SUBCOMMAND CONFIG [options]\n"
     "  modes CONFIG [--shapes FILE [--plot]]   natural modes: mode,frequency_hz,kind\n"
-    "  steady | run | flutter                  (come with the aerodynamics and coupling)\n";
+    "  steady CONFIG --speed V [--alpha DEG] --rigid [--history FILE]\n"
+    "                                          impulsive start to steady state (rigid wing for now)\n"
+    "  run | flutter                           (come with the aeroelastic coupling)\n";
 
 int main(int argc, char **argv)
 {
@@ -22,7 +24,10 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "modes") == 0) {
         return cmd_modes(argc - 2, argv + 2);
     }
-    if (strcmp(argv[1], "steady") == 0 || strcmp(argv[1], "run") == 0 || strcmp(argv[1], "flutter") == 0) {
+    if (strcmp(argv[1], "steady") == 0) {
+        return cmd_steady(argc - 2, argv + 2);
+    }
+    if (strcmp(argv[1], "run") == 0 || strcmp(argv[1], "flutter") == 0) {
         fprintf(stderr, "wingsim: '%s' is not implemented yet in this build\n", argv[1]);
         return CLI_EXIT_USAGE;
     }

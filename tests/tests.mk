@@ -10,7 +10,7 @@ TEST_CPPFLAGS := -Itests -DSF_SOURCE_DIR=\"$(CURDIR)\" -DSF_BUILD_DIR=\"$(CURDIR
 TEST_HOST := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog \
              tests/common/test_dbc \
              tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
-             tests/plant/test_wingsim
+             tests/plant/test_uvlm tests/plant/test_wingsim
 TEST_VCAN := tests/common/test_vcan
 
 TEST_HOST_BINS       := $(TEST_HOST:%=$(BUILD)/%)

@@ -1,0 +1,87 @@
+#include "steady.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "airfoil.h"
+#include "uvlm.h"
+
+/* The airfoil of a configuration (the file was checked when it was loaded). */
+static int steady_airfoil(const wing_config_t *cfg, airfoil_t *af, char *err, size_t err_size)
+{
+    switch (cfg->airfoil) {
+    case AIRFOIL_NACA4: return airfoil_naca4(af, cfg->naca4);
+    case AIRFOIL_FILE: return airfoil_load_selig(af, cfg->airfoil_path, err, err_size);
+    case AIRFOIL_FLAT:
+    default: airfoil_flat(af); return 0;
+    }
+}
+
+steady_status_t steady_solve(const wing_config_t *cfg, double speed, double alpha_deg, FILE *history,
+                             steady_result_t *res, char *err, size_t err_size)
+{
+    res->cl = res->cdi = res->lift_n = res->chords = 0.0;
+    res->steps = 0;
+    airfoil_t *af = malloc(sizeof *af);
+    if (af == NULL || steady_airfoil(cfg, af, err, err_size) != 0) {
+        if (af == NULL) {
+            snprintf(err, err_size, "out of memory");
+        }
+        free(af);
+        return STEADY_ERR_SETUP;
+    }
+    const size_t steps_per_chord = (size_t)cfg->chordwise_panels;
+    const size_t wake_rows = (size_t)ceil(cfg->wake_chords * (double)steps_per_chord);
+    uvlm_t *u = NULL;
+    const int created = uvlm_create(cfg, af, wake_rows > 0 ? wake_rows : 1, &u, err, err_size);
+    free(af);
+    if (created != 0) {
+        return STEADY_ERR_SETUP;
+    }
+    const double a = alpha_deg * M_PI / 180.0;
+    const double vinf[3] = {speed * cos(a), 0.0, speed * sin(a)};
+    const double dt = u->panel_chord / speed;
+    const size_t max_steps = (size_t)(STEADY_MAX_CHORDS * (double)steps_per_chord);
+    double *cl_hist = calloc(max_steps + 1, sizeof *cl_hist);
+    if (cl_hist == NULL) {
+        uvlm_destroy(u);
+        snprintf(err, err_size, "out of memory");
+        return STEADY_ERR_SETUP;
+    }
+    if (history != NULL) {
+        fprintf(history, "step,t_s,chords,CL,CDi\n");
+    }
+    steady_status_t status = STEADY_ERR_NO_CONVERGE;
+    for (size_t k = 1; k <= max_steps; k++) {
+        const int rc = uvlm_step(u, vinf, dt);
+        res->steps = k;
+        res->chords = (double)k / (double)steps_per_chord;
+        if (rc != 0) {
+            snprintf(err, err_size, "step %zu (t = %.6g s): %s", k, u->time_s,
+                     rc == -1 ? "influence matrix singular" : "circulation or wake position not finite");
+            status = (rc == -1) ? STEADY_ERR_SINGULAR : STEADY_ERR_DIVERGED;
+            break;
+        }
+        res->cl = u->cl;
+        res->cdi = u->cdi;
+        res->lift_n = u->lift_n;
+        cl_hist[k] = u->cl;
+        if (history != NULL) {
+            fprintf(history, "%zu,%.9g,%.6g,%.9g,%.9g\n", k, u->time_s, res->chords, u->cl, u->cdi);
+            fflush(history);
+        }
+        /* converged once the wake is full and CL moved < tolerance over the last chord */
+        if (u->wake_rows == u->wake_rows_max && k > steps_per_chord &&
+            fabs(cl_hist[k] - cl_hist[k - steps_per_chord]) < STEADY_TOLERANCE) {
+            status = STEADY_OK;
+            break;
+        }
+    }
+    if (status == STEADY_ERR_NO_CONVERGE) {
+        snprintf(err, err_size, "CL still changing by >= %g per chord after %g chords of travel", STEADY_TOLERANCE,
+                 STEADY_MAX_CHORDS);
+    }
+    free(cl_hist);
+    uvlm_destroy(u);
+    return status;
+}

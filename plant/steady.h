@@ -1,0 +1,43 @@
+/*
+ * steady - an impulsively started rigid wing marched to its steady state.
+ *
+ * The time step makes each wake panel as long as a chordwise panel,
+ * dt = (root chord / chordwise panels) / speed, and the wake keeps
+ * wake_chords root chords.  Converged when CL changes by less than
+ * STEADY_TOLERANCE over one root chord of travel.
+ */
+#ifndef STEADY_H
+#define STEADY_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "wing_config.h"
+
+#define STEADY_TOLERANCE 1e-5
+#define STEADY_MAX_CHORDS 400.0 /* of travel before giving up */
+
+typedef struct {
+    double cl, cdi, lift_n;
+    size_t steps;
+    double chords;          /* root chords travelled */
+} steady_result_t;
+
+typedef enum {
+    STEADY_OK = 0,
+    STEADY_ERR_SETUP = -1,       /* airfoil or memory: message in err */
+    STEADY_ERR_DIVERGED = -2,    /* a non-finite circulation or wake node */
+    STEADY_ERR_SINGULAR = -3,    /* influence matrix singular */
+    STEADY_ERR_NO_CONVERGE = -4, /* CL still changing after STEADY_MAX_CHORDS */
+} steady_status_t;
+
+/*
+ * March cfg's wing at `speed` (m/s) and root angle of attack alpha_deg.
+ * history (may be NULL) gets "step,t_s,chords,CL,CDi" rows as they are
+ * computed, flushed every row so a failed run keeps its record.  On an
+ * error *res holds the last step's values and err says what and where.
+ */
+steady_status_t steady_solve(const wing_config_t *cfg, double speed, double alpha_deg, FILE *history,
+                             steady_result_t *res, char *err, size_t err_size);
+
+#endif

@@ -1,0 +1,485 @@
+#include "uvlm.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define NODE(u, i, j) ((i) * ((u)->ns + 1) + (j))
+#define PANEL(u, i, j) ((i) * (u)->ns + (j))
+
+static double deg2rad(double d)
+{
+    return d * M_PI / 180.0;
+}
+
+/* Camber surface of the planform at rest: chord, sweep (quarter chord),
+ * linear twist about the quarter chord, camber line scaled by the chord. */
+static void build_surface(uvlm_t *u, const wing_config_t *cfg, const airfoil_t *af)
+{
+    const double L = cfg->semi_span_m;
+    const double tan_sweep = tan(deg2rad(cfg->sweep_deg));
+    for (size_t j = 0; j <= u->ns; j++) {
+        const double eta = (double)j / (double)u->ns;
+        const double y = L * eta;
+        const double c = cfg->root_chord_m + (cfg->tip_chord_m - cfg->root_chord_m) * eta;
+        const double x_qc = 0.25 * cfg->root_chord_m + y * tan_sweep;
+        const double th = deg2rad(cfg->twist_deg) * eta;
+        for (size_t i = 0; i <= u->nc; i++) {
+            const double xi = (double)i / (double)u->nc;
+            const double dx = (xi - 0.25) * c; /* relative to the quarter chord */
+            const double dz = c * airfoil_camber_at(af, xi);
+            const size_t k = NODE(u, i, j);
+            u->sx[k] = x_qc + dx * cos(th) + dz * sin(th);
+            u->sy[k] = y;
+            u->sz[k] = -dx * sin(th) + dz * cos(th);
+        }
+    }
+}
+
+static void corner(const double *x, const double *y, const double *z, size_t k, double p[3])
+{
+    p[0] = x[k];
+    p[1] = y[k];
+    p[2] = z[k];
+}
+
+/* Rings, control points, normals and areas from the current surface. */
+static void update_geometry(uvlm_t *u)
+{
+    const size_t nc = u->nc, ns = u->ns;
+    for (size_t j = 0; j <= ns; j++) {
+        for (size_t i = 0; i <= nc; i++) {
+            const size_t k = NODE(u, i, j);
+            /* a quarter of the way to the next node; past the trailing edge, a quarter of the last panel */
+            const size_t a = (i < nc) ? k : NODE(u, nc - 1, j);
+            const size_t b = (i < nc) ? NODE(u, i + 1, j) : k;
+            u->rx[k] = u->sx[k] + 0.25 * (u->sx[b] - u->sx[a]);
+            u->ry[k] = u->sy[k] + 0.25 * (u->sy[b] - u->sy[a]);
+            u->rz[k] = u->sz[k] + 0.25 * (u->sz[b] - u->sz[a]);
+        }
+    }
+    for (size_t i = 0; i < nc; i++) {
+        for (size_t j = 0; j < ns; j++) {
+            const size_t p = PANEL(u, i, j);
+            const size_t A = NODE(u, i, j), B = NODE(u, i, j + 1), C = NODE(u, i + 1, j + 1), D = NODE(u, i + 1, j);
+            u->cx[p] = 0.25 * (u->rx[A] + u->rx[B] + u->rx[C] + u->rx[D]);
+            u->cy[p] = 0.25 * (u->ry[A] + u->ry[B] + u->ry[C] + u->ry[D]);
+            u->cz[p] = 0.25 * (u->rz[A] + u->rz[B] + u->rz[C] + u->rz[D]);
+            /* n = (C - A) x (B - D), normalised: up for a wing lying in the x-y plane */
+            const double d1x = u->rx[C] - u->rx[A], d1y = u->ry[C] - u->ry[A], d1z = u->rz[C] - u->rz[A];
+            const double d2x = u->rx[B] - u->rx[D], d2y = u->ry[B] - u->ry[D], d2z = u->rz[B] - u->rz[D];
+            double nx = d1y * d2z - d1z * d2y, ny = d1z * d2x - d1x * d2z, nz = d1x * d2y - d1y * d2x;
+            const double len = sqrt(nx * nx + ny * ny + nz * nz);
+            nx /= len;
+            ny /= len;
+            nz /= len;
+            u->nx[p] = nx;
+            u->ny[p] = ny;
+            u->nz[p] = nz;
+            /* area of the surface panel (its diagonals' cross product / 2) */
+            const double e1x = u->sx[C] - u->sx[A], e1y = u->sy[C] - u->sy[A], e1z = u->sz[C] - u->sz[A];
+            const double e2x = u->sx[B] - u->sx[D], e2y = u->sy[B] - u->sy[D], e2z = u->sz[B] - u->sz[D];
+            const double ax = e1y * e2z - e1z * e2y, ay = e1z * e2x - e1x * e2z, az = e1x * e2y - e1y * e2x;
+            u->area[p] = 0.5 * sqrt(ax * ax + ay * ay + az * az);
+        }
+    }
+}
+
+/* A segment and, with symmetry, its mirror image about y = 0 carrying -gamma. */
+static void add_segment(vortex_segs_t *s, bool symmetric, const double a[3], const double b[3], double gamma)
+{
+    if (gamma == 0.0) {
+        return;
+    }
+    vortex_segs_add(s, a, b, gamma);
+    if (symmetric) {
+        const double ai[3] = {a[0], -a[1], a[2]}, bi[3] = {b[0], -b[1], b[2]};
+        vortex_segs_add(s, ai, bi, -gamma);
+    }
+}
+
+/*
+ * Edge-based segments of a lattice of rows x ns rings with nodes (x,y,z)
+ * and ring strengths g: each edge once, with the net circulation of the
+ * rings on both sides.  trailing_only: just the chordwise edges (the ones
+ * that trail in the stream), for the induced-drag downwash.
+ */
+static void add_lattice(vortex_segs_t *s, bool symmetric, size_t rows, size_t ns, const double *x, const double *y,
+                        const double *z, const double *g, bool trailing_only)
+{
+    double a[3], b[3];
+    if (!trailing_only) {
+        for (size_t i = 0; i <= rows; i++) {
+            for (size_t j = 0; j < ns; j++) {
+                const double ahead = (i > 0) ? g[(i - 1) * ns + j] : 0.0;
+                const double here = (i < rows) ? g[i * ns + j] : 0.0;
+                corner(x, y, z, i * (ns + 1) + j, a);
+                corner(x, y, z, i * (ns + 1) + j + 1, b);
+                add_segment(s, symmetric, a, b, here - ahead);
+            }
+        }
+    }
+    for (size_t i = 0; i < rows; i++) {
+        for (size_t j = 0; j <= ns; j++) {
+            const double left = (j > 0) ? g[i * ns + j - 1] : 0.0;
+            const double right = (j < ns) ? g[i * ns + j] : 0.0;
+            corner(x, y, z, i * (ns + 1) + j, a);
+            corner(x, y, z, (i + 1) * (ns + 1) + j, b);
+            add_segment(s, symmetric, a, b, left - right);
+        }
+    }
+}
+
+/*
+ * The wake as segments.  Until its first row is dropped, its far end is the
+ * starting vortex, as it should be.  After that the rows dropped behind it
+ * are represented by their trailing vorticity only: the last row's
+ * chordwise edges continue as straight legs along the free stream (a
+ * horseshoe lattice's semi-infinite legs), and its closing edge, which
+ * would act as an artificial starting vortex wake_chords behind the wing
+ * (it costs AR 20 about 1 % of its lift at 10 chords), is left out.
+ */
+#define UVLM_FAR_WAKE 1e4 /* panel chords: the legs' length, "infinite" */
+static void add_wake(uvlm_t *u, const double vinf[3])
+{
+    const size_t rows = u->wake_rows, ns = u->ns;
+    if (rows == 0) {
+        return;
+    }
+    if (!u->wake_truncated) {
+        add_lattice(&u->segs, u->symmetric, rows, ns, u->wx, u->wy, u->wz, u->wgamma, false);
+        return;
+    }
+    /* all edges but the closing one: the lattice of rows-1 rings, plus the last row's own edges */
+    add_lattice(&u->segs, u->symmetric, rows - 1, ns, u->wx, u->wy, u->wz, u->wgamma, false);
+    const double speed = sqrt(vinf[0] * vinf[0] + vinf[1] * vinf[1] + vinf[2] * vinf[2]);
+    const double far = UVLM_FAR_WAKE * u->panel_chord / speed;
+    const double *g = u->wgamma + (rows - 1) * ns;
+    double a[3], b[3];
+    for (size_t j = 0; j < ns; j++) {
+        /* the last row's front edge is in the lattice above as a back edge; fix its net value */
+        corner(u->wx, u->wy, u->wz, (rows - 1) * (ns + 1) + j, a);
+        corner(u->wx, u->wy, u->wz, (rows - 1) * (ns + 1) + j + 1, b);
+        add_segment(&u->segs, u->symmetric, a, b, g[j]);
+    }
+    for (size_t j = 0; j <= ns; j++) {
+        const double left = (j > 0) ? g[j - 1] : 0.0;
+        const double right = (j < ns) ? g[j] : 0.0;
+        corner(u->wx, u->wy, u->wz, (rows - 1) * (ns + 1) + j, a);
+        corner(u->wx, u->wy, u->wz, rows * (ns + 1) + j, b);
+        add_segment(&u->segs, u->symmetric, a, b, left - right);
+        const double c[3] = {b[0] + far * vinf[0], b[1] + far * vinf[1], b[2] + far * vinf[2]};
+        add_segment(&u->segs, u->symmetric, b, c, left - right);
+    }
+}
+
+static size_t lattice_segments(size_t rows, size_t ns)
+{
+    return (rows + 1) * ns + rows * (ns + 1);
+}
+
+void uvlm_destroy(uvlm_t *u)
+{
+    if (u == NULL) {
+        return;
+    }
+    double **arrays[] = {&u->sx, &u->sy, &u->sz, &u->mvx, &u->mvy, &u->mvz, &u->rx, &u->ry, &u->rz,
+                         &u->cx, &u->cy, &u->cz, &u->nx, &u->ny, &u->nz, &u->area, &u->gamma,
+                         &u->gamma_prev, &u->dp, &u->fx, &u->fy, &u->fz, &u->wx, &u->wy, &u->wz,
+                         &u->wgamma, &u->A, &u->rhs, &u->vu, &u->vv, &u->vw};
+    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) {
+        free(*arrays[k]);
+    }
+    la_lu_destroy(u->lu);
+    vortex_segs_free(&u->segs);
+    free(u);
+}
+
+int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_rows_max, uvlm_t **out,
+                char *err, size_t err_size)
+{
+    *out = NULL;
+    uvlm_t *u = calloc(1, sizeof *u);
+    if (u == NULL) {
+        snprintf(err, err_size, "uvlm: out of memory");
+        return -1;
+    }
+    u->nc = (size_t)cfg->chordwise_panels;
+    u->ns = (size_t)cfg->spanwise_panels;
+    u->n = u->nc * u->ns;
+    u->symmetric = cfg->symmetric;
+    u->rho = cfg->rho;
+    u->panel_chord = cfg->root_chord_m / (double)u->nc;
+    u->ref_area = (u->symmetric ? 2.0 : 1.0) * 0.5 * (cfg->root_chord_m + cfg->tip_chord_m) * cfg->semi_span_m;
+    u->wake_rows_max = wake_rows_max;
+    const size_t nodes = (u->nc + 1) * (u->ns + 1), n = u->n;
+    const size_t wake_nodes = (wake_rows_max + 1) * (u->ns + 1);
+    struct {
+        double **p;
+        size_t count;
+    } arrays[] = {{&u->sx, nodes}, {&u->sy, nodes}, {&u->sz, nodes}, {&u->rx, nodes}, {&u->ry, nodes},
+                  {&u->rz, nodes}, {&u->mvx, n}, {&u->mvy, n}, {&u->mvz, n}, {&u->cx, n}, {&u->cy, n},
+                  {&u->cz, n}, {&u->nx, n}, {&u->ny, n}, {&u->nz, n}, {&u->area, n}, {&u->gamma, n},
+                  {&u->gamma_prev, n}, {&u->dp, n}, {&u->fx, n}, {&u->fy, n}, {&u->fz, n},
+                  {&u->wx, wake_nodes}, {&u->wy, wake_nodes}, {&u->wz, wake_nodes},
+                  {&u->wgamma, wake_rows_max * u->ns + 1}, {&u->A, n * n}, {&u->rhs, n},
+                  {&u->vu, wake_nodes + 2 * n}, {&u->vv, wake_nodes + 2 * n}, {&u->vw, wake_nodes + 2 * n}};
+    int ok = 1;
+    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) {
+        *arrays[k].p = calloc(arrays[k].count, sizeof(double));
+        ok = ok && *arrays[k].p != NULL;
+    }
+    const size_t max_segs = 2 * (lattice_segments(u->nc, u->ns) + lattice_segments(wake_rows_max, u->ns) +
+                                 3 * u->ns + 2);
+    u->lu = la_lu_create(n);
+    if (!ok || u->lu == NULL || vortex_segs_init(&u->segs, max_segs) != 0) {
+        snprintf(err, err_size, "uvlm: out of memory for %zu panels and %zu wake rows", n, wake_rows_max);
+        uvlm_destroy(u);
+        return -1;
+    }
+    build_surface(u, cfg, airfoil);
+    update_geometry(u);
+    *out = u;
+    return 0;
+}
+
+/* Influence of ring p (unit circulation, with its image) on control point q, along q's normal. */
+static double ring_influence(const uvlm_t *u, size_t q, size_t i, size_t j, double core2)
+{
+    const size_t k[5] = {NODE(u, i, j), NODE(u, i, j + 1), NODE(u, i + 1, j + 1), NODE(u, i + 1, j),
+                         NODE(u, i, j)};
+    const double cp[3] = {u->cx[q], u->cy[q], u->cz[q]};
+    const double cpi[3] = {u->cx[q], -u->cy[q], u->cz[q]};
+    double sum[3] = {0.0, 0.0, 0.0};
+    for (int e = 0; e < 4; e++) {
+        double a[3], b[3], v[3];
+        corner(u->rx, u->ry, u->rz, k[e], a);
+        corner(u->rx, u->ry, u->rz, k[e + 1], b);
+        vortex_segment_velocity(a, b, 1.0, cp, core2, v);
+        sum[0] += v[0];
+        sum[1] += v[1];
+        sum[2] += v[2];
+        if (u->symmetric) {
+            /* the image (mirrored, -Gamma) at q equals the mirror of the ring's own field at q's image */
+            vortex_segment_velocity(a, b, 1.0, cpi, core2, v);
+            sum[0] += v[0];
+            sum[1] -= v[1];
+            sum[2] += v[2];
+        }
+    }
+    return sum[0] * u->nx[q] + sum[1] * u->ny[q] + sum[2] * u->nz[q];
+}
+
+static int all_finite(const double *x, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(x[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static void compute_loads(uvlm_t *u, const double vinf[3], double dt)
+{
+    const size_t nc = u->nc, ns = u->ns;
+    const double speed = sqrt(vinf[0] * vinf[0] + vinf[1] * vinf[1] + vinf[2] * vinf[2]);
+    const double dx = vinf[0] / speed, dz = vinf[2] / speed; /* drag direction (in x-z) */
+    const double lx = -dz, lz = dx;                           /* lift direction: d x y */
+    /* Downwash for CDi: the bound rings' chordwise (trailing) edges, their
+     * trailing-edge segments and the whole wake.  The trailing-edge segment
+     * and the wake's first spanwise edge coincide and nearly cancel; leaving
+     * either out would put a bound vortex half a panel behind the last
+     * control points. */
+    u->segs.n = 0;
+    add_lattice(&u->segs, u->symmetric, nc, ns, u->rx, u->ry, u->rz, u->gamma, true);
+    for (size_t j = 0; j < ns; j++) {
+        double a[3], b[3];
+        corner(u->rx, u->ry, u->rz, NODE(u, nc, j), a);
+        corner(u->rx, u->ry, u->rz, NODE(u, nc, j + 1), b);
+        add_segment(&u->segs, u->symmetric, a, b, -u->gamma[PANEL(u, nc - 1, j)]);
+    }
+    add_wake(u, vinf);
+    double *du = u->vu + u->n, *dv = u->vv + u->n, *dw = u->vw + u->n;
+    memset(du, 0, u->n * sizeof *du);
+    memset(dv, 0, u->n * sizeof *dv);
+    memset(dw, 0, u->n * sizeof *dw);
+    const double core2 = pow(UVLM_CORE_BOUND * u->panel_chord, 2);
+    vortex_induce(&u->segs, u->n, u->cx, u->cy, u->cz, core2, du, dv, dw);
+    double lift = 0.0, drag = 0.0;
+    for (size_t i = 0; i < nc; i++) {
+        for (size_t j = 0; j < ns; j++) {
+            const size_t p = PANEL(u, i, j);
+            const size_t A = NODE(u, i, j), B = NODE(u, i, j + 1), C = NODE(u, i + 1, j + 1), D = NODE(u, i + 1, j);
+            /* chordwise and spanwise tangents of the ring */
+            const double tix = 0.5 * (u->rx[D] + u->rx[C] - u->rx[A] - u->rx[B]);
+            const double tiy = 0.5 * (u->ry[D] + u->ry[C] - u->ry[A] - u->ry[B]);
+            const double tiz = 0.5 * (u->rz[D] + u->rz[C] - u->rz[A] - u->rz[B]);
+            const double tjx = 0.5 * (u->rx[B] + u->rx[C] - u->rx[A] - u->rx[D]);
+            const double tjy = 0.5 * (u->ry[B] + u->ry[C] - u->ry[A] - u->ry[D]);
+            const double tjz = 0.5 * (u->rz[B] + u->rz[C] - u->rz[A] - u->rz[D]);
+            const double dc = sqrt(tix * tix + tiy * tiy + tiz * tiz);
+            const double db = sqrt(tjx * tjx + tjy * tjy + tjz * tjz);
+            /* local kinematic + wake-induced velocity (K&P eq. 13.148) */
+            const double qx = vinf[0] - u->mvx[p] + u->vu[p];
+            const double qy = vinf[1] - u->mvy[p] + u->vv[p];
+            const double qz = vinf[2] - u->mvz[p] + u->vw[p];
+            const double g = u->gamma[p];
+            const double g_ahead = (i > 0) ? u->gamma[PANEL(u, i - 1, j)] : 0.0;
+            /* Gamma's derivatives along the ring's two directions: backward
+             * chordwise (the panel's own bound vortex), central spanwise (a
+             * chordwise edge is shared by its two neighbours), 0 past the tip,
+             * the mirror image across a symmetry plane. */
+            const double g_in = (j > 0) ? u->gamma[PANEL(u, i, j - 1)] : (u->symmetric ? g : 0.0);
+            const double g_out = (j + 1 < ns) ? u->gamma[PANEL(u, i, j + 1)] : 0.0;
+            const double d1 = (g - g_ahead) / dc;
+            const double d2 = 0.5 * (g_out - g_in) / db;
+            /* The surface gradient G from its components along the two
+             * (possibly skewed, on swept panels) directions: G.ti = d1,
+             * G.tj = d2.  K&P's (Q.ti) d1 + (Q.tj) d2 holds only for
+             * orthogonal directions; on a 45 deg swept lattice it is 1.7 %
+             * off the Kutta-Joukowski lift. */
+            const double cij = (tix * tjx + tiy * tjy + tiz * tjz) / (dc * db);
+            const double ga = (d1 - cij * d2) / (1.0 - cij * cij);
+            const double gb = (d2 - cij * d1) / (1.0 - cij * cij);
+            const double q_grad = ga * (qx * tix + qy * tiy + qz * tiz) / dc + gb * (qx * tjx + qy * tjy + qz * tjz) / db;
+            const double dgdt = (g - u->gamma_prev[p]) / dt;
+            const double dp = u->rho * (q_grad + dgdt);
+            u->dp[p] = dp;
+            u->fx[p] = dp * u->area[p] * u->nx[p];
+            u->fy[p] = dp * u->area[p] * u->ny[p];
+            u->fz[p] = dp * u->area[p] * u->nz[p];
+            lift += u->fx[p] * lx + u->fz[p] * lz;
+            /* K&P eq. 13.149: downwash of the trailing lines times the chordwise vortex, plus the unsteady term */
+            const double w_ind = du[p] * lx + dw[p] * lz;
+            const double sin_a = u->nx[p] * dx + u->nz[p] * dz;
+            drag += u->rho * (-w_ind * (g - g_ahead) * db + dgdt * u->area[p] * sin_a);
+        }
+    }
+    const double halves = u->symmetric ? 2.0 : 1.0;
+    const double q_ref = 0.5 * u->rho * speed * speed * u->ref_area;
+    u->lift_n = halves * lift;
+    u->drag_n = halves * drag;
+    u->cl = u->lift_n / q_ref;
+    u->cdi = u->drag_n / q_ref;
+}
+
+/* Move every wake node with the local velocity, then shed a new row at the trailing edge. */
+static void convect_and_shed(uvlm_t *u, const double vinf[3], double dt)
+{
+    const size_t ns = u->ns, rows = u->wake_rows;
+    const size_t nodes = (rows + 1) * (ns + 1);
+    if (rows > 0) {
+        u->segs.n = 0;
+        add_lattice(&u->segs, u->symmetric, u->nc, ns, u->rx, u->ry, u->rz, u->gamma, false);
+        add_wake(u, vinf);
+        for (size_t k = 0; k < nodes; k++) {
+            u->vu[k] = vinf[0];
+            u->vv[k] = vinf[1];
+            u->vw[k] = vinf[2];
+        }
+        const double core2 = pow(UVLM_CORE_WAKE * u->panel_chord, 2);
+        vortex_induce(&u->segs, nodes, u->wx, u->wy, u->wz, core2, u->vu, u->vv, u->vw);
+        for (size_t k = 0; k < nodes; k++) {
+            u->wx[k] += u->vu[k] * dt;
+            u->wy[k] += u->vv[k] * dt;
+            u->wz[k] += u->vw[k] * dt;
+        }
+        if (u->symmetric) {
+            /* nodes on the symmetry plane stay on it */
+            for (size_t r = 0; r <= rows; r++) {
+                u->wy[r * (ns + 1)] = 0.0;
+            }
+        }
+    } else {
+        /* the first row: the trailing edge line convected by the free stream alone */
+        for (size_t j = 0; j <= ns; j++) {
+            const size_t k = NODE(u, u->nc, j);
+            u->wx[j] = u->rx[k] + vinf[0] * dt;
+            u->wy[j] = u->ry[k] + vinf[1] * dt;
+            u->wz[j] = u->rz[k] + vinf[2] * dt;
+        }
+    }
+    /* shift rows back by one (dropping the oldest when full) and attach row 0 at the trailing edge */
+    const size_t keep_rings = (rows + 1 > u->wake_rows_max) ? u->wake_rows_max - 1 : rows;
+    if (keep_rings < rows) {
+        u->wake_truncated = true;
+    }
+    const size_t keep_node_rows = (rows == 0) ? 1 : keep_rings + 1;
+    memmove(u->wx + (ns + 1), u->wx, keep_node_rows * (ns + 1) * sizeof *u->wx);
+    memmove(u->wy + (ns + 1), u->wy, keep_node_rows * (ns + 1) * sizeof *u->wy);
+    memmove(u->wz + (ns + 1), u->wz, keep_node_rows * (ns + 1) * sizeof *u->wz);
+    memmove(u->wgamma + ns, u->wgamma, keep_rings * ns * sizeof *u->wgamma);
+    for (size_t j = 0; j <= ns; j++) {
+        const size_t k = NODE(u, u->nc, j);
+        u->wx[j] = u->rx[k];
+        u->wy[j] = u->ry[k];
+        u->wz[j] = u->rz[k];
+    }
+    for (size_t j = 0; j < ns; j++) {
+        u->wgamma[j] = u->gamma[PANEL(u, u->nc - 1, j)]; /* Kutta: the trailing-edge circulation sheds */
+    }
+    u->wake_rows = (rows == 0) ? 1 : keep_rings + 1;
+}
+
+int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
+{
+    const size_t n = u->n;
+    update_geometry(u);
+    const double core2 = pow(UVLM_CORE_BOUND * u->panel_chord, 2);
+    for (size_t i = 0; i < u->nc; i++) {
+        for (size_t j = 0; j < u->ns; j++) {
+            const size_t col = PANEL(u, i, j);
+            for (size_t q = 0; q < n; q++) {
+                u->A[q + col * n] = ring_influence(u, q, i, j, core2);
+            }
+        }
+    }
+    if (la_lu_factor(u->lu, u->A) != LA_OK) {
+        return -1;
+    }
+    /* wake-induced velocity at the control points */
+    u->segs.n = 0;
+    add_wake(u, vinf);
+    memset(u->vu, 0, n * sizeof *u->vu);
+    memset(u->vv, 0, n * sizeof *u->vv);
+    memset(u->vw, 0, n * sizeof *u->vw);
+    vortex_induce(&u->segs, n, u->cx, u->cy, u->cz, core2, u->vu, u->vv, u->vw);
+    for (size_t q = 0; q < n; q++) {
+        const double vx = vinf[0] - u->mvx[q] + u->vu[q];
+        const double vy = vinf[1] - u->mvy[q] + u->vv[q];
+        const double vz = vinf[2] - u->mvz[q] + u->vw[q];
+        u->rhs[q] = -(vx * u->nx[q] + vy * u->ny[q] + vz * u->nz[q]);
+    }
+    memcpy(u->gamma_prev, u->gamma, n * sizeof *u->gamma);
+    memcpy(u->gamma, u->rhs, n * sizeof *u->gamma);
+    if (la_lu_solve(u->lu, u->gamma, 1) != LA_OK) {
+        return -1;
+    }
+    if (!all_finite(u->gamma, n)) {
+        return -2;
+    }
+    compute_loads(u, vinf, dt);
+    convect_and_shed(u, vinf, dt);
+    u->time_s += dt;
+    u->steps++;
+    const size_t wake_nodes = (u->wake_rows + 1) * (u->ns + 1);
+    if (!all_finite(u->wx, wake_nodes) || !all_finite(u->wy, wake_nodes) || !all_finite(u->wz, wake_nodes)) {
+        return -2;
+    }
+    return 0;
+}
+
+double uvlm_strip_lift(const uvlm_t *u, size_t j, const double vinf[3])
+{
+    const double speed = sqrt(vinf[0] * vinf[0] + vinf[1] * vinf[1] + vinf[2] * vinf[2]);
+    const double lx = -vinf[2] / speed, lz = vinf[0] / speed;
+    double lift = 0.0;
+    for (size_t i = 0; i < u->nc; i++) {
+        const size_t p = PANEL(u, i, j);
+        lift += u->fx[p] * lx + u->fz[p] * lz;
+    }
+    const double width = u->sy[NODE(u, 0, j + 1)] - u->sy[NODE(u, 0, j)];
+    return lift / width;
+}

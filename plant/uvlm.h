@@ -1,0 +1,103 @@
+/*
+ * uvlm - the general unsteady nonlinear vortex-lattice method (Katz &
+ * Plotkin ch. 13; Konstadinopoulos et al.) with a free wake.
+ *
+ * Frame: the wing's body axes (DESIGN.md: x aft, y spanwise from the root,
+ * z up); the air moves past at the free-stream velocity given to each step.
+ * The half wing y >= 0 is modelled; with `symmetric` its mirror image about
+ * y = 0 is added to every velocity (image segments carry -Gamma).
+ *
+ * Lattice: vortex rings on the camber surface, each a quarter panel aft of
+ * its panel (so its leading segment lies on the panel's quarter chord and
+ * the last row's trailing segment a quarter panel behind the trailing edge);
+ * control points at the centroid of each ring's corners (the panel's 3/4
+ * chord), normals from the ring diagonals, pointing up.  A positive Gamma
+ * runs LE-left -> LE-right -> TE-right -> TE-left and lifts.
+ *
+ * Each step: rebuild the influence matrix on the current surface and solve
+ * it (LAPACKE LU) for the bound circulations that cancel the normal
+ * velocity of free stream, surface motion and wake at every control point;
+ * loads by the unsteady Bernoulli equation; convect every wake node with
+ * the local velocity (free-wake, force-free); shed a new wake row at the
+ * trailing edge carrying the trailing-edge rings' circulation (Kutta); drop
+ * rows beyond `wake_rows_max`.
+ *
+ * Cores (vortex.h): rc_bound = 1e-6 panel chords at control points (the
+ * singular law, only guarded), rc_wake = 0.1 panel chord for wake-node
+ * velocities, where vortex lines meet nodes; 0.05-0.3 is the usual range.
+ */
+#ifndef UVLM_H
+#define UVLM_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "airfoil.h"
+#include "linalg.h"
+#include "vortex.h"
+#include "wing_config.h"
+
+#define UVLM_CORE_BOUND 1e-6 /* panel chords */
+#define UVLM_CORE_WAKE 0.1   /* panel chords */
+
+typedef struct {
+    size_t nc, ns;            /* chordwise, spanwise panels of the half wing */
+    size_t n;                 /* nc * ns panels; panel (i,j) at index i*ns + j */
+    bool symmetric;
+    double rho;
+    double ref_area;          /* planform area of the whole wing (both halves when symmetric), m^2 */
+    double panel_chord;       /* root chord / nc: the length scale of cores and the default step */
+
+    /* Surface (panel corner) nodes, (nc+1)*(ns+1), node (i,j) at i*(ns+1)+j.
+     * The caller may move them (deformation) before a step. */
+    double *sx, *sy, *sz;
+    /* Velocity of each control point due to surface motion (caller's; zero for a rigid wing). */
+    double *mvx, *mvy, *mvz;
+
+    /* Derived each step from the surface. */
+    double *rx, *ry, *rz;     /* ring corners, same layout as the surface nodes */
+    double *cx, *cy, *cz;     /* control points, n */
+    double *nx, *ny, *nz;     /* unit normals, n */
+    double *area;             /* panel areas, n */
+
+    double *gamma, *gamma_prev;  /* bound circulations, n */
+    double *dp;               /* pressure jump lower - upper, Pa, n */
+    double *fx, *fy, *fz;     /* panel forces (dp * area * normal), N, n */
+
+    /* Wake: rows of rings behind the trailing edge, row 0 the newest. */
+    size_t wake_rows, wake_rows_max;
+    bool wake_truncated;      /* rows have been dropped: the far end is semi-infinite legs */
+    double *wx, *wy, *wz;     /* nodes, (wake_rows_max+1)*(ns+1) */
+    double *wgamma;           /* rings, wake_rows_max*ns */
+
+    /* Totals of the last step (whole wing). */
+    double lift_n, drag_n, cl, cdi;
+    double time_s;
+    size_t steps;
+
+    /* workspace */
+    double *A, *rhs, *vu, *vv, *vw;
+    la_lu_t *lu;
+    vortex_segs_t segs;
+} uvlm_t;
+
+/*
+ * Build the lattice of cfg's planform and airfoil at rest.  The wake may
+ * hold wake_rows_max rows.  0, or -1 with a message in err.
+ */
+int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_rows_max, uvlm_t **out,
+                char *err, size_t err_size);
+void uvlm_destroy(uvlm_t *u);
+
+/*
+ * Advance one step of dt seconds in the free stream vinf (m/s, body axes).
+ * Returns 0; -1 when the influence matrix is singular; -2 when a
+ * circulation or wake node is not finite (the step's state is kept as it
+ * is for the caller to report).
+ */
+int uvlm_step(uvlm_t *u, const double vinf[3], double dt);
+
+/* Spanwise section lift per unit span at the centre of spanwise strip j, N/m. */
+double uvlm_strip_lift(const uvlm_t *u, size_t j, const double vinf[3]);
+
+#endif

@@ -1,0 +1,169 @@
+#include "vortex.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define INV_4PI 0.079577471545947667884
+
+int vortex_segs_init(vortex_segs_t *s, size_t cap)
+{
+    double **arrays[] = {&s->ax, &s->ay, &s->az, &s->bx, &s->by, &s->bz, &s->gamma};
+    s->n = 0;
+    s->cap = cap;
+    int ok = 1;
+    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) {
+        *arrays[k] = malloc((cap > 0 ? cap : 1) * sizeof(double));
+        ok = ok && *arrays[k] != NULL;
+    }
+    if (!ok) {
+        vortex_segs_free(s);
+        return -1;
+    }
+    return 0;
+}
+
+void vortex_segs_free(vortex_segs_t *s)
+{
+    double **arrays[] = {&s->ax, &s->ay, &s->az, &s->bx, &s->by, &s->bz, &s->gamma};
+    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) {
+        free(*arrays[k]);
+        *arrays[k] = NULL;
+    }
+    s->n = s->cap = 0;
+}
+
+void vortex_segs_add(vortex_segs_t *s, const double a[3], const double b[3], double gamma)
+{
+    const size_t k = s->n++;
+    s->ax[k] = a[0];
+    s->ay[k] = a[1];
+    s->az[k] = a[2];
+    s->bx[k] = b[0];
+    s->by[k] = b[1];
+    s->bz[k] = b[2];
+    s->gamma[k] = gamma;
+}
+
+/* One evaluation: two square roots and one divide, no branch (a point on an
+ * end point or a degenerate segment selects 0), so loops over points vectorise. */
+static inline void kernel(double ax, double ay, double az, double bx, double by, double bz, double gamma,
+                          double px, double py, double pz, double core2, double *u, double *v, double *w)
+{
+    const double r1x = px - ax, r1y = py - ay, r1z = pz - az;
+    const double r2x = px - bx, r2y = py - by, r2z = pz - bz;
+    const double r0x = bx - ax, r0y = by - ay, r0z = bz - az;
+    const double cx = r1y * r2z - r1z * r2y;
+    const double cy = r1z * r2x - r1x * r2z;
+    const double cz = r1x * r2y - r1y * r2x;
+    const double c2 = cx * cx + cy * cy + cz * cz;
+    const double r1n = sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
+    const double r2n = sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
+    const double r0sq = r0x * r0x + r0y * r0y + r0z * r0z;
+    const double denom = r1n * r2n * (c2 + core2 * r0sq);
+    const double dot = (r0x * r1x + r0y * r1y + r0z * r1z) * r2n - (r0x * r2x + r0y * r2y + r0z * r2z) * r1n;
+    const double safe = (denom > 0.0) ? denom : 1.0; /* selects, not branches: the divide never faults */
+    const double k = (denom > 0.0) ? INV_4PI * gamma * dot / safe : 0.0;
+    *u += k * cx;
+    *v += k * cy;
+    *w += k * cz;
+}
+
+void vortex_segment_velocity(const double a[3], const double b[3], double gamma, const double p[3],
+                             double core2, double v[3])
+{
+    v[0] = v[1] = v[2] = 0.0;
+    kernel(a[0], a[1], a[2], b[0], b[1], b[2], gamma, p[0], p[1], p[2], core2, &v[0], &v[1], &v[2]);
+}
+
+/*
+ * Points go in blocks that stay in L1 while every segment sweeps over them;
+ * the inner loop runs over points (no reduction), which the compiler
+ * vectorises without reassociating anything, so every build gives the same
+ * sums in the same order.  Blocks are shared out between threads.
+ */
+#define VORTEX_BLOCK 128
+
+#define VORTEX_INDUCE_BODY                                                                                   \
+    _Pragma("omp parallel for schedule(dynamic, 1)")                                                       \
+    for (size_t start = 0; start < np; start += VORTEX_BLOCK) {                                            \
+        const size_t m = (start + VORTEX_BLOCK < np) ? VORTEX_BLOCK : np - start;                          \
+        double bx_[VORTEX_BLOCK], by_[VORTEX_BLOCK], bz_[VORTEX_BLOCK];                                     \
+        double bu[VORTEX_BLOCK] = {0}, bv[VORTEX_BLOCK] = {0}, bw[VORTEX_BLOCK] = {0};                      \
+        memcpy(bx_, px + start, m * sizeof(double));                                                       \
+        memcpy(by_, py + start, m * sizeof(double));                                                       \
+        memcpy(bz_, pz + start, m * sizeof(double));                                                       \
+        for (size_t k = 0; k < s->n; k++) {                                                                \
+            const double ax = s->ax[k], ay = s->ay[k], az = s->az[k];                                      \
+            const double sbx = s->bx[k], sby = s->by[k], sbz = s->bz[k], g = s->gamma[k];                 \
+            _Pragma("omp simd")                                                                            \
+            for (size_t i = 0; i < m; i++) {                                                               \
+                kernel(ax, ay, az, sbx, sby, sbz, g, bx_[i], by_[i], bz_[i], core2, &bu[i], &bv[i], &bw[i]); \
+            }                                                                                              \
+        }                                                                                                  \
+        for (size_t i = 0; i < m; i++) {                                                                   \
+            u[start + i] += bu[i];                                                                         \
+            v[start + i] += bv[i];                                                                         \
+            w[start + i] += bw[i];                                                                         \
+        }                                                                                                  \
+    }
+
+static void induce_portable(const vortex_segs_t *s, size_t np, const double *restrict px,
+                            const double *restrict py, const double *restrict pz, double core2,
+                            double *restrict u, double *restrict v, double *restrict w)
+{
+    VORTEX_INDUCE_BODY
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define VORTEX_HAVE_AVX2 1
+__attribute__((target("avx2"))) static void induce_avx2(const vortex_segs_t *s, size_t np,
+                                                         const double *restrict px, const double *restrict py,
+                                                         const double *restrict pz, double core2,
+                                                         double *restrict u, double *restrict v,
+                                                         double *restrict w)
+{
+    VORTEX_INDUCE_BODY
+}
+#endif
+
+typedef void (*induce_fn)(const vortex_segs_t *, size_t, const double *, const double *, const double *, double,
+                          double *, double *, double *);
+
+/* AVX2 where the CPU has it, except inside the UML guest (only SSE state
+ * survives its context switches, see hil/uml_launch.c) or when
+ * SF_NO_AVX2 is set; the choice is made once. */
+static induce_fn select_kernel(void)
+{
+#ifdef VORTEX_HAVE_AVX2
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2") && getenv("SF_UML_GUEST") == NULL && getenv("SF_NO_AVX2") == NULL) {
+        return induce_avx2;
+    }
+#endif
+    return induce_portable;
+}
+
+const char *vortex_kernel_name(void)
+{
+    static induce_fn chosen;
+    if (chosen == NULL) {
+        chosen = select_kernel();
+    }
+#ifdef VORTEX_HAVE_AVX2
+    if (chosen == induce_avx2) {
+        return "avx2";
+    }
+#endif
+    return "portable";
+}
+
+void vortex_induce(const vortex_segs_t *s, size_t np, const double *px, const double *py, const double *pz,
+                   double core2, double *u, double *v, double *w)
+{
+    static induce_fn chosen;
+    if (chosen == NULL) {
+        chosen = select_kernel();
+    }
+    chosen(s, np, px, py, pz, core2, u, v, w);
+}

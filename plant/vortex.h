@@ -1,0 +1,51 @@
+/*
+ * vortex - straight vortex segments and the Biot-Savart law with a finite
+ * core, the kernel every velocity in the vortex-lattice method comes from.
+ *
+ * Core model: Scully (Vatistas n = 1).  A segment A->B of circulation G
+ * induces at P, with r1 = P - A, r2 = P - B, r0 = B - A,
+ *
+ *   v = G/(4 pi) * (r1 x r2) / (|r1 x r2|^2 + rc^2 |r0|^2) * r0.(r1/|r1| - r2/|r2|)
+ *
+ * which is the classic singular law far from the segment (distance h >> rc:
+ * relative change (rc/h)^2) and goes smoothly to zero on its axis.  A point
+ * at either end point gets zero.  Segments are stored structure-of-arrays
+ * with their net circulation, so a lattice edge shared by two rings is one
+ * segment evaluated once.
+ */
+#ifndef VORTEX_H
+#define VORTEX_H
+
+#include <stddef.h>
+
+typedef struct {
+    size_t n, cap;
+    double *ax, *ay, *az;   /* start points */
+    double *bx, *by, *bz;   /* end points */
+    double *gamma;          /* net circulation, m^2/s */
+} vortex_segs_t;
+
+/* Allocate room for cap segments; 0 or -1 (out of memory, nothing kept). */
+int vortex_segs_init(vortex_segs_t *s, size_t cap);
+void vortex_segs_free(vortex_segs_t *s);
+
+/* Append one segment (no allocation: the caller sized cap). */
+void vortex_segs_add(vortex_segs_t *s, const double a[3], const double b[3], double gamma);
+
+/* Velocity induced at p by one segment of circulation gamma. */
+void vortex_segment_velocity(const double a[3], const double b[3], double gamma, const double p[3],
+                             double core2, double v[3]);
+
+/*
+ * Add the velocity induced by all segments at np points (px, py, pz) to
+ * (u, v, w).  core2 = rc^2 in m^2.  Work: s->n * np segment evaluations,
+ * spread over the OpenMP threads.  The output arrays must not alias the
+ * inputs.
+ */
+void vortex_induce(const vortex_segs_t *s, size_t np, const double *px, const double *py, const double *pz,
+                   double core2, double *u, double *v, double *w);
+
+/* "avx2" or "portable": the kernel vortex_induce() runs on this machine. */
+const char *vortex_kernel_name(void);
+
+#endif

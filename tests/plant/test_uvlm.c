@@ -1,0 +1,212 @@
+/*
+ * The vortex-lattice method against the classics (VALIDATION.md).  Longer
+ * sweeps live in `make validate`; these take seconds.
+ */
+#include "sf_test.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "steady.h"
+#include "uvlm.h"
+#include "vortex.h"
+
+static wing_config_t flat_wing(double aspect_ratio, int nc, int ns, bool symmetric)
+{
+    wing_config_t c;
+    memset(&c, 0, sizeof c);
+    c.root_chord_m = c.tip_chord_m = 1.0;
+    c.semi_span_m = 0.5 * aspect_ratio;
+    c.chordwise_panels = nc;
+    c.spanwise_panels = ns;
+    c.wake_chords = 10.0;
+    c.rho = 1.0;
+    c.symmetric = symmetric;
+    c.airfoil = AIRFOIL_FLAT;
+    c.elements = 15;
+    c.modes = 3;
+    return c;
+}
+
+static double cl_alpha(const wing_config_t *c, double alpha_deg)
+{
+    steady_result_t r;
+    char err[512];
+    const steady_status_t st = steady_solve(c, 10.0, alpha_deg, NULL, &r, err, sizeof err);
+    if (st != STEADY_OK) {
+        fail_msg("steady_solve: %s", err);
+    }
+    return r.cl / (alpha_deg * M_PI / 180.0);
+}
+
+static void test_biot_savart_infinite_line_limit(void **state)
+{
+    (void)state;
+    /* A long straight segment gives G/(2 pi h) at its middle, perpendicular to both. */
+    const double a[3] = {0, -1e4, 0}, b[3] = {0, 1e4, 0}, p[3] = {0.5, 0, 0};
+    double v[3];
+    vortex_segment_velocity(a, b, 2.0, p, 0.0, v);
+    assert_double_near(v[2], -2.0 / (2 * M_PI * 0.5), 1e-8);
+    assert_double_near(v[0], 0.0, 1e-15);
+    /* on the axis and at an end point: zero, not NaN */
+    const double on_axis[3] = {0, 2e4, 0};
+    vortex_segment_velocity(a, b, 1.0, on_axis, 0.0, v);
+    assert_true(v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0);
+    vortex_segment_velocity(a, b, 1.0, a, 0.0, v);
+    assert_true(v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0);
+    /* the core: finite inside, unchanged far outside (relative (rc/h)^2) */
+    const double near[3] = {1e-3, 0, 0};
+    vortex_segment_velocity(a, b, 1.0, near, 0.01 * 0.01, v);
+    assert_true(isfinite(v[2]) && fabs(v[2]) < 1.0 / (2 * M_PI * 0.01));
+    vortex_segment_velocity(a, b, 1.0, p, 1e-3 * 1e-3, v);
+    assert_double_near(v[2] * (2 * M_PI * 0.5), -1.0, 5e-6);
+}
+
+static void test_symmetry_equals_explicit_full_wing(void **state)
+{
+    (void)state;
+    /* half wing + image vs the whole span meshed explicitly, same lattice */
+    const wing_config_t half = flat_wing(6.0, 3, 6, true);
+    wing_config_t full = flat_wing(12.0, 3, 12, false);
+    airfoil_t af;
+    airfoil_flat(&af);
+    uvlm_t *h, *f;
+    char err[256];
+    assert_int_equal(uvlm_create(&half, &af, 20, &h, err, sizeof err), 0);
+    assert_int_equal(uvlm_create(&full, &af, 20, &f, err, sizeof err), 0);
+    const size_t nodes = (f->nc + 1) * (f->ns + 1);
+    for (size_t k = 0; k < nodes; k++) {
+        f->sy[k] -= 3.0; /* span -3 .. 3 */
+    }
+    const double a = 4.0 * M_PI / 180.0, vinf[3] = {10.0 * cos(a), 0.0, 10.0 * sin(a)};
+    for (int step = 0; step < 15; step++) {
+        assert_int_equal(uvlm_step(h, vinf, 0.1 / 3.0), 0);
+        assert_int_equal(uvlm_step(f, vinf, 0.1 / 3.0), 0);
+    }
+    double worst = 0.0;
+    for (size_t i = 0; i < h->nc; i++) {
+        for (size_t j = 0; j < h->ns; j++) {
+            const double gh = h->gamma[i * h->ns + j];
+            const double gf = f->gamma[i * f->ns + f->ns / 2 + j];
+            const double gm = f->gamma[i * f->ns + f->ns / 2 - 1 - j]; /* its mirror */
+            worst = fmax(worst, fmax(fabs(gh - gf), fabs(gh - gm)) / fabs(gh));
+        }
+    }
+    print_message("symmetric half wing vs full wing: max relative Gamma difference %.2e\n", worst);
+    assert_true(worst < 1e-10);
+    assert_double_near(h->cl, f->cl, 1e-10 * fabs(f->cl));
+    uvlm_destroy(h);
+    uvlm_destroy(f);
+}
+
+static void test_rectangular_cl_alpha(void **state)
+{
+    (void)state;
+    /* VALIDATION.md converged lifting-surface values; coarse grids converge from above */
+    const double ar[3] = {4.0, 8.0, 20.0}, ref[3] = {3.609, 4.585, 5.433};
+    for (int k = 0; k < 3; k++) {
+        const wing_config_t fine = flat_wing(ar[k], 5, 25, true);
+        const wing_config_t coarse = flat_wing(ar[k], 5, 10, true);
+        const double a_fine = cl_alpha(&fine, 2.0), a_coarse = cl_alpha(&coarse, 2.0);
+        print_message("AR %4.1f: CL_alpha %.4f (5x25), %.4f (5x10), reference %.3f: error %+.2f %%\n", ar[k], a_fine,
+                      a_coarse, ref[k], 100 * (a_fine / ref[k] - 1));
+        assert_double_near(a_fine / ref[k], 1.0, 0.04);
+        assert_true(fabs(a_fine - ref[k]) < fabs(a_coarse - ref[k])); /* refining the span helps */
+    }
+}
+
+static void test_bertin_cummings_swept_wing(void **state)
+{
+    (void)state;
+    /* AR 5, taper 1, 45 deg quarter-chord sweep, 1 x 4 per semi-span: the
+     * horseshoe VLM gives 3.443 /rad.  Rings with a long, nearly flat wake
+     * (small alpha, 60 chords) are the same lattice. */
+    wing_config_t c = flat_wing(5.0, 1, 4, true);
+    c.sweep_deg = 45.0;
+    c.wake_chords = 60.0;
+    const double a = cl_alpha(&c, 0.5);
+    print_message("Bertin & Cummings: CL_alpha %.4f /rad (reference 3.443): error %+.3f %%\n", a,
+                  100 * (a / 3.443 - 1));
+    assert_double_near(a / 3.443, 1.0, 0.005);
+}
+
+static void test_impulsive_start_shape(void **state)
+{
+    (void)state;
+    /* K&P 13.12: a first-step spike (never tested), a minimum near
+     * Ut/c = 0.5-1, then a monotonic rise; at Ut/c = 10 within 3 % of steady.
+     * The wake holds 30 chords: the rise is checked while the whole wake,
+     * starting vortex included, is still there. */
+    const double ar[3] = {4.0, 8.0, 20.0};
+    for (int k = 0; k < 3; k++) {
+        wing_config_t c = flat_wing(ar[k], 5, 13, true);
+        airfoil_t af;
+        airfoil_flat(&af);
+        uvlm_t *u;
+        char err[256];
+        assert_int_equal(uvlm_create(&c, &af, 150, &u, err, sizeof err), 0);
+        const double a = 5.0 * M_PI / 180.0, vinf[3] = {cos(a), 0.0, sin(a)};
+        const double dt = 0.2; /* 1/5 chord a step */
+        double cl[201];
+        for (int s = 1; s <= 200; s++) {
+            assert_int_equal(uvlm_step(u, vinf, dt), 0);
+            cl[s] = u->cl;
+        }
+        int min_at = 2;
+        for (int s = 2; s <= 50; s++) {
+            if (cl[s] < cl[min_at]) {
+                min_at = s;
+            }
+        }
+        const double min_s = min_at * dt;
+        for (int s = min_at; s < 150; s++) {
+            if (cl[s + 1] < cl[s] - 1e-9) {
+                fail_msg("AR %g: CL falls at Ut/c = %.1f", ar[k], (s + 1) * dt);
+            }
+        }
+        const double ratio = cl[50] / cl[200];
+        print_message("AR %4.1f: CL minimum %.4f at Ut/c = %.1f, CL(10)/CL(40) = %.4f, CL(30) %.5f -> CL(40) %.5f\n",
+                      ar[k], cl[min_at], min_s, ratio, cl[150], cl[200]);
+        assert_true(min_s >= 0.2 && min_s <= 1.0);
+        assert_true(ratio > 0.97 && ratio < 1.0);
+        uvlm_destroy(u);
+    }
+}
+
+static void test_free_wake_rolls_up_and_stays_finite(void **state)
+{
+    (void)state;
+    wing_config_t c = flat_wing(8.0, 5, 25, true);
+    airfoil_t af;
+    airfoil_flat(&af);
+    uvlm_t *u;
+    char err[256];
+    assert_int_equal(uvlm_create(&c, &af, 50, &u, err, sizeof err), 0);
+    const double a = 8.0 * M_PI / 180.0, vinf[3] = {10.0 * cos(a), 0.0, 10.0 * sin(a)};
+    for (int s = 0; s < 300; s++) {
+        assert_int_equal(uvlm_step(u, vinf, 0.02), 0);
+    }
+    /* 30 rows (6 chords) downstream the tip line has moved inboard and up past the sheet */
+    const size_t ns = u->ns, row = 30;
+    const double tip_y = u->wy[row * (ns + 1) + ns], tip_z = u->wz[row * (ns + 1) + ns];
+    const double mid_z = u->wz[row * (ns + 1) + ns / 2];
+    print_message("wake row %zu: tip node y = %.3f (span %.1f), z = %.3f above the mid-span sheet\n", row, tip_y,
+                  c.semi_span_m, tip_z - mid_z);
+    assert_true(tip_y < c.semi_span_m - 0.05);
+    assert_true(tip_z > mid_z + 0.05);
+    uvlm_destroy(u);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_biot_savart_infinite_line_limit),
+        cmocka_unit_test(test_symmetry_equals_explicit_full_wing),
+        cmocka_unit_test(test_rectangular_cl_alpha),
+        cmocka_unit_test(test_bertin_cummings_swept_wing),
+        cmocka_unit_test(test_impulsive_start_shape),
+        cmocka_unit_test(test_free_wake_rolls_up_and_stays_finite),
+    };
+    return cmocka_run_group_tests_name("plant/uvlm", tests, NULL, NULL);
+}
