@@ -55,8 +55,10 @@ pil:
 hil:
 	@echo "make hil: the hardware-in-the-loop harness does not exist yet (HIL issue)"
 
-bench:
-	@echo "make bench: no benchmarks yet (plant and firmware issues add them)"
+bench: $(DEPS_STAMP) $(BENCH_UVLM)
+	@echo "# plant: vortex-lattice step (2 threads where the machine has them)"
+	@$(BENCH_UVLM) plant/configs/hale.ini
+	@echo "# firmware and loop-latency figures come with the firmware and HIL issues"
 
 validate:
 	@echo "make validate: no physics to validate yet (plant issues add it)"

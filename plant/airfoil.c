@@ -109,8 +109,8 @@ int airfoil_load_selig(airfoil_t *af, const char *path, char *err, size_t err_si
             return -1;
         }
     }
-    /* Mean line on the union of the stations, at most AIRFOIL_MAX_POINTS of them. */
-    const size_t m = (n_lower < AIRFOIL_MAX_POINTS) ? n_lower : AIRFOIL_MAX_POINTS;
+    /* The mean line at AIRFOIL_MAX_POINTS stations, far more than any table has. */
+    const size_t m = AIRFOIL_MAX_POINTS;
     const double x0 = xs[le];
     const double x1 = fmin(xs[0], xs[n - 1]);
     for (size_t k = 0; k < m; k++) {
@@ -131,8 +131,10 @@ double airfoil_camber_at(const airfoil_t *af, double x)
 {
     x = fmin(1.0, fmax(0.0, x));
     if (af->naca4 > 0) {
-        const double mc = (double)(af->naca4 / 1000) / 100.0;
-        const double pc = (double)((af->naca4 / 100) % 10) / 10.0;
+        const int max_camber_pct = af->naca4 / 1000;            /* first digit: % chord */
+        const int max_camber_pos = (af->naca4 / 100) % 10;       /* second: tenths of chord */
+        const double mc = 0.01 * (double)max_camber_pct;
+        const double pc = 0.1 * (double)max_camber_pos;
         if (mc == 0.0 || pc == 0.0) {
             return 0.0;
         }

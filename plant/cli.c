@@ -14,7 +14,8 @@ int cli_load_config(const char *path, wing_config_t *cfg)
 
 int cli_gnuplot(const char *script)
 {
-    FILE *gp = popen("gnuplot", "w");
+    /* A fixed command, no user text in it: the shell only finds gnuplot on PATH. */
+    FILE *gp = popen("gnuplot", "w"); // NOLINT(cert-env33-c)
     if (gp == NULL) {
         return -1;
     }

@@ -61,7 +61,8 @@ static int plot_shapes(const beam_t *beam, const char *csv)
     if (n < 0 || (size_t)n + 2 >= sizeof script) {
         return -1;
     }
-    strcat(script, "\n");
+    script[n] = '\n';
+    script[n + 1] = '\0';
     if (cli_gnuplot(script) != 0) {
         fprintf(stderr, "wingsim modes: gnuplot failed to write %s\n", png);
         return -1;
@@ -108,9 +109,8 @@ int cmd_modes(int argc, char **argv)
                beam->kind[j] == BEAM_MODE_BENDING ? "bending" : "torsion");
     }
     fflush(stdout);
-    if (shapes != NULL && write_shapes(beam, shapes) != 0) {
-        rc = CLI_EXIT_USAGE;
-    } else if (plot && plot_shapes(beam, shapes) != 0) {
+    const int shapes_failed = shapes != NULL && write_shapes(beam, shapes) != 0;
+    if (shapes_failed || (plot && plot_shapes(beam, shapes) != 0)) {
         rc = CLI_EXIT_USAGE;
     }
     beam_destroy(beam);

@@ -14,6 +14,7 @@ WINGSIM := $(BUILD)/wingsim
 PLANT_ALL := $(WINGSIM)
 
 $(BUILD)/plant/%.o $(BUILD)/san/plant/%.o $(BUILD)/ubsan/plant/%.o: CFLAGS += $(PLANT_CFLAGS)
+$(BUILD)/plant/%.o $(BUILD)/san/plant/%.o $(BUILD)/ubsan/plant/%.o: CPPFLAGS += -Iplant
 
 $(WINGSIM): $(PLANT_CLI_SRC:%.c=$(BUILD)/%.o) $(PLANT_LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS)
@@ -22,3 +23,7 @@ $(WINGSIM): $(PLANT_CLI_SRC:%.c=$(BUILD)/%.o) $(PLANT_LIB_OBJ)
 # square roots vectorise.  Neither changes a result: nothing here reads errno
 # or unmasks floating-point traps (no -ffast-math: sums keep their order).
 $(BUILD)/plant/vortex.o $(BUILD)/san/plant/vortex.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math
+
+BENCH_UVLM := $(BUILD)/bench-uvlm
+$(BENCH_UVLM): $(BUILD)/plant/bench/bench_uvlm.o $(PLANT_LIB_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS)

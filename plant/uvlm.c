@@ -184,13 +184,7 @@ void uvlm_destroy(uvlm_t *u)
     if (u == NULL) {
         return;
     }
-    double **arrays[] = {&u->sx, &u->sy, &u->sz, &u->mvx, &u->mvy, &u->mvz, &u->rx, &u->ry, &u->rz,
-                         &u->cx, &u->cy, &u->cz, &u->nx, &u->ny, &u->nz, &u->area, &u->gamma,
-                         &u->gamma_prev, &u->dp, &u->fx, &u->fy, &u->fz, &u->wx, &u->wy, &u->wz,
-                         &u->wgamma, &u->A, &u->rhs, &u->vu, &u->vv, &u->vw};
-    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) {
-        free(*arrays[k]);
-    }
+    free(u->block);
     la_lu_destroy(u->lu);
     vortex_segs_free(&u->segs);
     free(u);
@@ -215,6 +209,7 @@ int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_
     u->wake_rows_max = wake_rows_max;
     const size_t nodes = (u->nc + 1) * (u->ns + 1), n = u->n;
     const size_t wake_nodes = (wake_rows_max + 1) * (u->ns + 1);
+    /* Every array in one zeroed block, carved up: allocation is all-or-nothing. */
     struct {
         double **p;
         size_t count;
@@ -225,18 +220,24 @@ int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_
                   {&u->wx, wake_nodes}, {&u->wy, wake_nodes}, {&u->wz, wake_nodes},
                   {&u->wgamma, wake_rows_max * u->ns + 1}, {&u->A, n * n}, {&u->rhs, n},
                   {&u->vu, wake_nodes + 2 * n}, {&u->vv, wake_nodes + 2 * n}, {&u->vw, wake_nodes + 2 * n}};
-    int ok = 1;
-    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) {
-        *arrays[k].p = calloc(arrays[k].count, sizeof(double));
-        ok = ok && *arrays[k].p != NULL;
+    const size_t n_arrays = sizeof arrays / sizeof arrays[0];
+    size_t total = 0;
+    for (size_t k = 0; k < n_arrays; k++) {
+        total += arrays[k].count;
     }
+    u->block = calloc(total, sizeof(double));
     const size_t max_segs = 2 * (lattice_segments(u->nc, u->ns) + lattice_segments(wake_rows_max, u->ns) +
                                  3 * u->ns + 2);
     u->lu = la_lu_create(n);
-    if (!ok || u->lu == NULL || vortex_segs_init(&u->segs, max_segs) != 0) {
+    if (u->block == NULL || u->lu == NULL || vortex_segs_init(&u->segs, max_segs) != 0) {
         snprintf(err, err_size, "uvlm: out of memory for %zu panels and %zu wake rows", n, wake_rows_max);
         uvlm_destroy(u);
         return -1;
+    }
+    double *next = u->block;
+    for (size_t k = 0; k < n_arrays; k++) {
+        *arrays[k].p = next;
+        next += arrays[k].count;
     }
     build_surface(u, cfg, airfoil);
     update_geometry(u);
@@ -307,6 +308,7 @@ static void compute_loads(uvlm_t *u, const double vinf[3], double dt)
     memset(dw, 0, u->n * sizeof *dw);
     const double core2 = pow(UVLM_CORE_BOUND * u->panel_chord, 2);
     vortex_induce(&u->segs, u->n, u->cx, u->cy, u->cz, core2, du, dv, dw);
+    u->seg_evals += (uint64_t)u->segs.n * u->n;
     double lift = 0.0, drag = 0.0;
     for (size_t i = 0; i < nc; i++) {
         for (size_t j = 0; j < ns; j++) {
@@ -381,6 +383,7 @@ static void convect_and_shed(uvlm_t *u, const double vinf[3], double dt)
         }
         const double core2 = pow(UVLM_CORE_WAKE * u->panel_chord, 2);
         vortex_induce(&u->segs, nodes, u->wx, u->wy, u->wz, core2, u->vu, u->vv, u->vw);
+        u->seg_evals += (uint64_t)u->segs.n * nodes;
         for (size_t k = 0; k < nodes; k++) {
             u->wx[k] += u->vu[k] * dt;
             u->wy[k] += u->vv[k] * dt;
@@ -446,6 +449,7 @@ int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
     memset(u->vv, 0, n * sizeof *u->vv);
     memset(u->vw, 0, n * sizeof *u->vw);
     vortex_induce(&u->segs, n, u->cx, u->cy, u->cz, core2, u->vu, u->vv, u->vw);
+    u->seg_evals += (uint64_t)u->segs.n * n + (uint64_t)n * n * (u->symmetric ? 8u : 4u);
     for (size_t q = 0; q < n; q++) {
         const double vx = vinf[0] - u->mvx[q] + u->vu[q];
         const double vy = vinf[1] - u->mvy[q] + u->vv[q];

@@ -31,6 +31,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #include "airfoil.h"
 #include "linalg.h"
@@ -74,9 +75,11 @@ typedef struct {
     double lift_n, drag_n, cl, cdi;
     double time_s;
     size_t steps;
+    uint64_t seg_evals;       /* Biot-Savart evaluations so far (the cost measure of `make bench`) */
 
     /* workspace */
     double *A, *rhs, *vu, *vv, *vw;
+    double *block;            /* the one allocation every array above lives in */
     la_lu_t *lu;
     vortex_segs_t segs;
 } uvlm_t;

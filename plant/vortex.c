@@ -6,30 +6,27 @@
 
 #define INV_4PI 0.079577471545947667884
 
+/* One block for all seven arrays: all-or-nothing, one free. */
 int vortex_segs_init(vortex_segs_t *s, size_t cap)
 {
-    double **arrays[] = {&s->ax, &s->ay, &s->az, &s->bx, &s->by, &s->bz, &s->gamma};
-    s->n = 0;
-    s->cap = cap;
-    int ok = 1;
-    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) {
-        *arrays[k] = malloc((cap > 0 ? cap : 1) * sizeof(double));
-        ok = ok && *arrays[k] != NULL;
-    }
-    if (!ok) {
-        vortex_segs_free(s);
+    const size_t m = (cap > 0) ? cap : 1;
+    double *block = malloc(7 * m * sizeof *block);
+    memset(s, 0, sizeof *s);
+    if (block == NULL) {
         return -1;
     }
+    double **arrays[7] = {&s->ax, &s->ay, &s->az, &s->bx, &s->by, &s->bz, &s->gamma};
+    for (size_t k = 0; k < 7; k++) {
+        *arrays[k] = block + k * m;
+    }
+    s->cap = cap;
     return 0;
 }
 
 void vortex_segs_free(vortex_segs_t *s)
 {
-    double **arrays[] = {&s->ax, &s->ay, &s->az, &s->bx, &s->by, &s->bz, &s->gamma};
-    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) {
-        free(*arrays[k]);
-        *arrays[k] = NULL;
-    }
+    free(s->ax);
+    s->ax = s->ay = s->az = s->bx = s->by = s->bz = s->gamma = NULL;
     s->n = s->cap = 0;
 }
 

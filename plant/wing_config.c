@@ -92,13 +92,13 @@ static void fail(parse_t *p, int line, const char *what, const char *fmt, ...)
         return; /* keep the first */
     }
     p->failed = true;
-    int n = snprintf(p->err, p->err_size, "%s:%d: %s: ", p->cfg->path, line, what);
-    if (n < 0 || (size_t)n >= p->err_size) {
-        return;
-    }
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(p->err + n, p->err_size - (size_t)n, fmt, ap);
+    const int n = snprintf(p->err, p->err_size, "%s:%d: %s: ", p->cfg->path, line, what);
+    if (n >= 0 && (size_t)n < p->err_size) {
+        /* clang 14's analyzer loses va_start when it inlines a variadic call */
+        vsnprintf(p->err + n, p->err_size - (size_t)n, fmt, ap); // NOLINT(clang-analyzer-valist.Uninitialized)
+    }
     va_end(ap);
 }
 
@@ -160,7 +160,7 @@ static void set_airfoil(parse_t *p, const char *value)
             return;
         }
         cfg->airfoil = AIRFOIL_NACA4;
-        cfg->naca4 = atoi(d);
+        cfg->naca4 = (int)strtol(d, NULL, 10); /* four checked digits */
     } else if (strncmp(value, "file:", 5) == 0 && value[5] != '\0') {
         const char *file = value + 5;
         cfg->airfoil = AIRFOIL_FILE;

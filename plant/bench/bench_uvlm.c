@@ -1,0 +1,92 @@
+/*
+ * bench-uvlm: the vortex-lattice step on the paper's mesh and on 2x and 4x
+ * its panel count (`make bench`).  Rigid reference wing (plant/configs/
+ * hale.ini: 5x25, symmetric, 65 m/s, 10-chord wake), wake grown to its full
+ * length first, then timed over enough steps for half a second or more.
+ *
+ * Prints, per mesh: uvlm_segment_evals_per_s, uvlm_step_ms and
+ * uvlm_realtime_factor (simulated seconds per wall second).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "airfoil.h"
+#include "uvlm.h"
+#include "vortex.h"
+#include "wing_config.h"
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int bench(const char *config, int scale_c, int scale_s, const char *label)
+{
+    wing_config_t cfg;
+    char err[2048];
+    if (wing_config_load(config, &cfg, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    cfg.chordwise_panels *= scale_c;
+    cfg.spanwise_panels *= scale_s;
+    airfoil_t af;
+    if (airfoil_load_selig(&af, cfg.airfoil_path, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    const size_t rows = (size_t)ceil(cfg.wake_chords * cfg.chordwise_panels);
+    uvlm_t *u;
+    if (uvlm_create(&cfg, &af, rows, &u, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return 3;
+    }
+    const double a = 2.0 * M_PI / 180.0;
+    const double vinf[3] = {cfg.speed * cos(a), 0.0, cfg.speed * sin(a)};
+    const double dt = u->panel_chord / cfg.speed;
+    for (size_t k = 0; k < rows + 1; k++) {
+        if (uvlm_step(u, vinf, dt) != 0) {
+            fprintf(stderr, "bench-uvlm: step failed while filling the wake\n");
+            uvlm_destroy(u);
+            return 3;
+        }
+    }
+    const uint64_t evals0 = u->seg_evals;
+    const double t0 = now_s();
+    size_t steps = 0;
+    double elapsed = 0.0;
+    while (steps < 3 || elapsed < 0.5) {
+        if (uvlm_step(u, vinf, dt) != 0) {
+            fprintf(stderr, "bench-uvlm: step failed\n");
+            uvlm_destroy(u);
+            return 3;
+        }
+        steps++;
+        elapsed = now_s() - t0;
+    }
+    const double per_step = elapsed / (double)steps;
+    printf("# mesh %s: %zux%zu panels, %zu wake rows, kernel %s\n", label, u->nc, u->ns, u->wake_rows,
+           vortex_kernel_name());
+    printf("uvlm_segment_evals_per_s%s=%.3g\n", label[0] ? label : "", (double)(u->seg_evals - evals0) / elapsed);
+    printf("uvlm_step_ms%s=%.2f\n", label[0] ? label : "", 1e3 * per_step);
+    printf("uvlm_realtime_factor%s=%.3g\n", label[0] ? label : "", dt / per_step);
+    uvlm_destroy(u);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *config = (argc > 1) ? argv[1] : "plant/configs/hale.ini";
+    int rc = bench(config, 1, 1, "");
+    if (rc == 0) {
+        rc = bench(config, 1, 2, "_2x");
+    }
+    if (rc == 0) {
+        rc = bench(config, 2, 2, "_4x");
+    }
+    return rc;
+}
