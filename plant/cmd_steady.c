@@ -10,12 +10,36 @@
 
 #include "cli.h"
 #include "steady.h"
+#include "uvlm.h"
+#include "vtk.h"
 
-static const char usage[] = "usage: wingsim steady CONFIG --speed V [--alpha DEG] [--rigid] [--history FILE]\n";
+typedef struct {
+    vtk_series_t series;
+    long every;
+    size_t last_step;
+} vtk_out_t;
+
+/* Every `every` steps a frame; the final call (same step again) draws the wake PNG. */
+static int write_frames(const uvlm_t *u, void *user)
+{
+    vtk_out_t *out = user;
+    if (u->steps == out->last_step) {
+        if (u->steps % (size_t)out->every != 0 && vtk_series_write(&out->series, u) != 0) {
+            return -1;
+        }
+        return vtk_wake_png(out->series.dir, u);
+    }
+    out->last_step = u->steps;
+    return (u->steps % (size_t)out->every == 0) ? vtk_series_write(&out->series, u) : 0;
+}
+
+static const char usage[] = "usage: wingsim steady CONFIG --speed V [--alpha DEG] [--rigid] [--history FILE]\n"
+                            "                      [--vtk DIR [--vtk-every K]]\n";
 
 int cmd_steady(int argc, char **argv)
 {
-    const char *config = NULL, *history_path = NULL;
+    const char *config = NULL, *history_path = NULL, *vtk_dir = NULL;
+    long vtk_every = 10;
     double speed = -1.0, alpha = 0.0;
     int have_alpha = 0, rigid = 0;
     for (int i = 0; i < argc; i++) {
@@ -29,6 +53,10 @@ int cmd_steady(int argc, char **argv)
             rigid = 1;
         } else if (strcmp(argv[i], "--history") == 0 && i + 1 < argc) {
             history_path = argv[++i];
+        } else if (strcmp(argv[i], "--vtk") == 0 && i + 1 < argc) {
+            vtk_dir = argv[++i];
+        } else if (strcmp(argv[i], "--vtk-every") == 0 && i + 1 < argc) {
+            vtk_every = strtol(argv[++i], &end, 10);
         } else if (argv[i][0] != '-' && config == NULL) {
             config = argv[i];
         } else {
@@ -40,7 +68,8 @@ int cmd_steady(int argc, char **argv)
             return CLI_EXIT_USAGE;
         }
     }
-    if (config == NULL || !(speed > 0.0 && speed <= 1000.0) || !(alpha >= -45.0 && alpha <= 45.0)) {
+    if (config == NULL || !(speed > 0.0 && speed <= 1000.0) || !(alpha >= -45.0 && alpha <= 45.0) ||
+        vtk_every < 1) {
         fprintf(stderr, "wingsim steady: need CONFIG and 0 < --speed <= 1000 m/s, |--alpha| <= 45 deg\n%s", usage);
         return CLI_EXIT_USAGE;
     }
@@ -62,11 +91,23 @@ int cmd_steady(int argc, char **argv)
         perror(history_path);
         return CLI_EXIT_USAGE;
     }
+    vtk_out_t vtk = {.every = vtk_every};
+    if (vtk_dir != NULL && vtk_series_open(&vtk.series, vtk_dir) != 0) {
+        if (history != NULL) {
+            fclose(history);
+        }
+        return CLI_EXIT_USAGE;
+    }
     steady_result_t res;
     char err[1024];
-    const steady_status_t st = steady_solve(&cfg, speed, alpha, history, &res, err, sizeof err);
+    const steady_status_t st = steady_solve(&cfg, speed, alpha, history, vtk_dir ? write_frames : NULL, &vtk, &res,
+                                            err, sizeof err);
     if (history != NULL) {
         fclose(history);
+    }
+    if (vtk_dir != NULL) {
+        fprintf(stderr, "wingsim steady: %zu VTK frames in %s (lattice.pvd)\n", vtk.series.frames, vtk_dir);
+        vtk_series_close(&vtk.series);
     }
     if (st != STEADY_OK) {
         fprintf(stderr, "wingsim steady: %s\n", err);

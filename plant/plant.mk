@@ -5,8 +5,8 @@ PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 
 # The library part (everything but main), linked by wingsim and the tests.
 PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c plant/vortex.c plant/uvlm.c \
-                 plant/steady.c
-PLANT_CLI_SRC := plant/cli.c plant/cmd_modes.c plant/cmd_steady.c plant/wingsim.c
+                 plant/steady.c plant/vtk.c plant/cli.c
+PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/wingsim.c
 
 PLANT_LIB_OBJ     := $(PLANT_LIB_SRC:%.c=$(BUILD)/%.o)
 PLANT_LIB_SAN_OBJ := $(PLANT_LIB_SRC:%.c=$(BUILD)/san/%.o)

@@ -18,7 +18,8 @@ static int steady_airfoil(const wing_config_t *cfg, airfoil_t *af, char *err, si
 }
 
 steady_status_t steady_solve(const wing_config_t *cfg, double speed, double alpha_deg, FILE *history,
-                             steady_result_t *res, char *err, size_t err_size)
+                             steady_observer_fn observe, void *user, steady_result_t *res, char *err,
+                             size_t err_size)
 {
     res->cl = res->cdi = res->lift_n = res->chords = 0.0;
     res->steps = 0;
@@ -70,6 +71,11 @@ steady_status_t steady_solve(const wing_config_t *cfg, double speed, double alph
             fprintf(history, "%zu,%.9g,%.6g,%.9g,%.9g\n", k, u->time_s, res->chords, u->cl, u->cdi);
             fflush(history);
         }
+        if (observe != NULL && observe(u, user) != 0) {
+            snprintf(err, err_size, "step %zu: stopped by the output writer", k);
+            status = STEADY_ERR_OBSERVER;
+            break;
+        }
         /* converged once the wake is full and CL moved < tolerance over the last chord */
         if (u->wake_rows == u->wake_rows_max && k > steps_per_chord &&
             fabs(cl_hist[k] - cl_hist[k - steps_per_chord]) < STEADY_TOLERANCE) {
@@ -80,6 +86,10 @@ steady_status_t steady_solve(const wing_config_t *cfg, double speed, double alph
     if (status == STEADY_ERR_NO_CONVERGE) {
         snprintf(err, err_size, "CL still changing by >= %g per chord after %g chords of travel", STEADY_TOLERANCE,
                  STEADY_MAX_CHORDS);
+    }
+    if (status == STEADY_OK && observe != NULL && observe(u, user) != 0) {
+        status = STEADY_ERR_OBSERVER;
+        snprintf(err, err_size, "final step: the output writer failed");
     }
     free(cl_hist);
     uvlm_destroy(u);

@@ -29,15 +29,23 @@ typedef enum {
     STEADY_ERR_DIVERGED = -2,    /* a non-finite circulation or wake node */
     STEADY_ERR_SINGULAR = -3,    /* influence matrix singular */
     STEADY_ERR_NO_CONVERGE = -4, /* CL still changing after STEADY_MAX_CHORDS */
+    STEADY_ERR_OBSERVER = -5,    /* the observer asked to stop (it reported why) */
 } steady_status_t;
+
+struct uvlm;
+/* Called after every step with the lattice; non-zero stops the march (STEADY_ERR_OBSERVER). */
+typedef int (*steady_observer_fn)(const struct uvlm *u, void *user);
 
 /*
  * March cfg's wing at `speed` (m/s) and root angle of attack alpha_deg.
  * history (may be NULL) gets "step,t_s,chords,CL,CDi" rows as they are
- * computed, flushed every row so a failed run keeps its record.  On an
- * error *res holds the last step's values and err says what and where.
+ * computed, flushed every row so a failed run keeps its record.  observe
+ * (may be NULL) sees the lattice after each step and once more at the end
+ * (a second call for the final step).  On an error *res holds the last
+ * step's values and err says what and where.
  */
 steady_status_t steady_solve(const wing_config_t *cfg, double speed, double alpha_deg, FILE *history,
-                             steady_result_t *res, char *err, size_t err_size);
+                             steady_observer_fn observe, void *user, steady_result_t *res, char *err,
+                             size_t err_size);
 
 #endif

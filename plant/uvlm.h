@@ -41,7 +41,7 @@
 #define UVLM_CORE_BOUND 1e-6 /* panel chords */
 #define UVLM_CORE_WAKE 0.1   /* panel chords */
 
-typedef struct {
+typedef struct uvlm {
     size_t nc, ns;            /* chordwise, spanwise panels of the half wing */
     size_t n;                 /* nc * ns panels; panel (i,j) at index i*ns + j */
     bool symmetric;

@@ -74,12 +74,73 @@ static void test_bad_input_exits_2(void **state)
     assert_int_equal(run(WINGSIM, out, sizeof out), 2);
 }
 
+static void test_steady_rigid_with_history_and_vtk(void **state)
+{
+    (void)state;
+    char out[8192];
+    assert_int_equal(system("rm -rf " OUT "/vtk && mkdir -p " OUT), 0);
+    assert_int_equal(run(WINGSIM " steady " SF_SOURCE_DIR "/plant/configs/goland.ini --speed 100 --alpha 2 --rigid"
+                                 " --history " OUT "/history.csv --vtk " OUT "/vtk --vtk-every 25",
+                         out, sizeof out),
+                     0);
+    assert_non_null(strstr(out, "speed_m_s,alpha_deg,CL,CDi,lift_N,tip_deflection_m,tip_twist_deg\n100,2,0.15"));
+    FILE *f = fopen(OUT "/history.csv", "r");
+    assert_non_null(f);
+    char line[256];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "step,t_s,chords,CL,CDi\n");
+    int rows = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        rows++;
+    }
+    fclose(f);
+    assert_true(rows > 50);
+    /* frames every 25 steps plus the final one, each listed twice (wing, wake) in the series */
+    f = fopen(OUT "/vtk/lattice.pvd", "r");
+    assert_non_null(f);
+    int datasets = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        datasets += strstr(line, "<DataSet") != NULL;
+    }
+    fclose(f);
+    assert_int_equal(datasets, 2 * (rows / 25 + (rows % 25 != 0)));
+    f = fopen(OUT "/vtk/wing_000000.vtp", "r");
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, "type=\"PolyData\""));
+    fclose(f);
+    f = fopen(OUT "/vtk/wake.png", "rb");
+    assert_non_null(f);
+    fclose(f);
+}
+
+static void test_steady_bad_input(void **state)
+{
+    (void)state;
+    char out[4096];
+    const char *cfg = SF_SOURCE_DIR "/plant/configs/goland.ini";
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed 100", cfg);
+    assert_int_equal(run(cmd, out, sizeof out), 2); /* flexible: not yet */
+    assert_non_null(strstr(out, "use --rigid"));
+    snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed -5 --rigid", cfg);
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+    snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed 10x --rigid", cfg);
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+    assert_non_null(strstr(out, "is not a number"));
+    snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed 100 --rigid --vtk-every 0", cfg);
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_modes_prints_csv),
         cmocka_unit_test(test_shapes_and_plot),
         cmocka_unit_test(test_bad_input_exits_2),
+        cmocka_unit_test(test_steady_rigid_with_history_and_vtk),
+        cmocka_unit_test(test_steady_bad_input),
     };
     return cmocka_run_group_tests_name("plant/wingsim", tests, NULL, NULL);
 }
