@@ -60,8 +60,8 @@ bench: $(DEPS_STAMP) $(BENCH_UVLM)
 	@$(BENCH_UVLM) plant/configs/hale.ini
 	@echo "# firmware and loop-latency figures come with the firmware and HIL issues"
 
-validate:
-	@echo "make validate: no physics to validate yet (plant issues add it)"
+validate: $(DEPS_STAMP) $(VALIDATE)
+	@$(VALIDATE)
 
 check: $(DEPS_STAMP) check-cppcheck check-tidy check-fuzz
 

@@ -5,7 +5,7 @@ PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 
 # The library part (everything but main), linked by wingsim and the tests.
 PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c plant/vortex.c plant/uvlm.c \
-                 plant/steady.c plant/vtk.c plant/cli.c
+                 plant/steady.c plant/vtk.c plant/cli.c plant/classics.c
 PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/wingsim.c
 
 PLANT_LIB_OBJ     := $(PLANT_LIB_SRC:%.c=$(BUILD)/%.o)
@@ -26,4 +26,8 @@ $(BUILD)/plant/vortex.o $(BUILD)/san/plant/vortex.o: CFLAGS += -O3 -fno-math-err
 
 BENCH_UVLM := $(BUILD)/bench-uvlm
 $(BENCH_UVLM): $(BUILD)/plant/bench/bench_uvlm.o $(PLANT_LIB_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS)
+
+VALIDATE := $(BUILD)/validate
+$(VALIDATE): $(BUILD)/plant/bench/validate.o $(PLANT_LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS)

@@ -430,6 +430,13 @@ int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
 {
     const size_t n = u->n;
     update_geometry(u);
+    /* the newest wake row stays attached to the (possibly moved) trailing edge */
+    for (size_t j = 0; j <= u->ns && u->wake_rows > 0; j++) {
+        const size_t k = NODE(u, u->nc, j);
+        u->wx[j] = u->rx[k];
+        u->wy[j] = u->ry[k];
+        u->wz[j] = u->rz[k];
+    }
     const double core2 = pow(UVLM_CORE_BOUND * u->panel_chord, 2);
     for (size_t i = 0; i < u->nc; i++) {
         for (size_t j = 0; j < u->ns; j++) {

@@ -2,44 +2,43 @@
 #
 # Host suites run twice (plain, ASan+UBSan).  vcan suites need a real
 # SocketCAN interface and run through hil/uml-run (plain and UBSan: ASan does
-# not run inside the UML guest).
+# not run inside the UML guest).  Static pattern rules name every binary, so
+# each links exactly its own part of the tree.
 
 TEST_LIBS := -lcmocka -lm
 TEST_CPPFLAGS := -Itests -DSF_SOURCE_DIR=\"$(CURDIR)\" -DSF_BUILD_DIR=\"$(CURDIR)/$(BUILD)\"
 
-TEST_HOST := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog \
-             tests/common/test_dbc \
-             tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
-             tests/plant/test_uvlm tests/plant/test_wingsim
-TEST_VCAN := tests/common/test_vcan
+TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog \
+               tests/common/test_dbc
+TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
+               tests/plant/test_uvlm tests/plant/test_wingsim
+TEST_VCAN   := tests/common/test_vcan
 
-TEST_HOST_BINS       := $(TEST_HOST:%=$(BUILD)/%)
-TEST_HOST_SAN_BINS   := $(TEST_HOST:%=$(BUILD)/san/%)
+TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%)
+TEST_HOST_SAN_BINS   := $(TEST_COMMON:%=$(BUILD)/san/%) $(TEST_PLANT:%=$(BUILD)/san/%)
 TEST_VCAN_BINS       := $(TEST_VCAN:%=$(BUILD)/%)
 TEST_VCAN_UBSAN_BINS := $(TEST_VCAN:%=$(BUILD)/ubsan/%)
 
-$(BUILD)/tests/%: $(BUILD)/tests/%.o $(COMMON_OBJ)
+$(TEST_COMMON:%=$(BUILD)/%) $(TEST_VCAN_BINS): $(BUILD)/%: $(BUILD)/%.o $(COMMON_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(TEST_LIBS)
 
-$(BUILD)/san/tests/%: $(BUILD)/san/tests/%.o $(COMMON_SAN_OBJ)
+$(TEST_COMMON:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(COMMON_SAN_OBJ)
 	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(TEST_LIBS)
 
-$(BUILD)/ubsan/tests/%: $(BUILD)/ubsan/tests/%.o $(COMMON_UBSAN_OBJ)
+$(TEST_VCAN_UBSAN_BINS): $(BUILD)/ubsan/%: $(BUILD)/ubsan/%.o $(COMMON_UBSAN_OBJ)
 	$(CC) $(CFLAGS) $(UBSAN) -o $@ $^ $(TEST_LIBS)
 
-# Plant suites link the plant library (the more specific pattern wins).
-$(BUILD)/tests/plant/%: $(BUILD)/tests/plant/%.o $(PLANT_LIB_OBJ)
+$(TEST_PLANT:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o $(PLANT_LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS) $(TEST_LIBS)
 
-$(BUILD)/san/tests/plant/%: $(BUILD)/san/tests/plant/%.o $(PLANT_LIB_SAN_OBJ)
+$(TEST_PLANT:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(PLANT_LIB_SAN_OBJ)
 	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(PLANT_LIBS) $(TEST_LIBS)
-
-$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant
-$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CFLAGS += $(PLANT_CFLAGS)
 
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CPPFLAGS += $(TEST_CPPFLAGS)
 # Test code may use the whole C library and doubles freely.
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CFLAGS += -D_GNU_SOURCE
+$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant
+$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CFLAGS += $(PLANT_CFLAGS)
 
 # Keep the test objects: they are cheap to keep and speed up rebuilds.
 .SECONDARY:

@@ -8,36 +8,25 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "classics.h"
 #include "steady.h"
 #include "uvlm.h"
 #include "vortex.h"
 
 static wing_config_t flat_wing(double aspect_ratio, int nc, int ns, bool symmetric)
 {
-    wing_config_t c;
-    memset(&c, 0, sizeof c);
-    c.root_chord_m = c.tip_chord_m = 1.0;
-    c.semi_span_m = 0.5 * aspect_ratio;
-    c.chordwise_panels = nc;
-    c.spanwise_panels = ns;
-    c.wake_chords = 10.0;
-    c.rho = 1.0;
+    wing_config_t c = classics_flat_wing(aspect_ratio, nc, ns);
     c.symmetric = symmetric;
-    c.airfoil = AIRFOIL_FLAT;
-    c.elements = 15;
-    c.modes = 3;
     return c;
 }
 
 static double cl_alpha(const wing_config_t *c, double alpha_deg)
 {
-    steady_result_t r;
-    char err[512];
-    const steady_status_t st = steady_solve(c, 10.0, alpha_deg, NULL, NULL, NULL, &r, err, sizeof err);
-    if (st != STEADY_OK) {
-        fail_msg("steady_solve: %s", err);
+    const double a = classics_cl_alpha(c, alpha_deg);
+    if (!isfinite(a)) {
+        fail_msg("steady_solve failed");
     }
-    return r.cl / (alpha_deg * M_PI / 180.0);
+    return a;
 }
 
 static void test_biot_savart_infinite_line_limit(void **state)
@@ -198,44 +187,18 @@ static void test_free_wake_rolls_up_and_stays_finite(void **state)
     uvlm_destroy(u);
 }
 
-/* R. T. Jones' approximation of Wagner's function (within 1.2 % of exact). */
-static double wagner(double s)
-{
-    return 1.0 - 0.165 * exp(-0.0455 * s) - 0.335 * exp(-0.3 * s);
-}
-
 static void test_wagner_indicial_lift_at_midspan(void **state)
 {
     (void)state;
     /* AR 40 started impulsively: the midspan section's lift, over the 2D
      * steady 2 pi alpha, grows as Wagner's function phi(s), s = 2Ut/c.
      * Checked for s in [2, 20] (before that the start is an added-mass
-     * spike); 8 chordwise panels, so s advances 0.25 a step.  Measured: 2.3 %
-     * high at s = 2 (the step), under 1 % from s = 3 on. */
-    wing_config_t c = flat_wing(40.0, 8, 20, true);
-    airfoil_t af;
-    airfoil_flat(&af);
-    uvlm_t *u;
-    char err[256];
-    assert_int_equal(uvlm_create(&c, &af, 80, &u, err, sizeof err), 0);
-    const double a = 2.0 * M_PI / 180.0, vinf[3] = {cos(a), 0.0, sin(a)};
-    const double dt = 0.125;
-    const double l_2d = 0.5 * 1.0 * 1.0 * 1.0 * 2.0 * M_PI * a; /* rho = U = c = 1 */
-    double worst = 0.0, worst_s = 0.0;
-    for (int k = 1; k <= 80; k++) {
-        assert_int_equal(uvlm_step(u, vinf, dt), 0);
-        const double s = 2.0 * k * dt;
-        if (s >= 2.0) {
-            const double e = uvlm_strip_lift(u, 0, vinf) / l_2d / wagner(s) - 1.0;
-            if (fabs(e) > worst) {
-                worst = fabs(e);
-                worst_s = s;
-            }
-        }
-    }
-    print_message("Wagner (AR 40 midspan): worst |l/l_2D / phi(s) - 1| = %.2f %% at s = %.2f\n", 100 * worst, worst_s);
+     * spike).  Measured: 2.3 % high at s = 2 (one step of 0.25 in s),
+     * under 1 % from s = 3 on. */
+    double at_s;
+    const double worst = classics_wagner_worst(20.0, &at_s);
+    print_message("Wagner (AR 40 midspan): worst |l/l_2D / phi(s) - 1| = %.2f %% at s = %.2f\n", 100 * worst, at_s);
     assert_true(worst < 0.03);
-    uvlm_destroy(u);
 }
 
 static void test_fx60126_zero_lift_angle(void **state)
@@ -247,13 +210,8 @@ static void test_fx60126_zero_lift_angle(void **state)
     c.wake_chords = 5.0; /* the zero-lift angle hardly depends on the wake: it carries little there */
     c.airfoil = AIRFOIL_FILE;
     snprintf(c.airfoil_path, sizeof c.airfoil_path, "%s", SF_SOURCE_DIR "/plant/data/fx60126.dat");
-    steady_result_t r1, r2;
-    char err[512];
-    assert_int_equal(steady_solve(&c, 10.0, 0.0, NULL, NULL, NULL, &r1, err, sizeof err), STEADY_OK);
-    assert_int_equal(steady_solve(&c, 10.0, -4.0, NULL, NULL, NULL, &r2, err, sizeof err), STEADY_OK);
-    const double alpha0 = -4.0 * r1.cl / (r1.cl - r2.cl);
-    print_message("FX 60-126 at AR 40: CL(0) = %.4f, CL(-4) = %.4f, zero-lift angle %.3f deg (reference -4.68)\n",
-                  r1.cl, r2.cl, alpha0);
+    const double alpha0 = classics_zero_lift_deg(&c);
+    print_message("FX 60-126 at AR 40: zero-lift angle %.3f deg (reference -4.68)\n", alpha0);
     assert_double_near(alpha0, -4.68, 0.3);
 }
 

@@ -1,0 +1,137 @@
+/*
+ * validate: the published-number table (`make validate`).  One row per
+ * case: case, ours, reference, error, bar, verdict.  Exits 1 when any row
+ * misses its bar, so a claim that stops holding is seen.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "airfoil.h"
+#include "beam.h"
+#include "classics.h"
+#include "uvlm.h"
+#include "wing_config.h"
+
+static int failures;
+
+static void row(const char *name, double ours, double ref, double err, double bar, const char *unit)
+{
+    const int ok = isfinite(ours) && fabs(err) <= bar;
+    failures += !ok;
+    printf("%-44s,%12.5g,%12.5g,%+9.3f %s,%6.3g %s,%s\n", name, ours, ref, err, unit, bar, unit, ok ? "ok" : "FAIL");
+    fflush(stdout);
+}
+
+static void rel(const char *name, double ours, double ref, double bar_pct)
+{
+    row(name, ours, ref, 100.0 * (ours / ref - 1.0), bar_pct, "%");
+}
+
+static void structure(void)
+{
+    wing_config_t c;
+    char err[2048];
+    if (wing_config_load("plant/configs/goland.ini", &c, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        failures++;
+        return;
+    }
+    beam_t *b;
+    if (beam_create(&c, &b, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        failures++;
+        return;
+    }
+    rel("Goland 1st coupled [rad/s] (Ritz 48.16)", sqrt(b->omega2[0]), 48.16, 0.5);
+    rel("Goland 2nd coupled [rad/s] (Ritz 95.73)", sqrt(b->omega2[1]), 95.73, 0.5);
+    beam_destroy(b);
+    c.rx.root = c.rx.tip = 0.0;
+    c.modes = 6;
+    if (beam_create(&c, &b, err, sizeof err) == 0) {
+        const double L = c.semi_span_m;
+        rel("Goland uncoupled 1st bending [rad/s]", sqrt(b->omega2[0]),
+            1.875104068711961 * 1.875104068711961 * sqrt(c.EI.root / (c.mass.root * pow(L, 4))), 0.1);
+        rel("Goland uncoupled 1st torsion [rad/s]", sqrt(b->omega2[1]), M_PI / (2 * L) * sqrt(c.GJ.root / c.Ip.root),
+            0.1);
+        beam_destroy(b);
+    }
+}
+
+static void aerodynamics(void)
+{
+    static const double ar[] = {2, 4, 6, 8, 10, 20};
+    static const double cla[] = {2.471, 3.609, 4.213, 4.585, 4.837, 5.433};
+    for (size_t k = 0; k < sizeof ar / sizeof ar[0]; k++) {
+        char name[64];
+        snprintf(name, sizeof name, "CL_alpha rectangular AR %g, 5x25 [/rad]", ar[k]);
+        const wing_config_t c = classics_flat_wing(ar[k], 5, 25);
+        rel(name, classics_cl_alpha(&c, 2.0), cla[k], 4.0);
+    }
+    wing_config_t bc = classics_flat_wing(5.0, 1, 4);
+    bc.sweep_deg = 45.0;
+    bc.wake_chords = 60.0;
+    rel("Bertin & Cummings AR 5, 45 deg, 1x4 [/rad]", classics_cl_alpha(&bc, 0.5), 3.443, 0.5);
+
+    wing_config_t fx = classics_flat_wing(40.0, 10, 20);
+    fx.wake_chords = 5.0;
+    fx.airfoil = AIRFOIL_FILE;
+    snprintf(fx.airfoil_path, sizeof fx.airfoil_path, "plant/data/fx60126.dat");
+    const double a0 = classics_zero_lift_deg(&fx);
+    row("FX 60-126 AR 40 zero-lift angle [deg]", a0, -4.68, a0 + 4.68, 0.3, "deg");
+
+    double at_s;
+    const double w = classics_wagner_worst(40.0, &at_s);
+    char name[96];
+    snprintf(name, sizeof name, "Wagner AR 40 midspan, worst s in [2,40] (s=%.1f)", at_s);
+    row(name, 1.0 + w, 1.0, 100.0 * w, 3.0, "%");
+
+    /* Theodorsen C(k) from VALIDATION.md */
+    static const double kk[] = {0.1, 0.3, 0.5, 1.0};
+    static const double F[] = {0.83192, 0.66497, 0.59794, 0.53943};
+    static const double G[] = {-0.17230, -0.17932, -0.15071, -0.10027};
+    for (size_t k = 0; k < sizeof kk / sizeof kk[0]; k++) {
+        double amp, dphi, phi;
+        if (classics_plunge(kk[k], F[k], G[k], &amp, &dphi, &phi) != 0) {
+            failures++;
+            continue;
+        }
+        snprintf(name, sizeof name, "Theodorsen plunge k=%.1f lift amplitude", kk[k]);
+        row(name, amp, 1.0, 100.0 * (amp - 1.0), 5.0, "%");
+        snprintf(name, sizeof name, "Theodorsen plunge k=%.1f lift phase [deg]", kk[k]);
+        row(name, (phi + dphi) * 180 / M_PI, phi * 180 / M_PI, 100.0 * dphi / fabs(phi), 5.0, "%");
+    }
+}
+
+/* The paper's rigid wing at 65 m/s and 4 deg: 5000 free-wake steps, every value finite. */
+static void long_run(void)
+{
+    wing_config_t c;
+    char err[2048];
+    airfoil_t af;
+    uvlm_t *u;
+    if (wing_config_load("plant/configs/hale.ini", &c, err, sizeof err) != 0 ||
+        airfoil_load_selig(&af, c.airfoil_path, err, sizeof err) != 0 ||
+        uvlm_create(&c, &af, (size_t)(c.wake_chords * c.chordwise_panels), &u, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        failures++;
+        return;
+    }
+    const double a = 4.0 * M_PI / 180.0, vinf[3] = {c.speed * cos(a), 0.0, c.speed * sin(a)};
+    int steps = 0;
+    while (steps < 5000 && uvlm_step(u, vinf, u->panel_chord / c.speed) == 0) {
+        steps++;
+    }
+    row("Free wake, HALE wing 65 m/s 4 deg: steps finite", steps, 5000, 5000 - steps, 0, "steps");
+    uvlm_destroy(u);
+}
+
+int main(void)
+{
+    printf("case,ours,reference,error,bar,verdict\n");
+    structure();
+    aerodynamics();
+    long_run();
+    printf("%d case(s) outside their bar\n", failures);
+    return failures == 0 ? 0 : 1;
+}

@@ -1,0 +1,158 @@
+#include "classics.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "airfoil.h"
+#include "steady.h"
+#include "uvlm.h"
+
+wing_config_t classics_flat_wing(double aspect_ratio, int nc, int ns)
+{
+    wing_config_t c;
+    memset(&c, 0, sizeof c);
+    c.root_chord_m = c.tip_chord_m = 1.0;
+    c.semi_span_m = 0.5 * aspect_ratio;
+    c.chordwise_panels = nc;
+    c.spanwise_panels = ns;
+    c.wake_chords = 10.0;
+    c.rho = 1.0;
+    c.symmetric = true;
+    c.airfoil = AIRFOIL_FLAT;
+    c.elements = 15;
+    c.modes = 3;
+    return c;
+}
+
+double classics_cl_alpha(const wing_config_t *cfg, double alpha_deg)
+{
+    steady_result_t r;
+    char err[512];
+    if (steady_solve(cfg, 10.0, alpha_deg, NULL, NULL, NULL, &r, err, sizeof err) != STEADY_OK) {
+        fprintf(stderr, "classics: %s\n", err);
+        return NAN;
+    }
+    return r.cl / (alpha_deg * M_PI / 180.0);
+}
+
+double classics_zero_lift_deg(const wing_config_t *cfg)
+{
+    steady_result_t r0, r4;
+    char err[512];
+    if (steady_solve(cfg, 10.0, 0.0, NULL, NULL, NULL, &r0, err, sizeof err) != STEADY_OK ||
+        steady_solve(cfg, 10.0, -4.0, NULL, NULL, NULL, &r4, err, sizeof err) != STEADY_OK) {
+        fprintf(stderr, "classics: %s\n", err);
+        return NAN;
+    }
+    return -4.0 * r0.cl / (r0.cl - r4.cl);
+}
+
+double classics_wagner(double s)
+{
+    return 1.0 - 0.165 * exp(-0.0455 * s) - 0.335 * exp(-0.3 * s);
+}
+
+double classics_wagner_worst(double s_max, double *at_s)
+{
+    /* 8 chordwise panels: s advances 0.25 a step */
+    const wing_config_t c = classics_flat_wing(40.0, 8, 20);
+    const double dt = 0.125;
+    const int steps = (int)ceil(s_max / (2.0 * dt));
+    airfoil_t af;
+    airfoil_flat(&af);
+    uvlm_t *u;
+    char err[256];
+    if (uvlm_create(&c, &af, (size_t)steps, &u, err, sizeof err) != 0) {
+        return NAN;
+    }
+    const double a = 2.0 * M_PI / 180.0, vinf[3] = {cos(a), 0.0, sin(a)};
+    const double l_2d = 0.5 * 2.0 * M_PI * a; /* rho = U = c = 1 */
+    double worst = 0.0;
+    *at_s = 0.0;
+    for (int k = 1; k <= steps; k++) {
+        if (uvlm_step(u, vinf, dt) != 0) {
+            uvlm_destroy(u);
+            return NAN;
+        }
+        const double s = 2.0 * k * dt;
+        const double e = uvlm_strip_lift(u, 0, vinf) / l_2d / classics_wagner(s) - 1.0;
+        if (s >= 2.0 && fabs(e) > worst) {
+            worst = fabs(e);
+            *at_s = s;
+        }
+    }
+    uvlm_destroy(u);
+    return worst;
+}
+
+int classics_plunge(double k, double F, double G, double *amplitude_ratio, double *phase_diff_rad,
+                    double *phase_ref_rad)
+{
+    const double U = 1.0, chord = 1.0, b = 0.5 * chord, rho = 1.0, h0 = 0.01 * chord;
+    const double omega = k * U / b, period = 2.0 * M_PI / omega;
+    /* at least 40 steps a period and 4 chordwise panels; wake panels as long as chord panels */
+    int nc = (int)ceil(40.0 * U / (period * U / chord));
+    nc = nc < 4 ? 4 : nc;
+    const double dt = chord / (nc * U);
+    const int per_period = (int)lround(period / dt);
+    const int steps = 3 * per_period;
+    wing_config_t c = classics_flat_wing(40.0, nc, 20);
+    c.rho = rho;
+    airfoil_t af;
+    airfoil_flat(&af);
+    uvlm_t *u;
+    char err[256];
+    if (uvlm_create(&c, &af, (size_t)steps + 1, &u, err, sizeof err) != 0) {
+        return -1;
+    }
+    const size_t nodes = (u->nc + 1) * (u->ns + 1);
+    double *z0 = malloc(nodes * sizeof *z0);
+    if (z0 == NULL) {
+        uvlm_destroy(u);
+        return -1;
+    }
+    memcpy(z0, u->sz, nodes * sizeof *z0);
+    const double vinf[3] = {U, 0.0, 0.0};
+    double sum_cc = 0, sum_ss = 0, sum_cs = 0, sum_lc = 0, sum_ls = 0;
+    int status = 0;
+    for (int n = 1; n <= steps && status == 0; n++) {
+        const double t = n * dt;
+        const double h = h0 * cos(omega * t), hdot = -h0 * omega * sin(omega * t);
+        for (size_t q = 0; q < nodes; q++) {
+            u->sz[q] = z0[q] + h;
+        }
+        for (size_t p = 0; p < u->n; p++) {
+            u->mvz[p] = hdot;
+        }
+        status = uvlm_step(u, vinf, dt);
+        if (n > steps - per_period) {
+            /* least squares l = A cos + B sin over the last period */
+            const double cw = cos(omega * t), sw = sin(omega * t), l = uvlm_strip_lift(u, 0, vinf);
+            sum_cc += cw * cw;
+            sum_ss += sw * sw;
+            sum_cs += cw * sw;
+            sum_lc += l * cw;
+            sum_ls += l * sw;
+        }
+    }
+    free(z0);
+    uvlm_destroy(u);
+    if (status != 0) {
+        return -1;
+    }
+    const double det = sum_cc * sum_ss - sum_cs * sum_cs;
+    const double A = (sum_lc * sum_ss - sum_ls * sum_cs) / det;
+    const double B = (sum_ls * sum_cc - sum_lc * sum_cs) / det;
+    const double complex J = CMPLX(0.0, 1.0);
+    const double complex ours = A - J * B; /* l = Re(L e^{i omega t}) */
+    /* Theodorsen, h up positive: L = pi rho b^2 omega^2 h0 - 2 pi rho U b C(k) i omega h0 */
+    const double complex C = CMPLX(F, G);
+    const double complex theory = M_PI * rho * b * b * omega * omega * h0 - 2.0 * M_PI * rho * U * b * C * J * omega * h0;
+    *amplitude_ratio = cabs(ours) / cabs(theory);
+    *phase_diff_rad = carg(ours / theory);
+    *phase_ref_rad = carg(theory);
+    return 0;
+}

@@ -1,0 +1,41 @@
+/*
+ * classics - the vortex-lattice method on the textbook cases of
+ * VALIDATION.md, computed the same way by the tests (which assert) and by
+ * `make validate` (which prints the table).
+ */
+#ifndef CLASSICS_H
+#define CLASSICS_H
+
+#include <stdbool.h>
+
+#include "wing_config.h"
+
+/* A flat rectangular (or swept) wing of chord 1 m, rho 1, symmetric. */
+wing_config_t classics_flat_wing(double aspect_ratio, int nc, int ns);
+
+/* Steady CL per radian at alpha_deg (impulsive start to convergence); NAN on failure. */
+double classics_cl_alpha(const wing_config_t *cfg, double alpha_deg);
+
+/* Zero-lift angle [deg] from steady CL at 0 and -4 deg; NAN on failure. */
+double classics_zero_lift_deg(const wing_config_t *cfg);
+
+/* R. T. Jones' approximation of Wagner's function, s = 2Ut/c. */
+double classics_wagner(double s);
+
+/*
+ * AR 40, impulsive start at 2 deg: the largest |l/l_2D / phi(s) - 1| at
+ * midspan for s in [2, s_max]; NAN on failure.  *at_s gets where.
+ */
+double classics_wagner_worst(double s_max, double *at_s);
+
+/*
+ * AR 40 in harmonic plunge h = h0 cos(omega t) at reduced frequency
+ * k = omega b / U: midspan lift amplitude over Theodorsen's, and the phase
+ * difference [rad] (ours minus theory; theory's own phase in *phase_ref_rad),
+ * from the last of three periods.  F, G: Theodorsen's C(k) = F + iG at that
+ * k.  0, or -1 on failure.
+ */
+int classics_plunge(double k, double F, double G, double *amplitude_ratio, double *phase_diff_rad,
+                    double *phase_ref_rad);
+
+#endif
