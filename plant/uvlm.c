@@ -216,7 +216,7 @@ int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_
     } arrays[] = {{&u->sx, nodes}, {&u->sy, nodes}, {&u->sz, nodes}, {&u->rx, nodes}, {&u->ry, nodes},
                   {&u->rz, nodes}, {&u->mvx, n}, {&u->mvy, n}, {&u->mvz, n}, {&u->cx, n}, {&u->cy, n},
                   {&u->cz, n}, {&u->nx, n}, {&u->ny, n}, {&u->nz, n}, {&u->area, n}, {&u->gamma, n},
-                  {&u->gamma_prev, n}, {&u->dp, n}, {&u->fx, n}, {&u->fy, n}, {&u->fz, n},
+                  {&u->gamma_prev, n}, {&u->gamma_prev2, n}, {&u->dp, n}, {&u->fx, n}, {&u->fy, n}, {&u->fz, n},
                   {&u->wx, wake_nodes}, {&u->wy, wake_nodes}, {&u->wz, wake_nodes},
                   {&u->wgamma, wake_rows_max * u->ns + 1}, {&u->A, n * n}, {&u->rhs, n},
                   {&u->vu, wake_nodes + 2 * n}, {&u->vv, wake_nodes + 2 * n}, {&u->vw, wake_nodes + 2 * n}};
@@ -346,7 +346,12 @@ static void compute_loads(uvlm_t *u, const double vinf[3], double dt)
             const double ga = (d1 - cij * d2) / (1.0 - cij * cij);
             const double gb = (d2 - cij * d1) / (1.0 - cij * cij);
             const double q_grad = ga * (qx * tix + qy * tiy + qz * tiz) / dc + gb * (qx * tjx + qy * tjy + qz * tjz) / db;
-            const double dgdt = (g - u->gamma_prev[p]) / dt;
+            /* second-order backward difference once two past values exist (BDF2): the
+             * first-order one lags by dt/2 and, in harmonic motion, overstates the
+             * lift by several per cent at 40 steps a period */
+            const double dgdt = (u->steps >= 2)
+                                    ? (3.0 * g - 4.0 * u->gamma_prev[p] + u->gamma_prev2[p]) / (2.0 * dt)
+                                    : (g - u->gamma_prev[p]) / dt;
             const double dp = u->rho * (q_grad + dgdt);
             u->dp[p] = dp;
             u->fx[p] = dp * u->area[p] * u->nx[p];
@@ -463,6 +468,7 @@ int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
         const double vz = vinf[2] - u->mvz[q] + u->vw[q];
         u->rhs[q] = -(vx * u->nx[q] + vy * u->ny[q] + vz * u->nz[q]);
     }
+    memcpy(u->gamma_prev2, u->gamma_prev, n * sizeof *u->gamma);
     memcpy(u->gamma_prev, u->gamma, n * sizeof *u->gamma);
     memcpy(u->gamma, u->rhs, n * sizeof *u->gamma);
     if (la_lu_solve(u->lu, u->gamma, 1) != LA_OK) {

@@ -61,7 +61,7 @@ typedef struct uvlm {
     double *nx, *ny, *nz;     /* unit normals, n */
     double *area;             /* panel areas, n */
 
-    double *gamma, *gamma_prev;  /* bound circulations, n */
+    double *gamma, *gamma_prev, *gamma_prev2;  /* bound circulations now and 1, 2 steps ago, n */
     double *dp;               /* pressure jump lower - upper, Pa, n */
     double *fx, *fy, *fz;     /* panel forces (dp * area * normal), N, n */
 

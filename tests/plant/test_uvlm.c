@@ -193,8 +193,8 @@ static void test_wagner_indicial_lift_at_midspan(void **state)
     /* AR 40 started impulsively: the midspan section's lift, over the 2D
      * steady 2 pi alpha, grows as Wagner's function phi(s), s = 2Ut/c.
      * Checked for s in [2, 20] (before that the start is an added-mass
-     * spike).  Measured: 2.3 % high at s = 2 (one step of 0.25 in s),
-     * under 1 % from s = 3 on. */
+     * spike).  Measured: 1.2 % high at s = 2 (steps of 0.25 in s), less
+     * further on; Jones' form itself is within 1.2 % of the exact function. */
     double at_s;
     const double worst = classics_wagner_worst(20.0, &at_s);
     print_message("Wagner (AR 40 midspan): worst |l/l_2D / phi(s) - 1| = %.2f %% at s = %.2f\n", 100 * worst, at_s);
