@@ -218,7 +218,7 @@ int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_
                   {&u->cz, n}, {&u->nx, n}, {&u->ny, n}, {&u->nz, n}, {&u->area, n}, {&u->gamma, n},
                   {&u->gamma_prev, n}, {&u->gamma_prev2, n}, {&u->dp, n}, {&u->fx, n}, {&u->fy, n}, {&u->fz, n},
                   {&u->wx, wake_nodes}, {&u->wy, wake_nodes}, {&u->wz, wake_nodes},
-                  {&u->wgamma, wake_rows_max * u->ns + 1}, {&u->A, n * n}, {&u->rhs, n},
+                  {&u->wgamma, wake_rows_max * u->ns + 1}, {&u->A, n * n}, {&u->rhs, n}, {&u->edge_infl, lattice_segments(u->nc, u->ns) * n},
                   {&u->vu, wake_nodes + 2 * n}, {&u->vv, wake_nodes + 2 * n}, {&u->vw, wake_nodes + 2 * n}};
     const size_t n_arrays = sizeof arrays / sizeof arrays[0];
     size_t total = 0;
@@ -245,31 +245,48 @@ int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_
     return 0;
 }
 
-/* Influence of ring p (unit circulation, with its image) on control point q, along q's normal. */
-static double ring_influence(const uvlm_t *u, size_t q, size_t i, size_t j, double core2)
+/*
+ * The influence matrix, edge by edge: each lattice edge's normal velocity
+ * at every control point is evaluated once (vectorised over the points),
+ * then every ring's column is its four edges with their senses:
+ * front (i, j->j+1) +, back (i+1, j->j+1) -, right chordwise (i->i+1, j+1) +,
+ * left chordwise (i->i+1, j) -.
+ */
+static void build_influence(uvlm_t *u, double core2)
 {
-    const size_t k[5] = {NODE(u, i, j), NODE(u, i, j + 1), NODE(u, i + 1, j + 1), NODE(u, i + 1, j),
-                         NODE(u, i, j)};
-    const double cp[3] = {u->cx[q], u->cy[q], u->cz[q]};
-    const double cpi[3] = {u->cx[q], -u->cy[q], u->cz[q]};
-    double sum[3] = {0.0, 0.0, 0.0};
-    for (int e = 0; e < 4; e++) {
-        double a[3], b[3], v[3];
-        corner(u->rx, u->ry, u->rz, k[e], a);
-        corner(u->rx, u->ry, u->rz, k[e + 1], b);
-        vortex_segment_velocity(a, b, 1.0, cp, core2, v);
-        sum[0] += v[0];
-        sum[1] += v[1];
-        sum[2] += v[2];
-        if (u->symmetric) {
-            /* the image (mirrored, -Gamma) at q equals the mirror of the ring's own field at q's image */
-            vortex_segment_velocity(a, b, 1.0, cpi, core2, v);
-            sum[0] += v[0];
-            sum[1] -= v[1];
-            sum[2] += v[2];
+    const size_t nc = u->nc, ns = u->ns, n = u->n;
+    const size_t spanwise = (nc + 1) * ns;
+    double a[3], b[3];
+    u->segs.n = 0;
+    for (size_t i = 0; i <= nc; i++) {
+        for (size_t j = 0; j < ns; j++) {
+            corner(u->rx, u->ry, u->rz, NODE(u, i, j), a);
+            corner(u->rx, u->ry, u->rz, NODE(u, i, j + 1), b);
+            vortex_segs_add(&u->segs, a, b, 1.0);
         }
     }
-    return sum[0] * u->nx[q] + sum[1] * u->ny[q] + sum[2] * u->nz[q];
+    for (size_t i = 0; i < nc; i++) {
+        for (size_t j = 0; j <= ns; j++) {
+            corner(u->rx, u->ry, u->rz, NODE(u, i, j), a);
+            corner(u->rx, u->ry, u->rz, NODE(u, i + 1, j), b);
+            vortex_segs_add(&u->segs, a, b, 1.0);
+        }
+    }
+    vortex_normal_influence(&u->segs, n, u->cx, u->cy, u->cz, u->nx, u->ny, u->nz, core2, u->symmetric,
+                            u->edge_infl);
+    u->seg_evals += (uint64_t)u->segs.n * n * (u->symmetric ? 2u : 1u);
+    for (size_t i = 0; i < nc; i++) {
+        for (size_t j = 0; j < ns; j++) {
+            const double *front = u->edge_infl + (i * ns + j) * n;
+            const double *back = u->edge_infl + ((i + 1) * ns + j) * n;
+            const double *left = u->edge_infl + (spanwise + i * (ns + 1) + j) * n;
+            const double *right = left + n;
+            double *col = u->A + PANEL(u, i, j) * n;
+            for (size_t q = 0; q < n; q++) {
+                col[q] = front[q] - back[q] + right[q] - left[q];
+            }
+        }
+    }
 }
 
 static int all_finite(const double *x, size_t n)
@@ -443,14 +460,7 @@ int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
         u->wz[j] = u->rz[k];
     }
     const double core2 = pow(UVLM_CORE_BOUND * u->panel_chord, 2);
-    for (size_t i = 0; i < u->nc; i++) {
-        for (size_t j = 0; j < u->ns; j++) {
-            const size_t col = PANEL(u, i, j);
-            for (size_t q = 0; q < n; q++) {
-                u->A[q + col * n] = ring_influence(u, q, i, j, core2);
-            }
-        }
-    }
+    build_influence(u, core2);
     if (la_lu_factor(u->lu, u->A) != LA_OK) {
         return -1;
     }
@@ -461,7 +471,7 @@ int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
     memset(u->vv, 0, n * sizeof *u->vv);
     memset(u->vw, 0, n * sizeof *u->vw);
     vortex_induce(&u->segs, n, u->cx, u->cy, u->cz, core2, u->vu, u->vv, u->vw);
-    u->seg_evals += (uint64_t)u->segs.n * n + (uint64_t)n * n * (u->symmetric ? 8u : 4u);
+    u->seg_evals += (uint64_t)u->segs.n * n;
     for (size_t q = 0; q < n; q++) {
         const double vx = vinf[0] - u->mvx[q] + u->vu[q];
         const double vy = vinf[1] - u->mvy[q] + u->vv[q];

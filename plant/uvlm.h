@@ -79,6 +79,7 @@ typedef struct uvlm {
 
     /* workspace */
     double *A, *rhs, *vu, *vv, *vw;
+    double *edge_infl;        /* per lattice edge, its normal velocity at every control point */
     double *block;            /* the one allocation every array above lives in */
     la_lu_t *lu;
     vortex_segs_t segs;

@@ -1,6 +1,7 @@
 #include "vortex.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -79,7 +80,7 @@ void vortex_segment_velocity(const double a[3], const double b[3], double gamma,
  * vectorises without reassociating anything, so every build gives the same
  * sums in the same order.  Blocks are shared out between threads.
  */
-#define VORTEX_BLOCK 128
+#define VORTEX_BLOCK 64
 
 #define VORTEX_INDUCE_BODY                                                                                   \
     _Pragma("omp parallel for schedule(dynamic, 1)")                                                       \
@@ -124,6 +125,53 @@ __attribute__((target("avx2"))) static void induce_avx2(const vortex_segs_t *s, 
 }
 #endif
 
+
+/*
+ * Normal-velocity influence of unit segments, one segment a thread at a
+ * time and the points vectorised: out[k*np + i] = v_k(p_i) . n_i, where
+ * v_k is the velocity of segment k with unit circulation plus, with
+ * mirror, that of its image about y = 0 (mirrored, circulation -1), which
+ * equals the mirror of segment k's own field at p_i's image.
+ */
+#define VORTEX_NORMAL_BODY                                                                                   \
+    _Pragma("omp parallel for schedule(static)")                                                           \
+    for (size_t k = 0; k < s->n; k++) {                                                                    \
+        const double ax = s->ax[k], ay = s->ay[k], az = s->az[k];                                          \
+        const double sbx = s->bx[k], sby = s->by[k], sbz = s->bz[k];                                      \
+        double *row = out + k * np;                                                                        \
+        _Pragma("omp simd")                                                                                \
+        for (size_t i = 0; i < np; i++) {                                                                  \
+            double vu = 0.0, vv = 0.0, vw = 0.0;                                                           \
+            kernel(ax, ay, az, sbx, sby, sbz, 1.0, px[i], py[i], pz[i], core2, &vu, &vv, &vw);             \
+            if (mirror) {                                                                                  \
+                double mu = 0.0, mv = 0.0, mw = 0.0;                                                       \
+                kernel(ax, ay, az, sbx, sby, sbz, 1.0, px[i], -py[i], pz[i], core2, &mu, &mv, &mw);        \
+                vu += mu;                                                                                  \
+                vv -= mv;                                                                                  \
+                vw += mw;                                                                                  \
+            }                                                                                              \
+            row[i] = vu * nx[i] + vv * ny[i] + vw * nz[i];                                                 \
+        }                                                                                                  \
+    }
+
+static void normal_portable(const vortex_segs_t *s, size_t np, const double *restrict px, const double *restrict py,
+                            const double *restrict pz, const double *restrict nx, const double *restrict ny,
+                            const double *restrict nz, double core2, bool mirror, double *restrict out)
+{
+    VORTEX_NORMAL_BODY
+}
+
+#ifdef VORTEX_HAVE_AVX2
+__attribute__((target("avx2"))) static void normal_avx2(const vortex_segs_t *s, size_t np,
+                                                         const double *restrict px, const double *restrict py,
+                                                         const double *restrict pz, const double *restrict nx,
+                                                         const double *restrict ny, const double *restrict nz,
+                                                         double core2, bool mirror, double *restrict out)
+{
+    VORTEX_NORMAL_BODY
+}
+#endif
+
 typedef void (*induce_fn)(const vortex_segs_t *, size_t, const double *, const double *, const double *, double,
                           double *, double *, double *);
 
@@ -153,6 +201,19 @@ const char *vortex_kernel_name(void)
     }
 #endif
     return "portable";
+}
+
+void vortex_normal_influence(const vortex_segs_t *s, size_t np, const double *px, const double *py,
+                             const double *pz, const double *nx, const double *ny, const double *nz, double core2,
+                             bool mirror, double *out)
+{
+#ifdef VORTEX_HAVE_AVX2
+    if (strcmp(vortex_kernel_name(), "avx2") == 0) {
+        normal_avx2(s, np, px, py, pz, nx, ny, nz, core2, mirror, out);
+        return;
+    }
+#endif
+    normal_portable(s, np, px, py, pz, nx, ny, nz, core2, mirror, out);
 }
 
 void vortex_induce(const vortex_segs_t *s, size_t np, const double *px, const double *py, const double *pz,

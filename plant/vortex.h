@@ -16,6 +16,7 @@
 #ifndef VORTEX_H
 #define VORTEX_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
 typedef struct {
@@ -44,6 +45,15 @@ void vortex_segment_velocity(const double a[3], const double b[3], double gamma,
  */
 void vortex_induce(const vortex_segs_t *s, size_t np, const double *px, const double *py, const double *pz,
                    double core2, double *u, double *v, double *w);
+
+/*
+ * out[k*np + i] = (velocity of segment k with unit circulation, plus with
+ * mirror that of its image about y = 0 carrying -1, at point i) . normal i.
+ * Work: s->n * np evaluations (twice with mirror), over the OpenMP threads.
+ */
+void vortex_normal_influence(const vortex_segs_t *s, size_t np, const double *px, const double *py,
+                             const double *pz, const double *nx, const double *ny, const double *nz, double core2,
+                             bool mirror, double *out);
 
 /* "avx2" or "portable": the kernel vortex_induce() runs on this machine. */
 const char *vortex_kernel_name(void);
