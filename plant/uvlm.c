@@ -19,14 +19,16 @@ static void build_surface(uvlm_t *u, const wing_config_t *cfg, const airfoil_t *
 {
     const double L = cfg->semi_span_m;
     const double tan_sweep = tan(deg2rad(cfg->sweep_deg));
+    const bool cosine = cfg->cosine_spacing;
     for (size_t j = 0; j <= u->ns; j++) {
-        const double eta = (double)j / (double)u->ns;
+        /* cosine: the half-wing's share of a full-span cosine spacing, dense at the tip */
+        const double eta = cosine ? sin(0.5 * M_PI * (double)j / (double)u->ns) : (double)j / (double)u->ns;
         const double y = L * eta;
         const double c = cfg->root_chord_m + (cfg->tip_chord_m - cfg->root_chord_m) * eta;
         const double x_qc = 0.25 * cfg->root_chord_m + y * tan_sweep;
         const double th = deg2rad(cfg->twist_deg) * eta;
         for (size_t i = 0; i <= u->nc; i++) {
-            const double xi = (double)i / (double)u->nc;
+            const double xi = cosine ? 0.5 * (1.0 - cos(M_PI * (double)i / (double)u->nc)) : (double)i / (double)u->nc;
             const double dx = (xi - 0.25) * c; /* relative to the quarter chord */
             const double dz = c * airfoil_camber_at(af, xi);
             const size_t k = NODE(u, i, j);
@@ -77,10 +79,11 @@ static void update_geometry(uvlm_t *u)
             u->nx[p] = nx;
             u->ny[p] = ny;
             u->nz[p] = nz;
-            /* area of the surface panel (its diagonals' cross product / 2) */
-            const double e1x = u->sx[C] - u->sx[A], e1y = u->sy[C] - u->sy[A], e1z = u->sz[C] - u->sz[A];
-            const double e2x = u->sx[B] - u->sx[D], e2y = u->sy[B] - u->sy[D], e2z = u->sz[B] - u->sz[D];
-            const double ax = e1y * e2z - e1z * e2y, ay = e1z * e2x - e1x * e2z, az = e1x * e2y - e1y * e2x;
+            /* area of the ring (its diagonals' cross product / 2): the pressure jump
+             * comes from the ring's own Gamma differences over the ring's lengths, so
+             * dp * ring area is the Kutta-Joukowski force of its bound segment on any
+             * spacing (on a uniform lattice it equals the panel's area) */
+            const double ax = d1y * d2z - d1z * d2y, ay = d1z * d2x - d1x * d2z, az = d1x * d2y - d1y * d2x;
             u->area[p] = 0.5 * sqrt(ax * ax + ay * ay + az * az);
         }
     }

@@ -7,6 +7,9 @@
  * The half wing y >= 0 is modelled; with `symmetric` its mirror image about
  * y = 0 is added to every velocity (image segments carry -Gamma).
  *
+ * Spacing: uniform, or (`spacing = cosine`) cosine in chord and half-cosine
+ * in span (dense at leading edge, trailing edge and tip).
+ *
  * Lattice: vortex rings on the camber surface, each a quarter panel aft of
  * its panel (so its leading segment lies on the panel's quarter chord and
  * the last row's trailing segment a quarter panel behind the trailing edge);
@@ -59,7 +62,7 @@ typedef struct uvlm {
     double *rx, *ry, *rz;     /* ring corners, same layout as the surface nodes */
     double *cx, *cy, *cz;     /* control points, n */
     double *nx, *ny, *nz;     /* unit normals, n */
-    double *area;             /* panel areas, n */
+    double *area;             /* ring areas, n */
 
     double *gamma, *gamma_prev, *gamma_prev2;  /* bound circulations now and 1, 2 steps ago, n */
     double *dp;               /* pressure jump lower - upper, Pa, n */

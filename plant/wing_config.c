@@ -25,7 +25,7 @@ double span_prop_at(span_prop_t p, double eta)
     return p.root + (p.tip - p.root) * eta;
 }
 
-typedef enum { KEY_DOUBLE, KEY_INT, KEY_BOOL, KEY_SPAN, KEY_AIRFOIL } cfg_key_type_t;
+typedef enum { KEY_DOUBLE, KEY_INT, KEY_BOOL, KEY_SPAN, KEY_AIRFOIL, KEY_SPACING } cfg_key_type_t;
 
 typedef struct {
     const char *section;
@@ -60,6 +60,7 @@ static const cfg_key_t keys[] = {
     {"aero", "wake_chords", KEY_DOUBLE, F(wake_chords), 0, 1000, true, false, 10, "chords"},
     {"aero", "rho", KEY_DOUBLE, F(rho), 0, 10, true, false, 1.225, "kg/m^3"},
     {"aero", "symmetric", KEY_BOOL, F(symmetric), 0, 1, false, false, 1, ""},
+    {"aero", "spacing", KEY_SPACING, F(cosine_spacing), 0, 1, false, false, 0, ""},
     {"flight", "speed", KEY_DOUBLE, F(speed), 0, 1000, false, false, 0, "m/s"},
     {"flight", "alpha_deg", KEY_DOUBLE, F(alpha_deg), -45, 45, false, false, 0, "deg"},
     {"actuator", "K1", KEY_DOUBLE, F(K1), -1e7, 1e7, false, false, 0, "N m/m"},
@@ -248,6 +249,13 @@ static void set_value(parse_t *p, const cfg_key_t *k, const char *value)
     case KEY_AIRFOIL:
         set_airfoil(p, value);
         return;
+    case KEY_SPACING:
+        if (strcmp(value, "uniform") == 0 || strcmp(value, "cosine") == 0) {
+            *(bool *)field = strcmp(value, "cosine") == 0;
+        } else {
+            fail(p, p->line, k->name, "'%s' is not uniform or cosine", value);
+        }
+        return;
     default:
         return;
     }
@@ -293,7 +301,8 @@ static void set_defaults(wing_config_t *cfg)
         switch (keys[i].type) {
         case KEY_DOUBLE: *(double *)field = keys[i].fallback; break;
         case KEY_INT: *(int *)field = (int)keys[i].fallback; break;
-        case KEY_BOOL: *(bool *)field = keys[i].fallback != 0.0; break;
+        case KEY_BOOL:
+        case KEY_SPACING: *(bool *)field = keys[i].fallback != 0.0; break;
         case KEY_SPAN: ((span_prop_t *)field)->root = ((span_prop_t *)field)->tip = keys[i].fallback; break;
         case KEY_AIRFOIL: cfg->airfoil = AIRFOIL_FLAT; break;
         default: break;

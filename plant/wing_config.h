@@ -57,6 +57,7 @@ typedef struct {
     double wake_chords;
     double rho;                   /* kg/m^3 */
     bool symmetric;
+    bool cosine_spacing;          /* panels clustered at LE/TE and toward the tip (else uniform) */
 
     /* [flight] */
     double speed;                 /* m/s */

@@ -25,14 +25,22 @@ static char *read_file(const char *path, size_t *len)
     return buf;
 }
 
+/* The DBC as the table generates it, in memory. */
+static char *generate(size_t *len)
+{
+    char *dbc = NULL;
+    FILE *out = open_memstream(&dbc, len);
+    assert_non_null(out);
+    assert_int_equal(sf_dbc_write(out), 0);
+    fclose(out);
+    return dbc;
+}
+
 static void test_committed_dbc_matches_table(void **state)
 {
     (void)state;
-    char *generated = NULL;
     size_t generated_len = 0;
-    FILE *out = open_memstream(&generated, &generated_len);
-    assert_int_equal(sf_dbc_write(out), 0);
-    fclose(out);
+    char *generated = generate(&generated_len);
     size_t committed_len = 0;
     char *committed = read_file(SF_SOURCE_DIR "/common/satflutter.dbc", &committed_len);
     if (committed == NULL) {
@@ -48,11 +56,8 @@ static void test_committed_dbc_matches_table(void **state)
 static void test_dbc_names_every_message(void **state)
 {
     (void)state;
-    char *dbc = NULL;
     size_t len = 0;
-    FILE *out = open_memstream(&dbc, &len);
-    assert_int_equal(sf_dbc_write(out), 0);
-    fclose(out);
+    char *dbc = generate(&len);
     assert_non_null(strstr(dbc, "BO_ 256 WING_SENSE: 8 PLANT"));
     assert_non_null(strstr(dbc, " SG_ y2 : 24|20@1- (2e-06,0) [-1|1] \"rad\" FW"));
     assert_non_null(strstr(dbc, " SG_ V : 32|32@1- (1e-06,0) [-100|100] \"V\" PLANT"));

@@ -105,6 +105,20 @@ static void test_rectangular_cl_alpha(void **state)
     }
 }
 
+static void test_cosine_spacing(void **state)
+{
+    (void)state;
+    /* The same wing on a cosine lattice: as accurate (within the 4 % bar) and
+     * a genuinely different lattice (not the uniform answer). */
+    wing_config_t uni = flat_wing(8.0, 5, 25, true);
+    wing_config_t cos_ = uni;
+    cos_.cosine_spacing = true;
+    const double a_uni = cl_alpha(&uni, 2.0), a_cos = cl_alpha(&cos_, 2.0);
+    print_message("AR 8 CL_alpha: uniform %.4f, cosine %.4f (reference 4.585)\n", a_uni, a_cos);
+    assert_double_near(a_cos / 4.585, 1.0, 0.04);
+    assert_true(fabs(a_cos - a_uni) > 1e-4);
+}
+
 static void test_bertin_cummings_swept_wing(void **state)
 {
     (void)state;
@@ -221,6 +235,7 @@ int main(void)
         cmocka_unit_test(test_biot_savart_infinite_line_limit),
         cmocka_unit_test(test_symmetry_equals_explicit_full_wing),
         cmocka_unit_test(test_rectangular_cl_alpha),
+        cmocka_unit_test(test_cosine_spacing),
         cmocka_unit_test(test_bertin_cummings_swept_wing),
         cmocka_unit_test(test_impulsive_start_shape),
         cmocka_unit_test(test_free_wake_rolls_up_and_stays_finite),

@@ -125,6 +125,7 @@ static void test_bad_number(void **state)
     expect_error(variant("bad_int.ini", 7, "elements = 2.5"), "7: elements: '2.5' is not a whole number");
     expect_error(variant("bad_span.ini", 11, "GJ = 1 2 3"), "11: GJ: '1 2 3' is not one or two numbers");
     expect_error(variant("bad_bool.ini", 16, "symmetric = maybe"), "16: symmetric: 'maybe' is not true or false");
+    expect_error(variant("bad_spacing.ini", 16, "spacing = tanh"), "16: spacing: 'tanh' is not uniform or cosine");
 }
 
 static void test_unknown_key_and_section(void **state)

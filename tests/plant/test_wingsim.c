@@ -21,6 +21,22 @@ static int run(const char *cmd, char *out, size_t size)
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/* Rows of a CSV file after its header, which must be `header`. */
+static int csv_rows(const char *path, const char *header)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[512];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, header);
+    int rows = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        rows++;
+    }
+    fclose(f);
+    return rows;
+}
+
 static void test_modes_prints_csv(void **state)
 {
     (void)state;
@@ -40,18 +56,8 @@ static void test_shapes_and_plot(void **state)
                                  "/shapes.csv --plot",
                          out, sizeof out),
                      0);
-    FILE *f = fopen(OUT "/shapes.csv", "r");
-    assert_non_null(f);
-    char line[512];
-    assert_non_null(fgets(line, sizeof line, f));
-    assert_string_equal(line, "y_m,w1_m,alpha1_rad,w2_m,alpha2_rad,w3_m,alpha3_rad\n");
-    int rows = 0;
-    while (fgets(line, sizeof line, f) != NULL) {
-        rows++;
-    }
-    fclose(f);
-    assert_int_equal(rows, 15 * 4 + 1);
-    f = fopen(OUT "/shapes.png", "rb");
+    assert_int_equal(csv_rows(OUT "/shapes.csv", "y_m,w1_m,alpha1_rad,w2_m,alpha2_rad,w3_m,alpha3_rad\n"), 15 * 4 + 1);
+    FILE *f = fopen(OUT "/shapes.png", "rb");
     assert_non_null(f);
     unsigned char magic[4];
     assert_int_equal(fread(magic, 1, 4, f), 4);
@@ -84,17 +90,10 @@ static void test_steady_rigid_with_history_and_vtk(void **state)
                          out, sizeof out),
                      0);
     assert_non_null(strstr(out, "speed_m_s,alpha_deg,CL,CDi,lift_N,tip_deflection_m,tip_twist_deg\n100,2,0.15"));
-    FILE *f = fopen(OUT "/history.csv", "r");
-    assert_non_null(f);
-    char line[256];
-    assert_non_null(fgets(line, sizeof line, f));
-    assert_string_equal(line, "step,t_s,chords,CL,CDi\n");
-    int rows = 0;
-    while (fgets(line, sizeof line, f) != NULL) {
-        rows++;
-    }
-    fclose(f);
+    const int rows = csv_rows(OUT "/history.csv", "step,t_s,chords,CL,CDi\n");
     assert_true(rows > 50);
+    char line[256];
+    FILE *f;
     /* frames every 25 steps plus the final one, each listed twice (wing, wake) in the series */
     f = fopen(OUT "/vtk/lattice.pvd", "r");
     assert_non_null(f);
