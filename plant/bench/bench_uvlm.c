@@ -17,6 +17,8 @@
 #include "vortex.h"
 #include "wing_config.h"
 
+#define UVLM_BAR_EVALS_PER_S 8e8
+
 static double now_s(void)
 {
     struct timespec t;
@@ -71,7 +73,10 @@ static int bench(const char *config, int scale_c, int scale_s, const char *label
     const double per_step = elapsed / (double)steps;
     printf("# mesh %s: %zux%zu panels, %zu wake rows, kernel %s\n", label, u->nc, u->ns, u->wake_rows,
            vortex_kernel_name());
-    printf("uvlm_segment_evals_per_s%s=%.3g\n", label[0] ? label : "", (double)(u->seg_evals - evals0) / elapsed);
+    const double rate = (double)(u->seg_evals - evals0) / elapsed;
+    printf("uvlm_segment_evals_per_s%s=%.3g\n", label[0] ? label : "", rate);
+    printf("# bar (the aerodynamics issue): >= %.0e evaluations/s: %s\n", UVLM_BAR_EVALS_PER_S,
+           rate >= UVLM_BAR_EVALS_PER_S ? "met" : "MISSED");
     printf("uvlm_step_ms%s=%.2f\n", label[0] ? label : "", 1e3 * per_step);
     printf("uvlm_realtime_factor%s=%.3g\n", label[0] ? label : "", dt / per_step);
     uvlm_destroy(u);
