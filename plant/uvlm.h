@@ -13,14 +13,16 @@
  * Lattice: vortex rings on the camber surface, each a quarter panel aft of
  * its panel (so its leading segment lies on the panel's quarter chord and
  * the last row's trailing segment a quarter panel behind the trailing edge);
- * control points at the centroid of each ring's corners (the panel's 3/4
- * chord), normals from the ring diagonals, pointing up.  A positive Gamma
+ * control points at the centroid of each ring's corners (on a uniform
+ * lattice the panel's 3/4 chord), normals from the ring diagonals, pointing
+ * up.  A positive Gamma
  * runs LE-left -> LE-right -> TE-right -> TE-left and lifts.
  *
  * Each step: rebuild the influence matrix on the current surface and solve
  * it (LAPACKE LU) for the bound circulations that cancel the normal
  * velocity of free stream, surface motion and wake at every control point;
- * loads by the unsteady Bernoulli equation; convect every wake node with
+ * loads by the unsteady Bernoulli equation (surface gradient of Gamma,
+ * BDF2 dGamma/dt, force on the ring's area); convect every wake node with
  * the local velocity (free-wake, force-free); shed a new wake row at the
  * trailing edge carrying the trailing-edge rings' circulation (Kutta); drop
  * rows beyond `wake_rows_max`.
