@@ -34,6 +34,7 @@ DEPS_STAMP := $(BUILD)/.deps-$(shell echo $(DEB_PKGS) | cksum | cut -d' ' -f1)
 include common/common.mk
 include plant/plant.mk
 include hil/hil.mk
+include firmware/firmware.mk
 include tests/tests.mk
 
 # ---- top-level targets ------------------------------------------------------
@@ -46,8 +47,8 @@ test: $(DEPS_STAMP) $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) $(TEST_VCAN_BINS) $(
 run:
 	@echo "make run: the closed-loop flutter-suppression demo is not built yet (HIL issue); nothing to run"
 
-firmware:
-	@echo "make firmware: the Cortex-M firmware does not exist yet (firmware issue)"
+firmware: firmware-proto-check
+	@echo "make firmware: the controller and build/arm/satctl.elf do not exist yet (firmware issue)"
 
 pil:
 	@echo "make pil: processor-in-the-loop tests do not exist yet (firmware issue)"

@@ -128,11 +128,14 @@ static void sf_field_set(void *values, uint16_t offset, int32_t v)
     memcpy((uint8_t *)values + offset, &v, sizeof v);
 }
 
-/* Nearest multiple, ties away from zero; |v| < 2^31 so no overflow in int64. */
-static int64_t sf_round_div(int64_t v, int32_t scale)
+/* Nearest multiple, ties away from zero.  In 32-bit unsigned magnitudes
+ * (|v| + scale/2 <= 2^31 + 2^30 fits): a hardware UDIV on Cortex-M, where
+ * a 64-bit divide would be a library call. */
+static int64_t sf_round_div(int32_t v, int32_t scale)
 {
-    const int64_t half = scale / 2;
-    return (v >= 0) ? (v + half) / scale : -((-v + half) / scale);
+    const uint32_t mag = (v >= 0) ? (uint32_t)v : (uint32_t)(-(int64_t)v);
+    const uint32_t q = (mag + (uint32_t)scale / 2u) / (uint32_t)scale;
+    return (v >= 0) ? (int64_t)q : -(int64_t)q;
 }
 
 sf_status_t sf_pack(sf_msg_t msg, const void *values, uint8_t alive, sf_frame_t *out)
