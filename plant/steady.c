@@ -59,7 +59,7 @@ steady_status_t steady_solve(const wing_config_t *cfg, double speed, double alph
         res->chords = (double)k / (double)steps_per_chord;
         if (rc != 0) {
             snprintf(err, err_size, "step %zu (t = %.6g s): %s", k, u->time_s,
-                     rc == -1 ? "influence matrix singular" : "circulation or wake position not finite");
+                     rc == -1 ? "influence matrix singular" : "surface, circulation or wake position not finite");
             status = (rc == -1) ? STEADY_ERR_SINGULAR : STEADY_ERR_DIVERGED;
             break;
         }

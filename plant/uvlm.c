@@ -454,6 +454,11 @@ static void convect_and_shed(uvlm_t *u, const double vinf[3], double dt)
 int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
 {
     const size_t n = u->n;
+    const size_t nodes = (u->nc + 1) * (u->ns + 1);
+    if (!all_finite(u->sx, nodes) || !all_finite(u->sy, nodes) || !all_finite(u->sz, nodes) ||
+        !all_finite(u->mvx, n) || !all_finite(u->mvy, n) || !all_finite(u->mvz, n)) {
+        return -2; /* a diverged structure: say so before it turns into a "singular" matrix */
+    }
     update_geometry(u);
     /* the newest wake row stays attached to the (possibly moved) trailing edge */
     for (size_t j = 0; j <= u->ns && u->wake_rows > 0; j++) {

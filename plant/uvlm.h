@@ -100,9 +100,9 @@ void uvlm_destroy(uvlm_t *u);
 
 /*
  * Advance one step of dt seconds in the free stream vinf (m/s, body axes).
- * Returns 0; -1 when the influence matrix is singular; -2 when a
- * circulation or wake node is not finite (the step's state is kept as it
- * is for the caller to report).
+ * Returns 0; -1 when the influence matrix is singular; -2 when a surface
+ * node or velocity given, a circulation or a wake node is not finite (the
+ * state is kept as it is for the caller to report).
  */
 int uvlm_step(uvlm_t *u, const double vinf[3], double dt);
 

@@ -201,6 +201,24 @@ static void test_free_wake_rolls_up_and_stays_finite(void **state)
     uvlm_destroy(u);
 }
 
+static void test_diverging_input_is_reported_not_propagated(void **state)
+{
+    (void)state;
+    /* A surface node gone bad (as a diverging structure would make it):
+     * the step says so instead of returning NaN loads as if they were fine. */
+    wing_config_t c = flat_wing(6.0, 3, 6, true);
+    airfoil_t af;
+    airfoil_flat(&af);
+    uvlm_t *u;
+    char err[256];
+    assert_int_equal(uvlm_create(&c, &af, 10, &u, err, sizeof err), 0);
+    const double vinf[3] = {10.0, 0.0, 1.0};
+    assert_int_equal(uvlm_step(u, vinf, 0.03), 0);
+    u->sz[7] = NAN;
+    assert_int_equal(uvlm_step(u, vinf, 0.03), -2);
+    uvlm_destroy(u);
+}
+
 static void test_wagner_indicial_lift_at_midspan(void **state)
 {
     (void)state;
@@ -239,6 +257,7 @@ int main(void)
         cmocka_unit_test(test_bertin_cummings_swept_wing),
         cmocka_unit_test(test_impulsive_start_shape),
         cmocka_unit_test(test_free_wake_rolls_up_and_stays_finite),
+        cmocka_unit_test(test_diverging_input_is_reported_not_propagated),
         cmocka_unit_test(test_wagner_indicial_lift_at_midspan),
         cmocka_unit_test(test_fx60126_zero_lift_angle),
     };
