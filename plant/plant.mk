@@ -22,7 +22,7 @@ $(WINGSIM): $(PLANT_CLI_SRC:%.c=$(BUILD)/%.o) $(PLANT_LIB_OBJ)
 # The Biot-Savart kernel: -O3 and the two flags that let its selects and
 # square roots vectorise.  Neither changes a result: nothing here reads errno
 # or unmasks floating-point traps (no -ffast-math: sums keep their order).
-$(BUILD)/plant/vortex.o $(BUILD)/san/plant/vortex.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math
+$(BUILD)/plant/vortex.o $(BUILD)/san/plant/vortex.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -ffp-contract=fast
 
 BENCH_UVLM := $(BUILD)/bench-uvlm
 $(BENCH_UVLM): $(BUILD)/plant/bench/bench_uvlm.o $(PLANT_LIB_OBJ)

@@ -59,7 +59,8 @@ static inline void kernel(double ax, double ay, double az, double bx, double by,
     const double r2n = sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
     const double r0sq = r0x * r0x + r0y * r0y + r0z * r0z;
     const double denom = r1n * r2n * (c2 + core2 * r0sq);
-    const double dot = (r0x * r1x + r0y * r1y + r0z * r1z) * r2n - (r0x * r2x + r0y * r2y + r0z * r2z) * r1n;
+    const double d1 = r0x * r1x + r0y * r1y + r0z * r1z;
+    const double dot = d1 * r2n - (d1 - r0sq) * r1n; /* r0.r2 = r0.r1 - |r0|^2, since r2 = r1 - r0 */
     const double safe = (denom > 0.0) ? denom : 1.0; /* selects, not branches: the divide never faults */
     const double k = (denom > 0.0) ? INV_4PI * gamma * dot / safe : 0.0;
     *u += k * cx;
@@ -115,7 +116,7 @@ static void induce_portable(const vortex_segs_t *s, size_t np, const double *res
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define VORTEX_HAVE_AVX2 1
-__attribute__((target("avx2"))) static void induce_avx2(const vortex_segs_t *s, size_t np,
+__attribute__((target("avx2,fma"))) static void induce_avx2(const vortex_segs_t *s, size_t np,
                                                          const double *restrict px, const double *restrict py,
                                                          const double *restrict pz, double core2,
                                                          double *restrict u, double *restrict v,
@@ -162,7 +163,7 @@ static void normal_portable(const vortex_segs_t *s, size_t np, const double *res
 }
 
 #ifdef VORTEX_HAVE_AVX2
-__attribute__((target("avx2"))) static void normal_avx2(const vortex_segs_t *s, size_t np,
+__attribute__((target("avx2,fma"))) static void normal_avx2(const vortex_segs_t *s, size_t np,
                                                          const double *restrict px, const double *restrict py,
                                                          const double *restrict pz, const double *restrict nx,
                                                          const double *restrict ny, const double *restrict nz,
@@ -182,7 +183,7 @@ static induce_fn select_kernel(void)
 {
 #ifdef VORTEX_HAVE_AVX2
     __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2") && getenv("SF_UML_GUEST") == NULL && getenv("SF_NO_AVX2") == NULL) {
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && getenv("SF_UML_GUEST") == NULL && getenv("SF_NO_AVX2") == NULL) {
         return induce_avx2;
     }
 #endif
@@ -214,6 +215,22 @@ void vortex_normal_influence(const vortex_segs_t *s, size_t np, const double *px
     }
 #endif
     normal_portable(s, np, px, py, pz, nx, ny, nz, core2, mirror, out);
+}
+
+int vortex_induce_on(const char *kernel_name, const vortex_segs_t *s, size_t np, const double *px,
+                     const double *py, const double *pz, double core2, double *u, double *v, double *w)
+{
+    if (strcmp(kernel_name, "portable") == 0) {
+        induce_portable(s, np, px, py, pz, core2, u, v, w);
+        return 0;
+    }
+#ifdef VORTEX_HAVE_AVX2
+    if (strcmp(kernel_name, "avx2") == 0 && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+        induce_avx2(s, np, px, py, pz, core2, u, v, w);
+        return 0;
+    }
+#endif
+    return -1;
 }
 
 void vortex_induce(const vortex_segs_t *s, size_t np, const double *px, const double *py, const double *pz,

@@ -55,6 +55,14 @@ void vortex_normal_influence(const vortex_segs_t *s, size_t np, const double *px
                              const double *pz, const double *nx, const double *ny, const double *nz, double core2,
                              bool mirror, double *out);
 
+/*
+ * vortex_induce() on a named kernel ("portable", "avx2"), whatever the
+ * automatic choice: for tests that hold the kernels to each other.  -1 when
+ * this machine cannot run it.
+ */
+int vortex_induce_on(const char *kernel_name, const vortex_segs_t *s, size_t np, const double *px,
+                     const double *py, const double *pz, double core2, double *u, double *v, double *w);
+
 /* "avx2" or "portable": the kernel vortex_induce() runs on this machine. */
 const char *vortex_kernel_name(void);
 

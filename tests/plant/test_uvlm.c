@@ -52,6 +52,57 @@ static void test_biot_savart_infinite_line_limit(void **state)
     assert_double_near(v[2] * (2 * M_PI * 0.5), -1.0, 5e-6);
 }
 
+static void test_simd_kernel_matches_portable(void **state)
+{
+    (void)state;
+    /* The AVX2 kernel (FMA contraction, reordered dot product) and the
+     * portable one agree to 1e-12 of the field's scale on scattered points,
+     * some of them on segment end points and axes. */
+    enum { NSEG = 300, NP = 203 };
+    vortex_segs_t s;
+    assert_int_equal(vortex_segs_init(&s, NSEG), 0);
+    unsigned seed = 12345u;
+    double px[NP], py[NP], pz[NP];
+    for (int k = 0; k < NSEG; k++) {
+        double a[3], b[3];
+        for (int d = 0; d < 3; d++) {
+            seed = seed * 1103515245u + 12345u;
+            a[d] = (double)(seed >> 16) / 65536.0 * 4.0 - 2.0;
+            seed = seed * 1103515245u + 12345u;
+            b[d] = a[d] + (double)(seed >> 16) / 65536.0 - 0.5;
+        }
+        vortex_segs_add(&s, a, b, 1.0 + 0.01 * k);
+    }
+    for (int i = 0; i < NP; i++) {
+        seed = seed * 1103515245u + 12345u;
+        px[i] = (double)(seed >> 16) / 65536.0 * 4.0 - 2.0;
+        seed = seed * 1103515245u + 12345u;
+        py[i] = (double)(seed >> 16) / 65536.0 * 4.0 - 2.0;
+        seed = seed * 1103515245u + 12345u;
+        pz[i] = (double)(seed >> 16) / 65536.0 * 4.0 - 2.0;
+    }
+    px[0] = s.ax[3], py[0] = s.ay[3], pz[0] = s.az[3]; /* an end point */
+    px[1] = 0.5 * (s.ax[4] + s.bx[4]), py[1] = 0.5 * (s.ay[4] + s.by[4]), pz[1] = 0.5 * (s.az[4] + s.bz[4]);
+    double u1[NP] = {0}, v1[NP] = {0}, w1[NP] = {0}, u2[NP] = {0}, v2[NP] = {0}, w2[NP] = {0};
+    const double core2 = 1e-4;
+    assert_int_equal(vortex_induce_on("portable", &s, NP, px, py, pz, core2, u1, v1, w1), 0);
+    if (vortex_induce_on("avx2", &s, NP, px, py, pz, core2, u2, v2, w2) != 0) {
+        print_message("no AVX2+FMA here: only the portable kernel runs\n");
+        vortex_segs_free(&s);
+        return;
+    }
+    double scale = 0.0, worst = 0.0;
+    for (int i = 0; i < NP; i++) {
+        scale = fmax(scale, fabs(u1[i]) + fabs(v1[i]) + fabs(w1[i]));
+    }
+    for (int i = 0; i < NP; i++) {
+        worst = fmax(worst, fabs(u1[i] - u2[i]) + fabs(v1[i] - v2[i]) + fabs(w1[i] - w2[i]));
+    }
+    print_message("avx2 vs portable: max difference %.2e of a field scale %.3g\n", worst / scale, scale);
+    assert_true(worst <= 1e-12 * scale);
+    vortex_segs_free(&s);
+}
+
 static void test_symmetry_equals_explicit_full_wing(void **state)
 {
     (void)state;
@@ -251,6 +302,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_biot_savart_infinite_line_limit),
+        cmocka_unit_test(test_simd_kernel_matches_portable),
         cmocka_unit_test(test_symmetry_equals_explicit_full_wing),
         cmocka_unit_test(test_rectangular_cl_alpha),
         cmocka_unit_test(test_cosine_spacing),
