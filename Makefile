@@ -98,16 +98,16 @@ help:
 
 # ---- make check ---------------------------------------------------------------
 CHECK_SRC := $(COMMON_SRC) common/sf_dbcgen.c $(HIL_SRC) \
-             $(PLANT_LIB_SRC) $(PLANT_CLI_SRC)
+             $(PLANT_LIB_SRC) $(PLANT_CLI_SRC) $(FW_CORE_SRC)
 FUZZ_SECONDS := 30
 
 .PHONY: check-cppcheck check-tidy check-fuzz
 check-cppcheck: $(DEPS_STAMP)
 	cppcheck --quiet --error-exitcode=1 --std=c11 --enable=warning,style,performance,portability \
-	    --inline-suppr --suppress=missingIncludeSystem -Icommon $(CHECK_SRC)
+	    --inline-suppr --suppress=missingIncludeSystem -Icommon -Ifirmware/core $(CHECK_SRC)
 
 check-tidy: $(DEPS_STAMP)
-	clang-tidy --quiet $(CHECK_SRC) -- $(CPPFLAGS) -std=c11 -D_GNU_SOURCE $(PLANT_CFLAGS)
+	clang-tidy --quiet $(CHECK_SRC) -- $(CPPFLAGS) -Ifirmware/core -std=c11 -D_GNU_SOURCE $(PLANT_CFLAGS)
 
 $(BUILD)/fuzz/fuzz_unpack: tests/fuzz/fuzz_unpack.c $(COMMON_CORE_SRC) | $(DEPS_STAMP)
 	@mkdir -p $(@D)

@@ -12,10 +12,11 @@ TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_
                tests/common/test_dbc
 TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
                tests/plant/test_uvlm tests/plant/test_wingsim
+TEST_FW     := tests/firmware/test_fw_osc
 TEST_VCAN   := tests/common/test_vcan
 
-TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%)
-TEST_HOST_SAN_BINS   := $(TEST_COMMON:%=$(BUILD)/san/%) $(TEST_PLANT:%=$(BUILD)/san/%)
+TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_FW:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%)
+TEST_HOST_SAN_BINS   := $(TEST_COMMON:%=$(BUILD)/san/%) $(TEST_FW:%=$(BUILD)/san/%) $(TEST_PLANT:%=$(BUILD)/san/%)
 TEST_VCAN_BINS       := $(TEST_VCAN:%=$(BUILD)/%)
 TEST_VCAN_UBSAN_BINS := $(TEST_VCAN:%=$(BUILD)/ubsan/%)
 
@@ -28,6 +29,12 @@ $(TEST_COMMON:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(COMMON_SAN_O
 $(TEST_VCAN_UBSAN_BINS): $(BUILD)/ubsan/%: $(BUILD)/ubsan/%.o $(COMMON_UBSAN_OBJ)
 	$(CC) $(CFLAGS) $(UBSAN) -o $@ $^ $(TEST_LIBS)
 
+$(TEST_FW:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o $(FW_CORE_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ $(TEST_LIBS)
+
+$(TEST_FW:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(FW_CORE_SAN_OBJ)
+	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(TEST_LIBS)
+
 $(TEST_PLANT:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o $(PLANT_LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS) $(TEST_LIBS)
 
@@ -37,6 +44,7 @@ $(TEST_PLANT:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(PLANT_LIB_SAN
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CPPFLAGS += $(TEST_CPPFLAGS)
 # Test code may use the whole C library and doubles freely.
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CFLAGS += -D_GNU_SOURCE
+$(BUILD)/tests/firmware/%.o $(BUILD)/san/tests/firmware/%.o: CPPFLAGS += -Ifirmware/core
 $(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant
 $(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CFLAGS += $(PLANT_CFLAGS)
 

@@ -1,0 +1,56 @@
+/*
+ * fw_osc - the controller's second-order ODE, Eq. (18) of the paper,
+ *
+ *     Vddot + mu_c Vdot + wc^2 V = K3 y2dot Vdot,
+ *
+ * advanced one sample at a time by semi-implicit (symplectic) Euler on the
+ * scaled state u = Vdot / wc:
+ *
+ *     u[n+1] = u[n] - theta V[n] + g[n] u[n]
+ *     V[n+1] = V[n] + theta u[n+1]
+ *
+ * with theta = wc T and g = T (K3 y2dot - mu_c) for the sample period T.
+ * Retuning wc is a change of the single coefficient theta; the state stays
+ * continuous.  With g = 0 the scheme keeps the amplitude (no numerical
+ * damping) and its frequency is 2 asin(theta/2) / T, i.e. wc (1 + theta^2/24
+ * + ...).
+ *
+ * Formats: V and u in Q31 of the configured V_max (full scale = V_max, so
+ * |V| <= V_max is the Q31 range itself and clamping is saturation, which is
+ * reported, not a fault); theta in Q31 (0 < theta < 1: wc T < 1 rad); g in
+ * Q31 (|g| < 1).  The caller forms theta and g (fw_osc does not know gains
+ * or units).
+ *
+ * Scaling and overflow: three Q62 terms would not fit int64_t, so u[n+1]
+ * is formed as (u - theta V) in Q62 (|u 2^31| <= 2^62 and |theta V| <=
+ * 2^62 - 2^31 because theta < 1, so the sum and its rounding offset stay
+ * below 2^63), rounded and saturated to Q31, then + g u saturated.
+ * V[n+1] = V + theta u' is one Q62 sum under the same bound, rounded once;
+ * saturation there is the V_max clamp and sets `clamped`.
+ *
+ * No heap, no recursion, constant time: 3 multiplies, a few adds.
+ */
+#ifndef FW_OSC_H
+#define FW_OSC_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fw_q31.h"
+
+typedef struct {
+    fw_q31_t v_q31;   /* V / V_max */
+    fw_q31_t u_q31;   /* (dV/dt) / (wc V_max) */
+    bool clamped;     /* the last step saturated V */
+} fw_osc_t;
+
+/* Start at V = v0_q31 (the seed that lets control start: V = 0 is an equilibrium), u = 0. */
+void fw_osc_init(fw_osc_t *self, fw_q31_t v0_q31);
+
+/*
+ * One sample: theta_q31 = wc T in (0, 1), g_q31 = T (K3 y2dot - mu_c).
+ * Returns the new V in Q31 of V_max.
+ */
+fw_q31_t fw_osc_step(fw_osc_t *self, fw_q31_t theta_q31, fw_q31_t g_q31);
+
+#endif

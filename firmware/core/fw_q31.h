@@ -1,0 +1,83 @@
+/*
+ * fw_q31 - Q31 fixed-point arithmetic for the controller core.
+ *
+ * Q31: an int32_t x stands for x / 2^31, range [-1, 1 - 2^-31].  Every
+ * routine saturates instead of wrapping.
+ *
+ * Scaling and overflow: products are formed exactly in int64_t (Q62, 63
+ * bits hold any product of two Q31 values), rounded to nearest by adding
+ * 2^30 and shifted right by 31.  The only product outside the Q31 range is
+ * (-1) * (-1), which saturates to the largest value.  Sums of two Q31 values
+ * are formed in int64_t (no guard bits needed) and saturated.  Right shifts
+ * of negative int64_t values are arithmetic on every compiler we build with
+ * (GCC, Clang, arm-none-eabi-gcc); a static assertion checks it.  Nothing
+ * here left-shifts a negative value.
+ *
+ * All functions are pure, reentrant and ISR-safe; worst case a few
+ * instructions (SMULL + adds on Cortex-M4).
+ */
+#ifndef FW_Q31_H
+#define FW_Q31_H
+
+#include <stdint.h>
+
+typedef int32_t fw_q31_t;
+
+#define FW_Q31_MAX INT32_MAX
+#define FW_Q31_MIN INT32_MIN
+#define FW_Q31_HALF_LSB (INT64_C(1) << 30)
+
+_Static_assert((INT64_C(-3) >> 1) == INT64_C(-2), "fw_q31 needs arithmetic right shifts");
+
+/* Saturate a 64-bit value to the Q31 range. */
+static inline fw_q31_t fw_q31_sat(int64_t x)
+{
+    if (x > (int64_t)FW_Q31_MAX) {
+        return FW_Q31_MAX;
+    }
+    if (x < (int64_t)FW_Q31_MIN) {
+        return FW_Q31_MIN;
+    }
+    return (fw_q31_t)x;
+}
+
+static inline fw_q31_t fw_q31_add(fw_q31_t a, fw_q31_t b)
+{
+    return fw_q31_sat((int64_t)a + (int64_t)b);
+}
+
+static inline fw_q31_t fw_q31_sub(fw_q31_t a, fw_q31_t b)
+{
+    return fw_q31_sat((int64_t)a - (int64_t)b);
+}
+
+/* a * b rounded to nearest (ties toward +infinity), saturated. */
+static inline fw_q31_t fw_q31_mul(fw_q31_t a, fw_q31_t b)
+{
+    return fw_q31_sat(((int64_t)a * (int64_t)b + FW_Q31_HALF_LSB) >> 31);
+}
+
+/* The Q62 product, for sums of several products rounded once (fw_q31_from_q62). */
+static inline int64_t fw_q31_mul_q62(fw_q31_t a, fw_q31_t b)
+{
+    return (int64_t)a * (int64_t)b;
+}
+
+/* x as Q62 (x * 2^31: a multiply, so negative values are never shifted left). */
+static inline int64_t fw_q31_to_q62(fw_q31_t x)
+{
+    return (int64_t)x * (INT64_C(1) << 31);
+}
+
+/*
+ * A Q62 accumulator back to Q31, rounded and saturated.  The accumulator
+ * must not have overflowed int64_t: a sum of at most two Q62 products of
+ * Q31 values is safe (|each| <= 2^62).
+ */
+static inline fw_q31_t fw_q31_from_q62(int64_t acc)
+{
+    const int64_t rounded = (acc > INT64_MAX - FW_Q31_HALF_LSB) ? INT64_MAX : acc + FW_Q31_HALF_LSB;
+    return fw_q31_sat(rounded >> 31);
+}
+
+#endif

@@ -1,0 +1,219 @@
+/*
+ * The controller oscillator (firmware/core/fw_osc) against its theory and
+ * against a reference of the same scheme in double precision.
+ */
+#include "sf_test.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fw_osc.h"
+#include "fw_q31.h"
+
+#define Q31_ONE 2147483648.0
+
+static fw_q31_t q31(double x)
+{
+    return fw_q31_sat((int64_t)llround(x * Q31_ONE));
+}
+
+static void test_q31_primitives(void **state)
+{
+    (void)state;
+    assert_int_equal(fw_q31_mul(FW_Q31_MIN, FW_Q31_MIN), FW_Q31_MAX); /* (-1)(-1) saturates */
+    assert_int_equal(fw_q31_mul(q31(0.5), q31(0.5)), q31(0.25));
+    assert_int_equal(fw_q31_mul(q31(-0.5), q31(0.5)), q31(-0.25));
+    assert_int_equal(fw_q31_mul(1, 1 << 30), 1);   /* 0.5 LSB rounds up */
+    assert_int_equal(fw_q31_mul(-1, 1 << 30), 0);  /* -0.5 LSB rounds toward +inf */
+    assert_int_equal(fw_q31_add(FW_Q31_MAX, 1), FW_Q31_MAX);
+    assert_int_equal(fw_q31_sub(FW_Q31_MIN, 1), FW_Q31_MIN);
+    assert_int_equal(fw_q31_from_q62(INT64_MAX), FW_Q31_MAX);
+    assert_int_equal(fw_q31_from_q62(INT64_MIN), FW_Q31_MIN);
+    assert_true(fw_q31_to_q62(-3) == -3 * (INT64_C(1) << 31));
+}
+
+/* Reference: the same scheme in double, no saturation. */
+typedef struct {
+    double v, u;
+} ref_t;
+
+static double ref_step(ref_t *r, double theta, double g)
+{
+    r->u = r->u - theta * r->v + g * r->u;
+    r->v = r->v + theta * r->u;
+    return r->v;
+}
+
+static void test_zero_is_an_equilibrium(void **state)
+{
+    (void)state;
+    fw_osc_t osc;
+    fw_osc_init(&osc, 0);
+    for (int n = 0; n < 1000; n++) {
+        assert_int_equal(fw_osc_step(&osc, q31(0.2), q31(0.05)), 0);
+    }
+}
+
+static void test_frequency_matches_the_scheme(void **state)
+{
+    (void)state;
+    /* wc = 2 pi 5.5 Hz at 330 Hz: theta = 0.1047; the scheme's frequency is
+     * 2 asin(theta/2)/T, above wc by theta^2/24 = 4.6e-4 */
+    const double fs = 330.0, wc = 2 * M_PI * 5.5, theta = wc / fs;
+    fw_osc_t osc;
+    fw_osc_init(&osc, q31(0.5));
+    double prev = 0.5, first = -1, last = -1;
+    int crossings = 0;
+    for (int n = 1; n <= 20000; n++) {
+        const double v = fw_osc_step(&osc, q31(theta), 0) / Q31_ONE;
+        if (prev < 0.0 && v >= 0.0) {
+            const double t = (n - 1 + (-prev) / (v - prev)) / fs;
+            if (first < 0) {
+                first = t;
+            }
+            last = t;
+            crossings++;
+        }
+        prev = v;
+    }
+    const double omega = 2 * M_PI * (crossings - 1) / (last - first);
+    const double theory = 2.0 * asin(0.5 * q31(theta) / Q31_ONE) * fs;
+    print_message("osc: %.9f rad/s measured, %.9f scheme theory, wc %.9f (theta^2/24 = %.2e)\n", omega, theory, wc,
+                  theta * theta / 24);
+    assert_double_near(omega / theory, 1.0, 1e-7);
+    assert_double_near(omega / wc - 1.0, theta * theta / 24.0, 2e-6);
+}
+
+static void test_undamped_amplitude_bounded_over_a_million_steps(void **state)
+{
+    (void)state;
+    fw_osc_t osc;
+    fw_osc_init(&osc, q31(0.6));
+    const fw_q31_t theta = q31(2 * M_PI * 11.0 / 1000.0 / 2.0);
+    double early = 0.0, late = 0.0;
+    for (int n = 0; n < 1000000; n++) {
+        const double v = fabs(fw_osc_step(&osc, theta, 0) / Q31_ONE);
+        if (n < 100000) {
+            early = fmax(early, v);
+        } else if (n >= 900000) {
+            late = fmax(late, v);
+        }
+    }
+    print_message("osc: peak |V| %.9f early, %.9f after 1e6 steps\n", early, late);
+    assert_double_near(late / early, 1.0, 1e-6);
+}
+
+static void test_damped_residual_is_bounded(void **state)
+{
+    (void)state;
+    fw_osc_t osc;
+    fw_osc_init(&osc, q31(1e-3));
+    for (int n = 0; n < 200000; n++) {
+        (void)fw_osc_step(&osc, q31(0.1), q31(-0.01));
+    }
+    int worst = 0;
+    for (int n = 0; n < 1000; n++) {
+        const int v = abs(fw_osc_step(&osc, q31(0.1), q31(-0.01)));
+        worst = v > worst ? v : worst;
+    }
+    /* Rounding's dead band: once |g u| < 1/2 LSB the damping product rounds
+     * away, so the decay stops near |u| ~ 1/(2|g|) LSB.  Bound it by 1/|g|
+     * (100 LSB here, 5e-8 of full scale; Q15 states leave per cent). */
+    print_message("osc: zero-input residual %d LSB (%.1e of full scale)\n", worst, worst / Q31_ONE);
+    assert_true(worst <= 100);
+}
+
+static void test_full_scale_drive_saturates_without_wrapping(void **state)
+{
+    (void)state;
+    fw_osc_t osc;
+    fw_osc_init(&osc, q31(0.01));
+    const fw_q31_t theta = q31(0.2);
+    int clamped = 0;
+    int32_t prev = osc.v_q31;
+    for (int n = 0; n < 20000; n++) {
+        const int32_t v = fw_osc_step(&osc, theta, q31(0.05)); /* negative damping */
+        clamped += osc.clamped;
+        /* a step moves V by at most theta * full scale: no wrap from +max to -max */
+        assert_true(llabs((long long)v - (long long)prev) <= (long long)theta + 2);
+        prev = v;
+    }
+    assert_true(clamped > 0);
+}
+
+/* Golden comparison over 10 s: retuned theta and a coupling g from a synthetic y2dot. */
+static void golden(double fs)
+{
+    const double T = 1.0 / fs;
+    fw_osc_t osc;
+    fw_osc_init(&osc, q31(0.05));
+    ref_t ref = {osc.v_q31 / Q31_ONE, 0.0};
+    double err_max = 0.0, sig = 0.0, noise = 0.0;
+    const int steps = (int)(10.0 * fs);
+    for (int n = 0; n < steps; n++) {
+        const double t = n * T;
+        const double wc = 2 * M_PI * (5.5 + 0.5 * sin(0.3 * t)); /* retuning on the fly */
+        const double y2dot = 0.4 * cos(2 * M_PI * 11.0 * t);
+        const double g = T * (3.0 * y2dot - 1.0);                /* K3 = 3 1/rad, mu_c = 1 1/s */
+        const fw_q31_t th_q = q31(wc * T), g_q = q31(g);
+        const double v = fw_osc_step(&osc, th_q, g_q) / Q31_ONE;
+        const double r = ref_step(&ref, th_q / Q31_ONE, g_q / Q31_ONE);
+        err_max = fmax(err_max, fabs(v - r));
+        sig += r * r;
+        noise += (v - r) * (v - r);
+    }
+    const double snr_db = 10.0 * log10(sig / fmax(noise, 1e-300));
+    print_message("osc golden at %.0f Hz: max |V - V_ref| = %.2e full scale, SNR %.1f dB\n", fs, err_max, snr_db);
+    assert_true(err_max <= 1e-3);
+    assert_true(snr_db >= 60.0);
+}
+
+static void test_golden_330_hz(void **state)
+{
+    (void)state;
+    golden(330.0);
+}
+
+static void test_golden_1_khz(void **state)
+{
+    (void)state;
+    golden(1000.0);
+}
+
+static void test_two_half_runs_equal_one_run(void **state)
+{
+    (void)state;
+    fw_osc_t whole, half;
+    fw_osc_init(&whole, q31(0.3));
+    fw_osc_init(&half, q31(0.3));
+    for (int n = 0; n < 5000; n++) {
+        (void)fw_osc_step(&whole, q31(0.15), q31(0.001 * sin(n * 0.01)));
+    }
+    for (int n = 0; n < 2500; n++) {
+        (void)fw_osc_step(&half, q31(0.15), q31(0.001 * sin(n * 0.01)));
+    }
+    fw_osc_t resumed;
+    memcpy(&resumed, &half, sizeof resumed); /* the state is all there is */
+    for (int n = 2500; n < 5000; n++) {
+        (void)fw_osc_step(&resumed, q31(0.15), q31(0.001 * sin(n * 0.01)));
+    }
+    assert_int_equal(resumed.v_q31, whole.v_q31);
+    assert_int_equal(resumed.u_q31, whole.u_q31);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_q31_primitives),
+        cmocka_unit_test(test_zero_is_an_equilibrium),
+        cmocka_unit_test(test_frequency_matches_the_scheme),
+        cmocka_unit_test(test_undamped_amplitude_bounded_over_a_million_steps),
+        cmocka_unit_test(test_damped_residual_is_bounded),
+        cmocka_unit_test(test_full_scale_drive_saturates_without_wrapping),
+        cmocka_unit_test(test_golden_330_hz),
+        cmocka_unit_test(test_golden_1_khz),
+        cmocka_unit_test(test_two_half_runs_equal_one_run),
+    };
+    return cmocka_run_group_tests_name("firmware/osc", tests, NULL, NULL);
+}
