@@ -12,7 +12,7 @@
 
 #define AIRFOIL_MAX_POINTS 512
 
-typedef struct {
+typedef struct airfoil_s {
     int naca4;                       /* > 0: NACA digits; 0: table or flat */
     size_t n;                        /* table points (0 for flat or NACA) */
     double x[AIRFOIL_MAX_POINTS];    /* x/c ascending, 0..1 */

@@ -6,17 +6,6 @@
 #include "airfoil.h"
 #include "uvlm.h"
 
-/* The airfoil of a configuration (the file was checked when it was loaded). */
-static int steady_airfoil(const wing_config_t *cfg, airfoil_t *af, char *err, size_t err_size)
-{
-    switch (cfg->airfoil) {
-    case AIRFOIL_NACA4: return airfoil_naca4(af, cfg->naca4);
-    case AIRFOIL_FILE: return airfoil_load_selig(af, cfg->airfoil_path, err, err_size);
-    case AIRFOIL_FLAT:
-    default: airfoil_flat(af); return 0;
-    }
-}
-
 steady_status_t steady_solve(const wing_config_t *cfg, double speed, double alpha_deg, FILE *history,
                              steady_observer_fn observe, void *user, steady_result_t *res, char *err,
                              size_t err_size)
@@ -24,7 +13,7 @@ steady_status_t steady_solve(const wing_config_t *cfg, double speed, double alph
     res->cl = res->cdi = res->lift_n = res->chords = 0.0;
     res->steps = 0;
     airfoil_t *af = malloc(sizeof *af);
-    if (af == NULL || steady_airfoil(cfg, af, err, err_size) != 0) {
+    if (af == NULL || wing_config_airfoil(cfg, af, err, err_size) != 0) {
         if (af == NULL) {
             snprintf(err, err_size, "out of memory");
         }

@@ -392,6 +392,17 @@ static void compute_loads(uvlm_t *u, const double vinf[3], double dt)
     u->cdi = u->drag_n / q_ref;
 }
 
+/* The newest wake row lies on the rings' trailing-edge line. */
+static void attach_wake_to_trailing_edge(uvlm_t *u)
+{
+    for (size_t j = 0; j <= u->ns; j++) {
+        const size_t k = NODE(u, u->nc, j);
+        u->wx[j] = u->rx[k];
+        u->wy[j] = u->ry[k];
+        u->wz[j] = u->rz[k];
+    }
+}
+
 /* Move every wake node with the local velocity, then shed a new row at the trailing edge. */
 static void convect_and_shed(uvlm_t *u, const double vinf[3], double dt)
 {
@@ -439,12 +450,7 @@ static void convect_and_shed(uvlm_t *u, const double vinf[3], double dt)
     memmove(u->wy + (ns + 1), u->wy, keep_node_rows * (ns + 1) * sizeof *u->wy);
     memmove(u->wz + (ns + 1), u->wz, keep_node_rows * (ns + 1) * sizeof *u->wz);
     memmove(u->wgamma + ns, u->wgamma, keep_rings * ns * sizeof *u->wgamma);
-    for (size_t j = 0; j <= ns; j++) {
-        const size_t k = NODE(u, u->nc, j);
-        u->wx[j] = u->rx[k];
-        u->wy[j] = u->ry[k];
-        u->wz[j] = u->rz[k];
-    }
+    attach_wake_to_trailing_edge(u);
     for (size_t j = 0; j < ns; j++) {
         u->wgamma[j] = u->gamma[PANEL(u, u->nc - 1, j)]; /* Kutta: the trailing-edge circulation sheds */
     }
@@ -460,12 +466,8 @@ int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
         return -2; /* a diverged structure: say so before it turns into a "singular" matrix */
     }
     update_geometry(u);
-    /* the newest wake row stays attached to the (possibly moved) trailing edge */
-    for (size_t j = 0; j <= u->ns && u->wake_rows > 0; j++) {
-        const size_t k = NODE(u, u->nc, j);
-        u->wx[j] = u->rx[k];
-        u->wy[j] = u->ry[k];
-        u->wz[j] = u->rz[k];
+    if (u->wake_rows > 0) {
+        attach_wake_to_trailing_edge(u); /* the trailing edge may have moved since it shed */
     }
     const double core2 = pow(UVLM_CORE_BOUND * u->panel_chord, 2);
     build_influence(u, core2);

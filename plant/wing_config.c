@@ -20,6 +20,16 @@
 
 #include "airfoil.h"
 
+int wing_config_airfoil(const wing_config_t *cfg, airfoil_t *af, char *err, size_t err_size)
+{
+    switch (cfg->airfoil) {
+    case AIRFOIL_NACA4: return airfoil_naca4(af, cfg->naca4);
+    case AIRFOIL_FILE: return airfoil_load_selig(af, cfg->airfoil_path, err, err_size);
+    case AIRFOIL_FLAT:
+    default: airfoil_flat(af); return 0;
+    }
+}
+
 double span_prop_at(span_prop_t p, double eta)
 {
     return p.root + (p.tip - p.root) * eta;

@@ -75,4 +75,8 @@ typedef struct {
  */
 int wing_config_load(const char *path, wing_config_t *cfg, char *err, size_t err_size);
 
+struct airfoil_s;
+/* The camber line cfg names (flat, NACA 4-digit or its Selig file); 0, or -1 with a message in err. */
+int wing_config_airfoil(const wing_config_t *cfg, struct airfoil_s *af, char *err, size_t err_size);
+
 #endif

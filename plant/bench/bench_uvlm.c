@@ -37,7 +37,7 @@ static int bench(const char *config, int scale_c, int scale_s, const char *label
     cfg.chordwise_panels *= scale_c;
     cfg.spanwise_panels *= scale_s;
     airfoil_t af;
-    if (airfoil_load_selig(&af, cfg.airfoil_path, err, sizeof err) != 0) {
+    if (wing_config_airfoil(&cfg, &af, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return 2;
     }

@@ -111,7 +111,7 @@ static void long_run(void)
     airfoil_t af;
     uvlm_t *u;
     if (wing_config_load("plant/configs/hale.ini", &c, err, sizeof err) != 0 ||
-        airfoil_load_selig(&af, c.airfoil_path, err, sizeof err) != 0 ||
+        wing_config_airfoil(&c, &af, err, sizeof err) != 0 ||
         uvlm_create(&c, &af, (size_t)(c.wake_chords * c.chordwise_panels), &u, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         failures++;
