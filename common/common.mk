@@ -7,6 +7,8 @@ COMMON_HOST_SRC := common/sf_socketcan.c common/sf_canlog.c common/sf_dbc.c
 COMMON_SRC      := $(COMMON_CORE_SRC) $(COMMON_HOST_SRC)
 
 COMMON_OBJ       := $(COMMON_SRC:%.c=$(BUILD)/%.o)
+COMMON_CORE_OBJ     := $(COMMON_CORE_SRC:%.c=$(BUILD)/%.o)
+COMMON_CORE_SAN_OBJ := $(COMMON_CORE_SRC:%.c=$(BUILD)/san/%.o)
 COMMON_SAN_OBJ   := $(COMMON_SRC:%.c=$(BUILD)/san/%.o)
 COMMON_UBSAN_OBJ := $(COMMON_SRC:%.c=$(BUILD)/ubsan/%.o)
 

@@ -86,14 +86,17 @@
     S(T, f_flutter_mhz, f_flutter, 16, 16, 0, 1, -3, "Hz", 0, 65535, "Tracked flutter frequency")             \
     S(T, wc_mrad_s, wc, 32, 16, 0, 2, -3, "rad/s", 0, 131070, "Controller frequency in use")           \
     S(T, tracking_valid, tracking_valid, 48, 1, 0, 1, 0, "", 0, 1, "1 once the tracker has accepted a period")     \
-    S(T, clamped, clamped, 49, 1, 0, 1, 0, "", 0, 1, "1 when V was clamped in the last step")
+    S(T, clamped, clamped, 49, 1, 0, 1, 0, "", 0, 1, "1 when V was clamped in the last step")      \
+    S(T, failsafe_entries, failsafe_entries, 50, 6, 0, 1, 0, "", 0, 63, "Entries into FAILSAFE, any cause")      \
+    S(T, band_rejects, band_rejects, 56, 8, 0, 1, 0, "", 0, 255, "Measured periods outside the flutter band")
 
 #define SF_SIGNALS_CTRL_FAULTS(S, T)                                                               \
     S(T, crc_errors, crc_errors, 16, 8, 0, 1, 0, "", 0, 255, "Frames rejected for CRC")                        \
     S(T, seq_errors, seq_errors, 24, 8, 0, 1, 0, "", 0, 255, "Frames rejected for a repeated or jumped counter") \
     S(T, stale_events, stale_events, 32, 8, 0, 1, 0, "", 0, 255, "Entries into FAILSAFE for stale input")        \
     S(T, rejected_cmds, rejected_cmds, 40, 8, 0, 1, 0, "", 0, 255, "CTRL_MODE frames rejected (bounds, range)")   \
-    S(T, clamp_steps, clamp_steps, 48, 16, 0, 1, 0, "", 0, 65535, "Steps with V clamped to V_max")
+    S(T, format_errors, format_errors, 48, 8, 0, 1, 0, "", 0, 255, "WING_SENSE rejected for DLC or range")       \
+    S(T, clamp_steps, clamp_steps, 56, 8, 0, 1, 0, "", 0, 255, "Steps with V clamped to V_max")
 
 #define SF_SIGNALS_PLANT_HB(S, T)                                                                  \
     S(T, state, state, 12, 4, 0, 1, 0, "", 0, 3, "0 INIT, 1 RUNNING, 2 STOPPING, 3 FAULT")                \

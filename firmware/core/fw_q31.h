@@ -28,6 +28,7 @@ typedef int32_t fw_q31_t;
 #define FW_Q31_HALF_LSB (INT64_C(1) << 30)
 
 _Static_assert((INT64_C(-3) >> 1) == INT64_C(-2), "fw_q31 needs arithmetic right shifts");
+_Static_assert((INT32_C(-3) >> 1) == INT32_C(-2), "fw_q31 needs arithmetic right shifts");
 
 /* Saturate a 64-bit value to the Q31 range. */
 static inline fw_q31_t fw_q31_sat(int64_t x)

@@ -1,0 +1,242 @@
+#include "fw_app.h"
+
+#include <stddef.h>
+
+_Static_assert((int)FW_CTL_OFF == SF_MODE_OFF && (int)FW_CTL_FIXED == SF_MODE_FIXED &&
+                   (int)FW_CTL_TRACKING == SF_MODE_TRACKING && (int)FW_CTL_FAILSAFE == SF_MODE_FAILSAFE,
+               "controller modes are the bus's modes");
+
+#define FW_APP_STEP_MODULO 4096u
+#define FW_APP_STEP_MAX_ADVANCE 15u
+#define FW_APP_TELEMETRY_MIN_US 10000u
+#define FW_APP_TELEMETRY_MAX_US 10000000u
+#define FW_APP_F_MAX_MHZ 65535u
+#define FW_APP_WC_MAX_MRAD_S 131070u
+
+static void count(uint32_t *counter)
+{
+    if (*counter < UINT32_MAX) {
+        (*counter)++;
+    }
+}
+
+/* true once `deadline` is reached on the wrapping microsecond clock */
+static bool due(uint32_t now_us, uint32_t deadline_us)
+{
+    return (now_us - deadline_us) < (UINT32_C(1) << 31);
+}
+
+fw_app_status_t fw_app_init(fw_app_t *self, const fw_app_cfg_t *cfg, uint32_t now_us)
+{
+    if (self == NULL || cfg == NULL || cfg->stale_periods < 2u || cfg->error_streak_max < 1u ||
+        cfg->sense_max_delta < 1u || cfg->sense_max_delta > FW_APP_STEP_MAX_ADVANCE ||
+        cfg->telemetry_us < FW_APP_TELEMETRY_MIN_US || cfg->telemetry_us > FW_APP_TELEMETRY_MAX_US) {
+        return FW_APP_ERR_ARG;
+    }
+    fw_ctl_t ctl;
+    if (fw_ctl_init(&ctl, &cfg->ctl) != FW_CTL_OK) {
+        return FW_APP_ERR_ARG;
+    }
+    *self = (fw_app_t){0};
+    self->ctl = ctl;
+    /* CTRL_MODE comes from an operator, whose frames may be far apart: any advance is accepted */
+    if (sf_seq_init(&self->sense_seq, cfg->sense_max_delta) != SF_OK ||
+        sf_seq_init(&self->mode_seq, SF_ALIVE_MODULO - 1u) != SF_OK) {
+        return FW_APP_ERR_ARG;
+    }
+    self->dt_us = cfg->ctl.tracker.dt_us;
+    self->stale_us = (uint32_t)cfg->stale_periods * self->dt_us;
+    self->telemetry_us = cfg->telemetry_us;
+    self->error_streak_max = cfg->error_streak_max;
+    self->last_sense_us = now_us;
+    self->next_telemetry_us = now_us;
+    self->next_idle_cmd_us = now_us;
+    self->last_poll_us = now_us;
+    return FW_APP_OK;
+}
+
+static void send(fw_app_t *self, sf_msg_t msg, const void *values, fw_app_tx_t *tx)
+{
+    if (tx->count >= FW_APP_TX_MAX) {
+        return; /* cannot happen: no call queues more than FW_APP_TX_MAX frames */
+    }
+    /* a saturated field still makes a valid frame; only a caller bug (SF_ERR_ARG) sends nothing */
+    if (sf_pack(msg, values, self->alive[msg], &tx->frame[tx->count]) < 0) {
+        return;
+    }
+    self->alive[msg] = (uint8_t)((self->alive[msg] + 1u) % SF_ALIVE_MODULO);
+    tx->count++;
+}
+
+static void send_cmd(fw_app_t *self, int32_t v_uv, fw_app_tx_t *tx)
+{
+    const sf_ctrl_cmd_t cmd = {
+        .mode = (int32_t)self->ctl.mode,
+        .step = (int32_t)self->last_step,
+        .clamped = self->ctl.clamped ? 1 : 0,
+        .v_uv = v_uv,
+    };
+    send(self, SF_MSG_CTRL_CMD, &cmd, tx);
+    self->last_v_sent_uv = v_uv;
+}
+
+static void enter_failsafe(fw_app_t *self, uint32_t now_us)
+{
+    if (self->ctl.mode == FW_CTL_FIXED || self->ctl.mode == FW_CTL_TRACKING) {
+        fw_ctl_failsafe(&self->ctl, now_us);
+        count(&self->counts.failsafe_entries);
+        self->next_idle_cmd_us = now_us;
+    }
+}
+
+static void on_bad_sense(fw_app_t *self, sf_status_t status, uint32_t now_us)
+{
+    if (status == SF_ERR_CRC) {
+        count(&self->counts.crc_errors);
+    } else if (status == SF_ERR_REPEAT || status == SF_ERR_JUMP) {
+        count(&self->counts.seq_errors);
+    } else {
+        count(&self->counts.format_errors);
+    }
+    if (self->error_streak < UINT8_MAX) {
+        self->error_streak++;
+    }
+    if (self->error_streak >= self->error_streak_max) {
+        enter_failsafe(self, now_us);
+    }
+}
+
+static void on_sense(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, fw_app_tx_t *tx)
+{
+    sf_wing_sense_t sense;
+    const sf_status_t status = sf_unpack_frame(SF_MSG_WING_SENSE, frame, &self->sense_seq, &sense);
+    if (status != SF_OK) {
+        on_bad_sense(self, status, now_us);
+        return;
+    }
+    self->error_streak = 0u;
+    self->last_sense_us = now_us;
+    const uint32_t step = (uint32_t)sense.step;
+    uint32_t d = self->have_step ? (step - self->last_step) % FW_APP_STEP_MODULO : 1u;
+    if (d > FW_APP_STEP_MAX_ADVANCE) {
+        count(&self->counts.seq_errors);
+        d = 1u; /* the plant restarted or many frames were lost: re-synchronise */
+    }
+    self->have_step = true;
+    self->last_step = step;
+    const int32_t v_uv = (d == 0u) ? fw_ctl_v_uv(&self->ctl)
+                                   : fw_ctl_step(&self->ctl, sense.y2_urad, sense.y2dot_urad_s, d, now_us);
+    send_cmd(self, v_uv, tx);
+}
+
+static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
+{
+    sf_ctrl_mode_t request;
+    const sf_status_t status = sf_unpack_frame(SF_MSG_CTRL_MODE, frame, &self->mode_seq, &request);
+    if (status == SF_ERR_CRC) {
+        count(&self->counts.crc_errors);
+        return;
+    }
+    if (status == SF_ERR_REPEAT || status == SF_ERR_JUMP) {
+        count(&self->counts.seq_errors);
+        return;
+    }
+    if (status != SF_OK) {
+        count(&self->counts.rejected_cmds);
+        return;
+    }
+    const fw_ctl_gains_t gains = {
+        .wc_fixed_mrad_s = (uint32_t)request.wc_fixed_mrad_s, /* the table bounds these to >= 0 */
+        .mu_c_milli_s = (uint32_t)request.mu_c_milli_s,
+        .k3_centi_rad = request.k3_centi_rad,
+    };
+    if (fw_ctl_set_gains(&self->ctl, &gains) != FW_CTL_OK) {
+        count(&self->counts.rejected_cmds);
+        return;
+    }
+    const bool was_active = self->ctl.mode == FW_CTL_FIXED || self->ctl.mode == FW_CTL_TRACKING;
+    /* the table bounds mode to 0..2, all of which set_mode takes */
+    if (fw_ctl_set_mode(&self->ctl, (fw_ctl_mode_t)request.mode, now_us) != FW_CTL_OK) {
+        count(&self->counts.rejected_cmds);
+        return;
+    }
+    if (!was_active) {
+        self->last_sense_us = now_us; /* the stale clock starts at arming */
+        self->error_streak = 0u;
+    }
+}
+
+void fw_app_on_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, fw_app_tx_t *tx)
+{
+    tx->count = 0u;
+    if (frame->id == SF_ID_WING_SENSE) {
+        on_sense(self, frame, now_us, tx);
+    } else if (frame->id == SF_ID_CTRL_MODE) {
+        on_mode(self, frame, now_us);
+    } else {
+        count(&self->counts.ignored_frames);
+    }
+}
+
+static uint32_t at_most(uint32_t value, uint32_t limit)
+{
+    return (value > limit) ? limit : value;
+}
+
+static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
+{
+    const fw_app_counts_t *c = &self->counts;
+    const sf_ctrl_status_t status = {
+        .mode = (int32_t)self->ctl.mode,
+        .f_flutter_mhz = (int32_t)at_most(fw_ctl_f_flutter_mhz(&self->ctl), FW_APP_F_MAX_MHZ),
+        .wc_mrad_s = (int32_t)at_most(fw_ctl_wc_mrad_s(&self->ctl), FW_APP_WC_MAX_MRAD_S),
+        .tracking_valid = fw_zc_valid(&self->ctl.zc) ? 1 : 0,
+        .clamped = self->ctl.clamped ? 1 : 0,
+        .failsafe_entries = (int32_t)(c->failsafe_entries % 64u),
+        .band_rejects = (int32_t)(self->ctl.zc.rejected % 256u),
+    };
+    const sf_ctrl_faults_t faults = {
+        .crc_errors = (int32_t)(c->crc_errors % 256u),
+        .seq_errors = (int32_t)(c->seq_errors % 256u),
+        .stale_events = (int32_t)(c->stale_events % 256u),
+        .rejected_cmds = (int32_t)(c->rejected_cmds % 256u),
+        .format_errors = (int32_t)(c->format_errors % 256u),
+        .clamp_steps = (int32_t)(self->ctl.clamp_steps % 256u),
+    };
+    const sf_fw_hb_t heartbeat = {
+        .state = SF_NODE_RUNNING,
+        .uptime_ms = (int32_t)at_most(self->uptime_ms, (uint32_t)INT32_MAX),
+    };
+    send(self, SF_MSG_CTRL_STATUS, &status, tx);
+    send(self, SF_MSG_CTRL_FAULTS, &faults, tx);
+    send(self, SF_MSG_FW_HB, &heartbeat, tx);
+}
+
+void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx)
+{
+    tx->count = 0u;
+    const uint32_t since_poll_us = now_us - self->last_poll_us;
+    self->last_poll_us = now_us;
+    self->uptime_rem_us += since_poll_us % 1000u;
+    self->uptime_ms += since_poll_us / 1000u + self->uptime_rem_us / 1000u;
+    self->uptime_rem_us %= 1000u;
+
+    const bool stale = (now_us - self->last_sense_us) > self->stale_us;
+    if (stale) {
+        self->last_sense_us = now_us - self->stale_us - 1u; /* stays stale however long, never wraps back */
+    }
+    if (stale && (self->ctl.mode == FW_CTL_FIXED || self->ctl.mode == FW_CTL_TRACKING)) {
+        count(&self->counts.stale_events);
+        enter_failsafe(self, now_us);
+    }
+    /* no sample to answer: keep the actuator informed until V has reached 0 */
+    if (stale && (fw_ctl_output_live(&self->ctl) || self->last_v_sent_uv != 0) &&
+        due(now_us, self->next_idle_cmd_us)) {
+        send_cmd(self, fw_ctl_idle(&self->ctl, now_us), tx);
+        self->next_idle_cmd_us = now_us + self->dt_us;
+    }
+    if (due(now_us, self->next_telemetry_us)) {
+        send_telemetry(self, tx);
+        self->next_telemetry_us = now_us + self->telemetry_us;
+    }
+}

@@ -1,0 +1,100 @@
+/*
+ * fw_app - the firmware's application: CAN frames in, CAN frames out,
+ * around the controller (fw_ctl), with the supervisor's rules.
+ *
+ * Reactive and portable: the port calls fw_app_on_frame() for every frame
+ * it receives and fw_app_poll() at least every millisecond, passing the
+ * time; each call fills a caller-owned buffer with the frames to send.
+ * Nothing here blocks, reads a clock or allocates.
+ *
+ * Frames handled (common/sf_msg_table.h):
+ *   WING_SENSE  one controller step; answered by one CTRL_CMD carrying the
+ *               same step number.  The step counter's advance d (1..15)
+ *               is the sample period in nominal periods; d = 0 (the same
+ *               step again) is answered without stepping; a larger jump
+ *               re-synchronises with d = 1 and counts a sequence error.
+ *   CTRL_MODE   mode and gains; applied only when the frame is valid and
+ *               the gains lie inside the configured bounds, else counted
+ *               (rejected_cmds) and nothing changes.  Any valid CTRL_MODE
+ *               re-arms from FAILSAFE.
+ *   other IDs   ignored and counted.
+ * Sent: CTRL_CMD (per WING_SENSE; while the inputs are stale, every dt
+ * until the failsafe fade reaches 0), and every telemetry period
+ * CTRL_STATUS, CTRL_FAULTS and FW_HB.
+ *
+ * Supervisor: FAILSAFE (V fades to 0 within the configured time, then
+ * stays 0 until a valid CTRL_MODE) is entered from FIXED or TRACKING when
+ *   - no valid WING_SENSE arrived for stale_periods nominal periods, or
+ *   - error_streak_max WING_SENSE frames in a row were bad (CRC, counter,
+ *     DLC, range).
+ * Counters are free-running (saturating here, wrapping at their width on
+ * the bus).
+ *
+ * Work per call: bounded by one controller step, one unpack and four packs.
+ */
+#ifndef FW_APP_H
+#define FW_APP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fw_ctl.h"
+#include "sf_proto.h"
+
+#define FW_APP_TX_MAX 4u
+
+/* Frames for the port to send, in order. */
+typedef struct {
+    sf_frame_t frame[FW_APP_TX_MAX];
+    uint8_t count;
+} fw_app_tx_t;
+
+typedef struct {
+    fw_ctl_cfg_t ctl;
+    uint8_t stale_periods;     /* 2..255 nominal periods without a valid WING_SENSE */
+    uint8_t error_streak_max;  /* 1..255 bad WING_SENSE frames in a row */
+    uint8_t sense_max_delta;   /* 1..15: WING_SENSE alive-counter advance accepted */
+    uint32_t telemetry_us;     /* 10 000..10 000 000 us */
+} fw_app_cfg_t;
+
+typedef enum {
+    FW_APP_OK = 0,
+    FW_APP_ERR_ARG = -1,       /* NULL or a configuration value out of range */
+} fw_app_status_t;
+
+typedef struct {
+    uint32_t crc_errors;       /* frames with a wrong CRC */
+    uint32_t seq_errors;       /* repeated or jumped alive counters, step jumps */
+    uint32_t format_errors;    /* WING_SENSE with a wrong DLC or a field out of range */
+    uint32_t rejected_cmds;    /* CTRL_MODE not applied: DLC, range, gain bounds */
+    uint32_t stale_events;     /* FAILSAFE entries for stale input */
+    uint32_t failsafe_entries; /* all FAILSAFE entries */
+    uint32_t ignored_frames;   /* IDs the firmware does not take */
+} fw_app_counts_t;
+
+typedef struct {
+    fw_ctl_t ctl;
+    fw_app_counts_t counts;
+    sf_seq_t sense_seq, mode_seq;
+    uint8_t alive[SF_MSG_COUNT];   /* next alive counter of each message sent */
+    uint32_t stale_us, telemetry_us, dt_us;
+    uint8_t error_streak_max, error_streak;
+    bool have_step;
+    uint32_t last_step;            /* 0..4095 */
+    uint32_t last_sense_us;        /* last valid WING_SENSE, or the arming time */
+    uint32_t next_telemetry_us;
+    uint32_t next_idle_cmd_us;     /* next CTRL_CMD while the inputs are stale */
+    int32_t last_v_sent_uv;
+    uint32_t last_poll_us, uptime_ms, uptime_rem_us;
+} fw_app_t;
+
+/* Check cfg, start in OFF with the default gains; the first telemetry is due at once. */
+FW_CHECK_RESULT fw_app_status_t fw_app_init(fw_app_t *self, const fw_app_cfg_t *cfg, uint32_t now_us);
+
+/* Handle one received frame; tx is reset, then filled with the replies. */
+void fw_app_on_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, fw_app_tx_t *tx);
+
+/* Time-driven work (stale input, failsafe commands, telemetry); tx as above. */
+void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx);
+
+#endif

@@ -1,0 +1,158 @@
+/*
+ * fw_ctl - the saturation controller: Eq. (18) driven by the tracked (or a
+ * fixed) frequency, with its modes.
+ *
+ *     Vddot + mu_c Vdot + wc^2 V = K3 y2dot Vdot        (physical time)
+ *
+ * One fw_ctl_step() per sensor sample.  The sample period is d * dt: dt the
+ * configured nominal period, d the number of plant steps the sample
+ * advanced (1, or more after lost frames).  The oscillator (fw_osc) takes
+ * theta = wc d dt and g = d dt (K3 y2dot - mu_c).
+ *
+ * Modes:
+ *   OFF       V = 0; the tracker still runs, so it is warm when control starts.
+ *   FIXED     wc from the gains (reproduces the paper's Fig. 5 beating).
+ *   TRACKING  wc = pi / (tracked flutter period): half the flutter angular
+ *             frequency (Fig. 6); the configured default before the tracker
+ *             is valid.
+ *   FAILSAFE  V ramps linearly to 0 within fade_us, then stays 0 until a
+ *             new mode is set (fw_ctl_set_mode re-arms).
+ * Entering FIXED or TRACKING from rest seeds V with v0 (V = 0 is an
+ * equilibrium of Eq. 18: control would never start), or with the value V
+ * is still fading from when that is larger.  Leaving an active mode for OFF
+ * fades like FAILSAFE.  Switching FIXED <-> TRACKING keeps the state and
+ * slews wc at the configured rate: no step in V or in its frequency.
+ *
+ * Sign convention for K3: energy flows from the flutter mode into the
+ * controller only when K3 has the sign of alpha_2 K1 K2 (alpha_2: the
+ * actuator torque's projection on mode 2, Eq. 14; K1, K2: Eq. 10).  With
+ * the other sign the coupling pumps the flutter and V runs to its clamp;
+ * tests/firmware/test_fw_ctl.c shows both on a reference model.  The
+ * firmware cannot know alpha_2, so the configured K3 bounds carry the sign
+ * (a one-signed interval rejects a K3 of the wrong sign).
+ *
+ * V is clamped to |V| <= v_max (configure it where K2 V_max^2 ~ 2, past
+ * which tanh saturates and V could run away); clamping is normal operation,
+ * reported and counted, not a fault.
+ *
+ * Formats and scaling: V in Q31 of v_max; theta, g in Q31 (fw_osc).  The
+ * physical gains arrive as integers (mrad/s, milli 1/s, centi 1/rad, as on
+ * the bus) and become fw_scale factors when they are set:
+ *   theta_fixed = wc dt 2^31 / 1e9        mu_t = mu_c dt 2^31 / 1e9
+ *   g_K3 = y2dot_urad_s * (K3_centi dt_us 2^31 / 1e14)
+ * so the step does three multiplies and no division.  The slew limit per
+ * sample is rate dt^2 2^31 / 1e15 in Q31 of theta.  d multiplies theta and
+ * g with saturation (theta stays below 1 as fw_osc requires).
+ *
+ * Time: now_us is a free-running microsecond clock from the caller
+ * (uint32_t, wraps after 71 min; differences are taken modulo 2^32, so fades
+ * shorter than 35 min are measured right).  fw_ctl never reads a clock.
+ * No heap, no recursion; every call does a bounded amount of work.
+ */
+#ifndef FW_CTL_H
+#define FW_CTL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fw_osc.h"
+#include "fw_q31.h"
+#include "fw_scale.h"
+#include "fw_zc.h"
+
+typedef enum {
+    FW_CTL_OFF = 0,
+    FW_CTL_FIXED = 1,
+    FW_CTL_TRACKING = 2,
+    FW_CTL_FAILSAFE = 3,
+} fw_ctl_mode_t;
+
+typedef enum {
+    FW_CTL_OK = 0,
+    FW_CTL_ERR_ARG = -1,       /* NULL, a bad mode, or a configuration value out of range */
+    FW_CTL_ERR_BOUNDS = -2,    /* gains outside the configured bounds: nothing changed */
+} fw_ctl_status_t;
+
+/* The controller's gains, in the bus's integer units. */
+typedef struct {
+    uint32_t wc_fixed_mrad_s;  /* wc in FIXED mode, mrad/s */
+    uint32_t mu_c_milli_s;     /* mu_c, 10^-3 1/s */
+    int32_t k3_centi_rad;      /* K3, 10^-2 1/rad (signed: see the convention above) */
+} fw_ctl_gains_t;
+
+typedef struct {
+    fw_zc_cfg_t tracker;           /* band, default, hysteresis; tracker.dt_us is the sample period */
+    int32_t v_max_uv;              /* V_max: full scale and clamp, 1..1e8 uV */
+    int32_t v0_uv;                 /* seed on entering an active mode, 1..v_max_uv */
+    uint32_t wc_rate_mrad_s2;      /* slew limit on wc, 1..1e7 mrad/s^2 */
+    uint32_t fade_us;              /* V ramps to 0 in this time (OFF, FAILSAFE), 1e3..1e8 us */
+    fw_ctl_gains_t gains_min;      /* CTRL_MODE gains accepted inside [min, max], each field */
+    fw_ctl_gains_t gains_max;      /* wc_fixed_max dt < pi/4 rad; |K3| <= 32767 */
+    fw_ctl_gains_t gains_default;  /* in force until set_gains; inside the bounds */
+} fw_ctl_cfg_t;
+
+typedef struct {
+    fw_zc_t zc;
+    fw_osc_t osc;
+    fw_ctl_mode_t mode;
+    /* from the configuration */
+    uint16_t dt_us;
+    int32_t v_max_uv;
+    fw_q31_t v0_q31;               /* seed, Q31 of v_max */
+    fw_q31_t slew_q31;             /* largest change of theta per sample */
+    uint32_t fade_us;
+    fw_scale_t q31_per_milli;      /* Q31 of (x dt) per 10^-3 unit/s: dt 2^31 / 1e9 */
+    fw_scale_t fade_q31_per_us;    /* 2^31 / fade_us */
+    fw_scale_t wc_mrad_s_per_q31;  /* 1e9 / (dt 2^31): theta back to wc for telemetry */
+    fw_scale_t f_mhz_per_q31;      /* 1e9 / (pi dt 2^31): theta to the flutter frequency */
+    fw_ctl_gains_t gains_min, gains_max;
+    /* the gains in force, with their factors */
+    fw_ctl_gains_t gains;
+    fw_q31_t theta_fixed_q31;      /* wc_fixed dt */
+    fw_q31_t mu_t_q31;             /* mu_c dt */
+    fw_scale_t k3_t;               /* Q31 of g per urad/s of y2dot: K3 dt 2^31 / 1e14 */
+    /* running state */
+    fw_q31_t theta_q31;            /* wc dt in use (slewed toward the target) */
+    fw_q31_t v_q31;                /* the output V, Q31 of v_max */
+    bool clamped;                  /* the last step clamped V to v_max */
+    bool fading;
+    fw_q31_t fade_from_q31;        /* V when the fade began */
+    uint32_t fade_start_us;
+    uint32_t clamp_steps;          /* steps with V clamped, saturating */
+} fw_ctl_t;
+
+/* Check every cfg value, then start in OFF with the default gains. */
+FW_CHECK_RESULT fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg);
+
+/* New gains, applied from the next step; FW_CTL_ERR_BOUNDS leaves everything as it was. */
+FW_CHECK_RESULT fw_ctl_status_t fw_ctl_set_gains(fw_ctl_t *self, const fw_ctl_gains_t *gains);
+
+/* OFF, FIXED or TRACKING (FAILSAFE only through fw_ctl_failsafe); re-arms from FAILSAFE. */
+FW_CHECK_RESULT fw_ctl_status_t fw_ctl_set_mode(fw_ctl_t *self, fw_ctl_mode_t mode, uint32_t now_us);
+
+/* Enter FAILSAFE: V fades to 0 within fade_us from now_us. */
+void fw_ctl_failsafe(fw_ctl_t *self, uint32_t now_us);
+
+/*
+ * One sample: y2 (urad, |.| <= 1e6), y2dot (urad/s), d_samples (1..15: plant
+ * steps since the last sample).  Returns V in uV.  Constant work.
+ */
+int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint32_t d_samples,
+                    uint32_t now_us);
+
+/* Advance a fade without a sample (inputs stale); returns V in uV. */
+int32_t fw_ctl_idle(fw_ctl_t *self, uint32_t now_us);
+
+/* The output V, uV. */
+int32_t fw_ctl_v_uv(const fw_ctl_t *self);
+
+/* wc in use (0 when no active mode), mrad/s. */
+uint32_t fw_ctl_wc_mrad_s(const fw_ctl_t *self);
+
+/* The tracked flutter frequency (the default until valid), mHz. */
+uint32_t fw_ctl_f_flutter_mhz(const fw_ctl_t *self);
+
+/* true while V is not at rest: fading toward 0 or an active mode. */
+bool fw_ctl_output_live(const fw_ctl_t *self);
+
+#endif

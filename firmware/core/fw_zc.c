@@ -1,0 +1,220 @@
+#include "fw_zc.h"
+
+#include <stddef.h>
+
+#define FW_ZC_Y_MAX_URAD 1000000
+#define FW_ZC_D_MAX 4095u
+#define FW_ZC_ONE_Q16 (UINT32_C(1) << 16)
+#define FW_ZC_PERIOD_MIN_SAMPLES 4u
+#define FW_ZC_PERIOD_MAX_SAMPLES 1024u
+#define FW_ZC_PI_Q30 UINT32_C(3373259426) /* pi * 2^30, rounded */
+#define FW_ZC_LEVEL_LIMIT (INT32_C(1) << 15)
+#define FW_ZC_MEAN_SHIFT_MIN 1u
+#define FW_ZC_MEAN_SHIFT_MAX 9u
+
+/* 2^16 * 1e9 / (f dt): the period of f_mhz in samples of dt_us, Q16.16 (64-bit, init only). */
+static uint64_t period_q16_of(uint32_t f_mhz, uint16_t dt_us)
+{
+    return ((UINT64_C(1000000000) << 16) + (uint64_t)f_mhz * dt_us / 2u) / ((uint64_t)f_mhz * dt_us);
+}
+
+/*
+ * pi / P in Q31 = floor(pi 2^47 / P_q16), by long division in 32-bit steps:
+ * pi 2^30 / P, then 17 more quotient bits in chunks of 6 (the remainder is
+ * below P < 2^26, so remainder << 6 fits 32 bits).  Four UDIVs, exact.
+ */
+static fw_q31_t theta_of(uint32_t period_q16)
+{
+    uint32_t quotient = FW_ZC_PI_Q30 / period_q16;
+    uint32_t remainder = FW_ZC_PI_Q30 % period_q16;
+    const uint8_t chunks[3] = {6u, 6u, 5u};
+    for (uint8_t i = 0u; i < 3u; i++) {
+        const uint32_t shifted = remainder << chunks[i];
+        quotient = (quotient << chunks[i]) + shifted / period_q16;
+        remainder = shifted % period_q16;
+    }
+    if (remainder >= period_q16 - remainder) {
+        quotient++; /* round to nearest */
+    }
+    return (fw_q31_t)quotient;
+}
+
+/* Mean time constant 2^k with 2^k in (P/2, P]: k = floor(log2 P). */
+static uint8_t mean_shift_of(uint32_t period_q16)
+{
+    uint32_t samples = period_q16 >> 16;
+    uint8_t log2 = 0u;
+    while (samples > 1u && log2 < 31u) {
+        samples >>= 1u;
+        log2++;
+    }
+    uint8_t k = log2;
+    if (k < FW_ZC_MEAN_SHIFT_MIN) {
+        k = FW_ZC_MEAN_SHIFT_MIN;
+    }
+    return (k > FW_ZC_MEAN_SHIFT_MAX) ? (uint8_t)FW_ZC_MEAN_SHIFT_MAX : k;
+}
+
+static void set_period(fw_zc_t *self, uint32_t period_q16)
+{
+    self->period_q16 = period_q16;
+    self->theta_q31 = theta_of(period_q16);
+    self->mean_shift = mean_shift_of(period_q16);
+}
+
+fw_zc_status_t fw_zc_init(fw_zc_t *self, const fw_zc_cfg_t *cfg)
+{
+    if (self == NULL || cfg == NULL || cfg->dt_us < 100u || cfg->f_min_mhz == 0u ||
+        cfg->f_min_mhz >= cfg->f_max_mhz || cfg->f_default_mhz < cfg->f_min_mhz ||
+        cfg->f_default_mhz > cfg->f_max_mhz || cfg->hyst_min_urad <= 0 ||
+        cfg->hyst_min_urad > FW_ZC_Y_MAX_URAD || cfg->hyst_shift < 1u || cfg->hyst_shift > 6u) {
+        return FW_ZC_ERR_ARG;
+    }
+    const uint64_t period_min = period_q16_of(cfg->f_max_mhz, cfg->dt_us);
+    const uint64_t period_max = period_q16_of(cfg->f_min_mhz, cfg->dt_us);
+    if (period_min < ((uint64_t)FW_ZC_PERIOD_MIN_SAMPLES << 16) ||
+        period_max > ((uint64_t)FW_ZC_PERIOD_MAX_SAMPLES << 16)) {
+        return FW_ZC_ERR_ARG; /* the band must span 4..1024 samples a period */
+    }
+    *self = (fw_zc_t){0};
+    self->period_min_q16 = (uint32_t)period_min;
+    self->period_max_q16 = (uint32_t)period_max;
+    self->hyst_min_q8 = cfg->hyst_min_urad * 256;
+    self->hyst_shift = cfg->hyst_shift;
+    self->threshold_q8 = self->hyst_min_q8;
+    set_period(self, (uint32_t)period_q16_of(cfg->f_default_mhz, cfg->dt_us));
+    return FW_ZC_OK;
+}
+
+static uint32_t add_sat_u32(uint32_t a, uint32_t b)
+{
+    return (a > UINT32_MAX - b) ? UINT32_MAX : a + b;
+}
+
+/* Sorted copy of the window, then the mean of all but its two extremes. */
+static uint32_t trimmed_mean(const fw_zc_t *self)
+{
+    uint32_t sorted[FW_ZC_WINDOW];
+    const uint8_t n = self->window_count;
+    for (uint8_t i = 0u; i < n; i++) {
+        const uint32_t value = self->window_q16[i];
+        uint8_t j = i;
+        while (j > 0u && sorted[j - 1u] > value) {
+            sorted[j] = sorted[j - 1u];
+            j--;
+        }
+        sorted[j] = value;
+    }
+    uint32_t sum = 0u; /* <= 3 * 2^26: periods are at most 1024 samples */
+    for (uint8_t i = 1u; i + 1u < n; i++) {
+        sum += sorted[i];
+    }
+    const uint32_t kept = (uint32_t)n - 2u;
+    return (sum + kept / 2u) / kept;
+}
+
+static bool on_period(fw_zc_t *self, uint32_t period_q16)
+{
+    if (period_q16 < self->period_min_q16 || period_q16 > self->period_max_q16) {
+        self->rejected = add_sat_u32(self->rejected, 1u);
+        return false;
+    }
+    self->accepted = add_sat_u32(self->accepted, 1u);
+    self->window_q16[self->window_head] = period_q16;
+    self->window_head = (uint8_t)((self->window_head + 1u) % FW_ZC_WINDOW);
+    if (self->window_count < FW_ZC_WINDOW) {
+        self->window_count++;
+    }
+    if (self->window_count < FW_ZC_MIN_PERIODS) {
+        return false;
+    }
+    set_period(self, trimmed_mean(self));
+    self->valid = true;
+    return true;
+}
+
+/* Fraction of the way from prev (< 0) to x (>= 0) where the line crosses 0, Q16. */
+static uint32_t crossing_fraction_q16(int32_t prev_q8, int32_t x_q8)
+{
+    uint32_t num = (uint32_t)(-(int64_t)prev_q8);
+    uint32_t den = (uint32_t)((int64_t)x_q8 - (int64_t)prev_q8); /* >= num > 0, < 2^31 */
+    while (den >= FW_ZC_ONE_Q16) {
+        den >>= 1u;
+        num >>= 1u;
+    }
+    return ((num << 16) + den / 2u) / den;
+}
+
+/*
+ * How much later a rising edge of this slope (Q8 per sample) crosses a level
+ * delta_q8 higher, in samples Q16.  Both are halved together until
+ * delta 2^16 fits int32_t; a shift larger than 2^15 samples saturates (the
+ * period it corrects is then rejected by the band).
+ */
+static int32_t level_shift_q16(int32_t delta_q8, int32_t slope_q8)
+{
+    int32_t num = delta_q8;
+    int32_t den = slope_q8;
+    while ((num >= FW_ZC_LEVEL_LIMIT || num <= -FW_ZC_LEVEL_LIMIT) && den > 1) {
+        num /= 2;
+        den /= 2;
+    }
+    if (num >= FW_ZC_LEVEL_LIMIT || num <= -FW_ZC_LEVEL_LIMIT) {
+        return (num > 0) ? INT32_MAX : -INT32_MAX;
+    }
+    return (num * 65536) / den;
+}
+
+bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)
+{
+    const int32_t y = (y_urad > FW_ZC_Y_MAX_URAD) ? FW_ZC_Y_MAX_URAD
+                      : (y_urad < -FW_ZC_Y_MAX_URAD) ? -FW_ZC_Y_MAX_URAD : y_urad;
+    const uint32_t d = (d_samples < 1u) ? 1u : (d_samples > FW_ZC_D_MAX) ? FW_ZC_D_MAX : d_samples;
+    const int32_t y_q8 = y * 256;
+    if (!self->primed) {
+        self->mean1_q8 = y_q8;
+        self->mean2_q8 = y_q8;
+        self->prev_q8 = 0;
+        self->primed = true;
+        return false;
+    }
+    self->mean1_q8 += (y_q8 - self->mean1_q8) >> self->mean_shift;
+    self->mean2_q8 += (self->mean1_q8 - self->mean2_q8) >> self->mean_shift;
+    const int32_t x = y_q8 - self->mean2_q8;
+    self->elapsed_q16 = add_sat_u32(self->elapsed_q16, d << 16);
+
+    bool moved = false;
+    if (self->armed && self->prev_q8 < 0 && x >= 0) {
+        const uint32_t after_q16 = d * (FW_ZC_ONE_Q16 - crossing_fraction_q16(self->prev_q8, x));
+        if (self->have_crossing) {
+            /* both ends of the period at today's level: the mean moved since the last crossing */
+            const int64_t period = (int64_t)self->elapsed_q16 - (int64_t)after_q16 -
+                                   (int64_t)level_shift_q16(self->mean2_q8 - self->cross_level_q8,
+                                                            self->cross_slope_q8);
+            moved = on_period(self, (period < 0) ? 0u : (period > (int64_t)UINT32_MAX) ? UINT32_MAX
+                                                                                        : (uint32_t)period);
+        }
+        const int32_t slope_q8 = (int32_t)((uint32_t)(x - self->prev_q8) / d);
+        self->cross_slope_q8 = (slope_q8 < 1) ? 1 : slope_q8;
+        self->cross_level_q8 = self->mean2_q8;
+        self->have_crossing = true;
+        self->elapsed_q16 = after_q16;
+        self->crossings = add_sat_u32(self->crossings, 1u);
+        self->armed = false;
+        const int32_t from_peak = self->peak_q8 >> self->hyst_shift;
+        self->threshold_q8 = (from_peak > self->hyst_min_q8) ? from_peak : self->hyst_min_q8;
+        self->peak_q8 = 0;
+    }
+    const int32_t magnitude = (x < 0) ? -x : x;
+    if (magnitude > self->peak_q8) {
+        self->peak_q8 = magnitude;
+        if (!self->have_crossing && (magnitude >> self->hyst_shift) > self->threshold_q8) {
+            self->threshold_q8 = magnitude >> self->hyst_shift; /* no cycle seen yet: running peak */
+        }
+    }
+    if (!self->armed && x < -self->threshold_q8) {
+        self->armed = true;
+    }
+    self->prev_q8 = x;
+    return moved;
+}

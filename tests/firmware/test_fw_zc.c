@@ -1,0 +1,358 @@
+/*
+ * The zero-crossing frequency tracker (firmware/core/fw_zc) on synthetic
+ * mode-2 signals: non-integer fs/f, 2..30 Hz, DC offsets, noise, harmonics,
+ * decaying and growing amplitude, frequency steps and ramps, lost frames.
+ *
+ * Bars (the firmware issue): five periods after a start or a change the
+ * frequency error is <= 0.1 % noise-free and <= 0.5 % with 1 % noise; 5 %
+ * noise makes no false crossing; with no crossings the default is held.
+ */
+#include "sf_test.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "fw_zc.h"
+
+#define AMP_URAD 5000.0 /* 5 mrad: the paper's flutter LCO amplitude */
+
+/* Deterministic Gaussian noise (LCG + Box-Muller): the same on every machine. */
+static uint64_t rng_state;
+static double uniform(void)
+{
+    rng_state = rng_state * 6364136223846793005ull + 1442695040888963407ull;
+    return ((double)(rng_state >> 11) + 0.5) / 9007199254740992.0;
+}
+static double gaussian(void)
+{
+    return sqrt(-2.0 * log(uniform())) * cos(2.0 * M_PI * uniform());
+}
+
+typedef struct {
+    double f0_hz, f1_hz;      /* frequency before / after t_change (a step), or ramp ends */
+    double t_change_s;        /* step time; < 0: none */
+    double ramp_per_s;        /* relative frequency change per second (ramp) */
+    double dc_urad;
+    double noise;             /* Gaussian sigma, fraction of the amplitude */
+    double growth_per_s;      /* amplitude e^(growth t) */
+    double harmonic2, harmonic3;
+    double fs_hz;
+    double seconds;
+    int lose_every;           /* drop every Nth sample (d = 2 for the next); 0: none */
+} signal_t;
+
+static double frequency_at(const signal_t *s, double t)
+{
+    if (s->t_change_s >= 0.0 && t >= s->t_change_s) {
+        return s->f1_hz;
+    }
+    return s->f0_hz * (1.0 + s->ramp_per_s * t);
+}
+
+/* The hysteresis floor is configured above the sensor noise (4 sigma), as fw_zc.h asks. */
+static fw_zc_cfg_t cfg_for(double fs_hz, double noise_sigma_urad)
+{
+    const fw_zc_cfg_t cfg = {
+        .dt_us = (uint16_t)lround(1e6 / fs_hz),
+        .f_min_mhz = 1500,
+        .f_max_mhz = 35000,
+        .f_default_mhz = 10000,
+        .hyst_min_urad = (int32_t)fmax(100.0, 4.0 * noise_sigma_urad),
+        .hyst_shift = 2,
+    };
+    return cfg;
+}
+
+typedef struct {
+    double worst_error;       /* |f_est / f - 1| after the settling time */
+    uint32_t crossings;
+    uint32_t cycles;          /* upward zero crossings of the clean signal */
+    bool valid;
+} outcome_t;
+
+/*
+ * Run the tracker over the signal; the error is checked from `settle`
+ * periods after the start and after a step.
+ */
+static outcome_t run(const signal_t *s, double settle_periods, fw_zc_t *zc_out)
+{
+    rng_state = 12345u;
+    const fw_zc_cfg_t cfg = cfg_for(s->fs_hz, s->noise * AMP_URAD);
+    const double dt = cfg.dt_us * 1e-6; /* the signal's true sample period is the nominal one */
+    fw_zc_t zc;
+    assert_int_equal(fw_zc_init(&zc, &cfg), FW_ZC_OK);
+    outcome_t out = {0};
+    double phase = 0.3, clean_prev = 0.0;
+    const long steps = lround(s->seconds / dt);
+    uint32_t d = 1;
+    for (long n = 0; n < steps; n++) {
+        const double t = (double)n * dt;
+        const double f = frequency_at(s, t);
+        phase += 2.0 * M_PI * f * dt;
+        const double clean = sin(phase) + s->harmonic2 * sin(2.0 * phase + 0.7) + s->harmonic3 * sin(3.0 * phase);
+        if (n > 0 && clean_prev < 0.0 && clean >= 0.0) {
+            out.cycles++;
+        }
+        clean_prev = clean;
+        if (s->lose_every > 0 && n % s->lose_every == s->lose_every - 1) {
+            d++;
+            continue;
+        }
+        const double y = s->dc_urad + AMP_URAD * exp(s->growth_per_s * t) * (clean + s->noise * gaussian());
+        (void)fw_zc_step(&zc, (int32_t)lround(y), d);
+        d = 1;
+        const double since = (s->t_change_s >= 0.0 && t >= s->t_change_s) ? t - s->t_change_s : t;
+        if (since * f >= settle_periods) {
+            const double f_est = 1e6 * 65536.0 / ((double)fw_zc_period_q16(&zc) * cfg.dt_us);
+            out.worst_error = fmax(out.worst_error, fabs(f_est / f - 1.0));
+            assert_true(fw_zc_valid(&zc));
+        }
+    }
+    out.crossings = zc.crossings;
+    out.valid = fw_zc_valid(&zc);
+    if (zc_out != NULL) {
+        *zc_out = zc;
+    }
+    return out;
+}
+
+static signal_t tone(double f_hz, double fs_hz)
+{
+    const signal_t s = {.f0_hz = f_hz, .f1_hz = f_hz, .t_change_s = -1.0, .dc_urad = 2000.0,
+                        .fs_hz = fs_hz, .seconds = 4.0 + 10.0 / f_hz};
+    return s;
+}
+
+static void test_tones_2_to_30_hz_noise_free(void **state)
+{
+    (void)state;
+    const double freqs[] = {2.0, 3.7, 7.77, 11.0, 17.3, 30.0};
+    const double rates[] = {330.0, 1000.0};
+    for (size_t r = 0; r < 2; r++) {
+        for (size_t i = 0; i < sizeof freqs / sizeof freqs[0]; i++) {
+            const signal_t s = tone(freqs[i], rates[r]);
+            const outcome_t o = run(&s, 5.0, NULL);
+            print_message("zc: %5.2f Hz at %4.0f Hz: worst error %.4f %% after 5 periods\n", freqs[i], rates[r],
+                          100.0 * o.worst_error);
+            assert_true(o.worst_error <= 1e-3);
+        }
+    }
+}
+
+static void test_one_percent_noise(void **state)
+{
+    (void)state;
+    const double freqs[] = {2.0, 11.0, 30.0};
+    for (size_t i = 0; i < 3; i++) {
+        signal_t s = tone(freqs[i], 330.0);
+        s.noise = 0.01;
+        s.seconds = 20.0;
+        const outcome_t o = run(&s, 5.0, NULL);
+        print_message("zc: %5.2f Hz, 1 %% noise: worst error %.4f %%\n", freqs[i], 100.0 * o.worst_error);
+        assert_true(o.worst_error <= 5e-3);
+    }
+}
+
+static void test_harmonics(void **state)
+{
+    (void)state;
+    signal_t s = tone(11.0, 330.0);
+    s.harmonic2 = 0.3;
+    s.harmonic3 = 0.1;
+    const outcome_t o = run(&s, 5.0, NULL);
+    print_message("zc: 11 Hz with 30 %% 2nd and 10 %% 3rd harmonics: worst error %.4f %%\n", 100.0 * o.worst_error);
+    assert_true(o.worst_error <= 1e-3);
+    assert_int_between(o.crossings, o.cycles - 1, o.cycles);
+}
+
+static void test_growing_and_decaying_amplitude(void **state)
+{
+    (void)state;
+    const double rates[] = {0.3, -0.3}; /* e^(+-0.3 t): x2.7 either way over the run */
+    for (size_t i = 0; i < 2; i++) {
+        signal_t s = tone(11.0, 1000.0);
+        s.growth_per_s = rates[i];
+        s.seconds = 3.5;
+        const outcome_t o = run(&s, 5.0, NULL);
+        print_message("zc: 11 Hz, amplitude e^(%+.1f t): worst error %.4f %%\n", rates[i], 100.0 * o.worst_error);
+        assert_true(o.worst_error <= 1e-3);
+    }
+}
+
+static void test_frequency_steps(void **state)
+{
+    (void)state;
+    const double to[] = {12.0, 9.0, 20.0};
+    for (size_t i = 0; i < 3; i++) {
+        signal_t s = tone(10.0, 330.0);
+        s.f1_hz = to[i];
+        s.t_change_s = 2.0;
+        s.seconds = 4.0;
+        const outcome_t o = run(&s, 5.0, NULL);
+        print_message("zc: step 10 -> %4.1f Hz: worst error %.4f %% from 5 periods after\n", to[i],
+                      100.0 * o.worst_error);
+        assert_true(o.worst_error <= 1e-3);
+        s.noise = 0.01;
+        const outcome_t noisy = run(&s, 5.0, NULL);
+        print_message("zc: step 10 -> %4.1f Hz, 1 %% noise: worst error %.4f %%\n", to[i], 100.0 * noisy.worst_error);
+        assert_true(noisy.worst_error <= 5e-3);
+    }
+}
+
+static void test_frequency_ramps(void **state)
+{
+    (void)state;
+    /* the estimate is the mean of the middle of the last five periods, so it
+     * lags a ramp by ~3 periods: 0.2 %/s keeps that under 0.1 % at 10 Hz */
+    signal_t s = tone(10.0, 1000.0);
+    s.ramp_per_s = 0.002;
+    s.seconds = 10.0;
+    const outcome_t o = run(&s, 5.0, NULL);
+    print_message("zc: ramp 10 Hz + 0.2 %%/s: worst error %.4f %%\n", 100.0 * o.worst_error);
+    assert_true(o.worst_error <= 1e-3);
+    s.ramp_per_s = -0.005;
+    s.noise = 0.01;
+    const outcome_t noisy = run(&s, 5.0, NULL);
+    print_message("zc: ramp 10 Hz - 0.5 %%/s, 1 %% noise: worst error %.4f %%\n", 100.0 * noisy.worst_error);
+    assert_true(noisy.worst_error <= 5e-3);
+}
+
+static void test_no_false_crossings_at_five_percent_noise(void **state)
+{
+    (void)state;
+    const double freqs[] = {2.0, 11.0, 30.0};
+    for (size_t i = 0; i < 3; i++) {
+        signal_t s = tone(freqs[i], 1000.0);
+        s.noise = 0.05;
+        s.seconds = 20.0;
+        const outcome_t o = run(&s, 1e9, NULL);
+        print_message("zc: %5.2f Hz, 5 %% noise: %u crossings for %u cycles\n", freqs[i], o.crossings, o.cycles);
+        assert_int_between(o.crossings, o.cycles - 1, o.cycles);
+    }
+}
+
+static void test_lost_frames(void **state)
+{
+    (void)state;
+    signal_t s = tone(11.0, 1000.0);
+    s.lose_every = 7; /* one frame in seven lost: the next sample says d = 2 */
+    const outcome_t o = run(&s, 5.0, NULL);
+    print_message("zc: 11 Hz, every 7th frame lost: worst error %.4f %%\n", 100.0 * o.worst_error);
+    assert_true(o.worst_error <= 1e-3);
+}
+
+static void test_holds_the_default_without_crossings(void **state)
+{
+    (void)state;
+    const fw_zc_cfg_t cfg = cfg_for(330.0, 0.0);
+    fw_zc_t zc;
+    assert_int_equal(fw_zc_init(&zc, &cfg), FW_ZC_OK);
+    const uint32_t p_default = fw_zc_period_q16(&zc);
+    const fw_q31_t theta_default = fw_zc_theta_q31(&zc);
+    assert_double_near(p_default / 65536.0, 1e6 / (10.0 * cfg.dt_us), 1e-4);
+    /* pi / P */
+    assert_double_near(theta_default / 2147483648.0, M_PI * 10.0 * cfg.dt_us * 1e-6, 1e-6);
+    rng_state = 99u;
+    for (int n = 0; n < 10000; n++) {
+        /* a static deflection with noise below the hysteresis floor */
+        (void)fw_zc_step(&zc, 30000 + (int32_t)lround(20.0 * gaussian()), 1);
+    }
+    assert_false(fw_zc_valid(&zc));
+    assert_int_equal(zc.crossings, 0);
+    assert_int_equal(fw_zc_period_q16(&zc), p_default);
+    assert_int_equal(fw_zc_theta_q31(&zc), theta_default);
+}
+
+static void test_holds_the_last_estimate_when_the_signal_dies(void **state)
+{
+    (void)state;
+    signal_t s = tone(13.0, 330.0);
+    fw_zc_t zc;
+    (void)run(&s, 5.0, &zc);
+    const uint32_t held = fw_zc_period_q16(&zc);
+    for (int n = 0; n < 5000; n++) {
+        (void)fw_zc_step(&zc, 2000, 1);
+    }
+    assert_true(fw_zc_valid(&zc));
+    assert_int_equal(fw_zc_period_q16(&zc), held);
+}
+
+static void test_out_of_band_periods_are_rejected(void **state)
+{
+    (void)state;
+    signal_t s = tone(60.0, 1000.0); /* above the 35 Hz band */
+    fw_zc_t zc;
+    const outcome_t o = run(&s, 1e9, &zc);
+    assert_false(o.valid);
+    assert_true(zc.rejected >= o.cycles - 2);
+    assert_int_equal(zc.accepted, 0);
+}
+
+static void test_two_half_runs_equal_one_run(void **state)
+{
+    (void)state;
+    const fw_zc_cfg_t cfg = cfg_for(330.0, 0.0);
+    fw_zc_t whole, half;
+    assert_int_equal(fw_zc_init(&whole, &cfg), FW_ZC_OK);
+    assert_int_equal(fw_zc_init(&half, &cfg), FW_ZC_OK);
+    const int steps = 3000;
+    for (int n = 0; n < steps; n++) {
+        const int32_t y = (int32_t)lround(1000.0 + 4000.0 * sin(0.2 * n));
+        (void)fw_zc_step(&whole, y, 1);
+        if (n == steps / 2) {
+            fw_zc_t resumed;
+            memcpy(&resumed, &half, sizeof resumed);
+            half = resumed;
+        }
+        (void)fw_zc_step(&half, y, 1);
+    }
+    assert_memory_equal(&whole, &half, sizeof whole);
+}
+
+static void test_init_rejects_bad_configurations(void **state)
+{
+    (void)state;
+    fw_zc_t zc;
+    const fw_zc_cfg_t good = cfg_for(1000.0, 0.0);
+    assert_int_equal(fw_zc_init(&zc, &good), FW_ZC_OK);
+    assert_int_equal(fw_zc_init(NULL, &good), FW_ZC_ERR_ARG);
+    assert_int_equal(fw_zc_init(&zc, NULL), FW_ZC_ERR_ARG);
+    fw_zc_cfg_t bad = good;
+    bad.f_max_mhz = 300000; /* above fs/4 */
+    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
+    bad = good;
+    bad.f_min_mhz = 500; /* 2000 samples a period */
+    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
+    bad = good;
+    bad.f_default_mhz = 40000; /* outside the band */
+    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
+    bad = good;
+    bad.hyst_min_urad = 0;
+    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
+    bad = good;
+    bad.hyst_shift = 0;
+    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
+    bad = good;
+    bad.dt_us = 50;
+    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_tones_2_to_30_hz_noise_free),
+        cmocka_unit_test(test_one_percent_noise),
+        cmocka_unit_test(test_harmonics),
+        cmocka_unit_test(test_growing_and_decaying_amplitude),
+        cmocka_unit_test(test_frequency_steps),
+        cmocka_unit_test(test_frequency_ramps),
+        cmocka_unit_test(test_no_false_crossings_at_five_percent_noise),
+        cmocka_unit_test(test_lost_frames),
+        cmocka_unit_test(test_holds_the_default_without_crossings),
+        cmocka_unit_test(test_holds_the_last_estimate_when_the_signal_dies),
+        cmocka_unit_test(test_out_of_band_periods_are_rejected),
+        cmocka_unit_test(test_two_half_runs_equal_one_run),
+        cmocka_unit_test(test_init_rejects_bad_configurations),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
