@@ -12,7 +12,7 @@ TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_
                tests/common/test_dbc
 TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
                tests/plant/test_uvlm tests/plant/test_wingsim
-TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc
+TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl
 TEST_VCAN   := tests/common/test_vcan
 
 TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_FW:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%)
@@ -34,6 +34,10 @@ $(TEST_FW:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o $(FW_CORE_OBJ) $(COMMON_CORE_O
 
 $(TEST_FW:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(FW_CORE_SAN_OBJ) $(COMMON_CORE_SAN_OBJ)
 	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(TEST_LIBS)
+
+# The double-precision reference of the tracker and law (golden tests).
+$(BUILD)/tests/firmware/test_fw_ctl: $(BUILD)/tests/firmware/fw_ref.o
+$(BUILD)/san/tests/firmware/test_fw_ctl: $(BUILD)/san/tests/firmware/fw_ref.o
 
 $(TEST_PLANT:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o $(PLANT_LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS) $(TEST_LIBS)

@@ -15,18 +15,21 @@
  * damping) and its frequency is 2 asin(theta/2) / T, i.e. wc (1 + theta^2/24
  * + ...).
  *
- * Formats: V and u in Q31 of the configured V_max (full scale = V_max, so
+ * Formats: V in Q31 of the configured V_max (full scale = V_max, so
  * |V| <= V_max is the Q31 range itself and clamping is saturation, which is
- * reported, not a fault); theta in Q31 (0 < theta < 1: wc T < 1 rad); g in
- * Q31 (|g| < 1).  The caller forms theta and g (fw_osc does not know gains
- * or units).
+ * reported, not a fault); u in Q30 of V_max (range +-2 V_max): an
+ * oscillation that reaches the clamp has |u| up to ~V_max, and u must not
+ * saturate there or the clamped motion would depart from the law; theta in
+ * Q31 (0 < theta < 1: wc T < 1 rad); g in Q31 (|g| < 1).  The caller forms
+ * theta and g (fw_osc does not know gains or units).
  *
- * Scaling and overflow: three Q62 terms would not fit int64_t, so u[n+1]
- * is formed as (u - theta V) in Q62 (|u 2^31| <= 2^62 and |theta V| <=
- * 2^62 - 2^31 because theta < 1, so the sum and its rounding offset stay
- * below 2^63), rounded and saturated to Q31, then + g u saturated.
- * V[n+1] = V + theta u' is one Q62 sum under the same bound, rounded once;
- * saturation there is the V_max clamp and sets `clamped`.
+ * Scaling and overflow: u[n+1] = (u - theta V) + g u.  theta V is a Q62
+ * product, brought to u's Q30 by a rounded shift of 32; g u is a Q61
+ * product brought to Q30 by a rounded shift of 31; each sum is saturated
+ * to the Q30 range (|u| < 2).  V[n+1] = V + theta u' is one sum in Q61
+ * (V << 30 plus the Q61 product theta u', both below 2^62, so the sum and
+ * the rounding offset stay below 2^63), rounded once to Q31; saturation
+ * there is the V_max clamp and sets `clamped`.
  *
  * No heap, no recursion, constant time: 3 multiplies, a few adds.
  */
@@ -40,7 +43,7 @@
 
 typedef struct {
     fw_q31_t v_q31;   /* V / V_max */
-    fw_q31_t u_q31;   /* (dV/dt) / (wc V_max) */
+    int32_t u_q30;    /* (dV/dt) / (wc V_max), Q30: range +-2 */
     bool clamped;     /* the last step saturated V */
 } fw_osc_t;
 

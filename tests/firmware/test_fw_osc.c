@@ -135,8 +135,8 @@ static void test_full_scale_drive_saturates_without_wrapping(void **state)
     for (int n = 0; n < 20000; n++) {
         const int32_t v = fw_osc_step(&osc, theta, q31(0.05)); /* negative damping */
         clamped += osc.clamped;
-        /* a step moves V by at most theta * full scale: no wrap from +max to -max */
-        assert_true(llabs((long long)v - (long long)prev) <= (long long)theta + 2);
+        /* a step moves V by at most theta |u| <= 2 theta full scale: no wrap from +max to -max */
+        assert_true(llabs((long long)v - (long long)prev) <= 2 * (long long)theta + 2);
         prev = v;
     }
     assert_true(clamped > 0);
@@ -199,7 +199,7 @@ static void test_two_half_runs_equal_one_run(void **state)
         (void)fw_osc_step(&resumed, q31(0.15), q31(0.001 * sin(n * 0.01)));
     }
     assert_int_equal(resumed.v_q31, whole.v_q31);
-    assert_int_equal(resumed.u_q31, whole.u_q31);
+    assert_int_equal(resumed.u_q30, whole.u_q30);
 }
 
 int main(void)

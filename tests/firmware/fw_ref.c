@@ -1,0 +1,105 @@
+#include "fw_ref.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void set_period(fw_ref_t *r, double period)
+{
+    r->period = period;
+    int log2 = 0;
+    for (double p = floor(period); p > 1.0; p = floor(p / 2.0)) {
+        log2++;
+    }
+    r->mean_shift = log2 < 1 ? 1 : log2 > 9 ? 9 : log2;
+}
+
+void fw_ref_init(fw_ref_t *r, const fw_ref_cfg_t *cfg)
+{
+    memset(r, 0, sizeof *r);
+    r->cfg = *cfg;
+    r->threshold = cfg->hyst_min;
+    set_period(r, 1.0 / (cfg->f_default_hz * cfg->dt_s));
+    r->theta = M_PI / r->period;
+    r->v = cfg->v0 / cfg->v_max;
+}
+
+static int by_value(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static void on_period(fw_ref_t *r, double period)
+{
+    const double p_min = 1.0 / (r->cfg.f_max_hz * r->cfg.dt_s), p_max = 1.0 / (r->cfg.f_min_hz * r->cfg.dt_s);
+    if (period < p_min || period > p_max) {
+        return;
+    }
+    r->window[r->head] = period;
+    r->head = (r->head + 1) % 5;
+    r->count = r->count < 5 ? r->count + 1 : 5;
+    if (r->count < 3) {
+        return;
+    }
+    double sorted[5];
+    memcpy(sorted, r->window, sizeof sorted);
+    qsort(sorted, (size_t)r->count, sizeof sorted[0], by_value);
+    double sum = 0.0;
+    for (int i = 1; i + 1 < r->count; i++) {
+        sum += sorted[i];
+    }
+    set_period(r, sum / (r->count - 2));
+    r->valid = true;
+}
+
+void fw_ref_track(fw_ref_t *r, double y, int d)
+{
+    if (!r->primed) {
+        r->mean1 = r->mean2 = y;
+        r->primed = true;
+        return;
+    }
+    const double a = ldexp(1.0, -r->mean_shift);
+    r->mean1 += (y - r->mean1) * a;
+    r->mean2 += (r->mean1 - r->mean2) * a;
+    const double x = y - r->mean2;
+    r->elapsed += d;
+    if (r->armed && r->prev < 0.0 && x >= 0.0) {
+        const double after = d * (1.0 - (-r->prev) / (x - r->prev));
+        if (r->have_crossing) {
+            on_period(r, r->elapsed - after - (r->mean2 - r->cross_level) / r->cross_slope);
+        }
+        r->cross_slope = (x - r->prev) / d;
+        r->cross_level = r->mean2;
+        r->have_crossing = true;
+        r->elapsed = after;
+        r->armed = false;
+        r->threshold = fmax(r->cfg.hyst_min, ldexp(r->peak, -r->cfg.hyst_shift));
+        r->peak = 0.0;
+    }
+    if (fabs(x) > r->peak) {
+        r->peak = fabs(x);
+        if (!r->have_crossing) {
+            r->threshold = fmax(r->threshold, ldexp(r->peak, -r->cfg.hyst_shift));
+        }
+    }
+    if (!r->armed && x < -r->threshold) {
+        r->armed = true;
+    }
+    r->prev = x;
+}
+
+double fw_ref_step(fw_ref_t *r, double y, double ydot, int d)
+{
+    fw_ref_track(r, y, d);
+    const double dt = r->cfg.dt_s;
+    const double target = M_PI / r->period, slew = r->cfg.wc_rate * dt * dt * d;
+    r->theta += fmax(-slew, fmin(slew, target - r->theta));
+    const double theta = r->theta * d, g = d * dt * (r->cfg.k3 * ydot - r->cfg.mu_c);
+    r->u = r->u - theta * r->v + g * r->u;
+    r->v = r->v + theta * r->u;
+    r->clamped = fabs(r->v) > 1.0;
+    r->v = fmax(-1.0, fmin(1.0, r->v));
+    return r->v;
+}

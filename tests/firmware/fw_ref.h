@@ -1,0 +1,44 @@
+/*
+ * fw_ref - a double-precision reference of the firmware's tracker and
+ * control law (firmware/core/fw_zc, fw_ctl): the same algorithm, written
+ * for clarity, without fixed point.  The golden tests hold the firmware to it.
+ */
+#ifndef FW_REF_H
+#define FW_REF_H
+
+#include <stdbool.h>
+
+typedef struct {
+    double dt_s;                 /* nominal sample period */
+    double f_min_hz, f_max_hz, f_default_hz;
+    double hyst_min;             /* same units as y */
+    int hyst_shift;
+    double v_max;                /* V in units of v_max: the law runs on V / v_max */
+    double v0;
+    double wc_rate;              /* rad/s^2 */
+    double k3, mu_c;             /* 1/(unit of y), 1/s */
+} fw_ref_cfg_t;
+
+typedef struct {
+    fw_ref_cfg_t cfg;
+    /* tracker */
+    bool primed, armed, have_crossing, valid;
+    double mean1, mean2, prev, elapsed, peak, threshold, cross_level, cross_slope;
+    int mean_shift;
+    double window[5];
+    int count, head;
+    double period;               /* samples */
+    /* law */
+    double theta, v, u;          /* v, u in units of v_max */
+    bool clamped;
+} fw_ref_t;
+
+void fw_ref_init(fw_ref_t *r, const fw_ref_cfg_t *cfg);
+
+/* One sample in TRACKING mode; returns V / v_max. */
+double fw_ref_step(fw_ref_t *r, double y, double ydot, int d);
+
+/* The tracker alone. */
+void fw_ref_track(fw_ref_t *r, double y, int d);
+
+#endif

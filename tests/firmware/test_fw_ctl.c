@@ -1,0 +1,459 @@
+/*
+ * The saturation controller (firmware/core/fw_ctl): golden runs against the
+ * double-precision reference (fw_ref), the K3 sign convention on a model of
+ * the fluttering mode, and every mode and transition.
+ */
+#include "sf_test.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fw_ctl.h"
+#include "fw_ref.h"
+#include "fw_test_cfg.h"
+
+#define Q31_ONE 2147483648.0
+
+static fw_ctl_t make_ctl(double fs_hz)
+{
+    const fw_ctl_cfg_t cfg = fw_test_ctl_cfg(fs_hz);
+    fw_ctl_t ctl;
+    assert_int_equal(fw_ctl_init(&ctl, &cfg), FW_CTL_OK);
+    return ctl;
+}
+
+static double v_fs(const fw_ctl_t *ctl)
+{
+    return ctl->v_q31 / Q31_ONE;
+}
+
+/* A fluttering mode-2 signal: 11 Hz wobbling by 0.5 Hz, about a drifting static deflection. */
+typedef struct {
+    double phase;
+} lco_t;
+
+static void lco_sample(lco_t *s, double t, double dt, int32_t *y_urad, int32_t *ydot_urad_s)
+{
+    const double f = 11.0 + 0.5 * sin(0.5 * t);
+    s->phase += 2.0 * M_PI * f * dt;
+    const double amp = 5000.0, dc = 2000.0 + 500.0 * sin(0.2 * t);
+    *y_urad = (int32_t)lround(dc + amp * sin(s->phase));
+    /* on the bus y2dot has a 50 urad/s resolution */
+    *ydot_urad_s = 50 * (int32_t)lround(amp * 2.0 * M_PI * f * cos(s->phase) / 50.0);
+}
+
+static void golden(double fs_hz)
+{
+    fw_ctl_t ctl = make_ctl(fs_hz);
+    const fw_ctl_cfg_t cfg = fw_test_ctl_cfg(fs_hz);
+    const double dt = cfg.tracker.dt_us * 1e-6;
+    const fw_ref_cfg_t rcfg = {
+        .dt_s = dt, .f_min_hz = 2.0, .f_max_hz = 30.0, .f_default_hz = 10.0,
+        .hyst_min = 100.0, .hyst_shift = 2,
+        .v_max = cfg.v_max_uv, .v0 = cfg.v0_uv, .wc_rate = cfg.wc_rate_mrad_s2 * 1e-3,
+        .k3 = cfg.gains_default.k3_centi_rad * 1e-2 * 1e-6, /* per urad */
+        .mu_c = cfg.gains_default.mu_c_milli_s * 1e-3,
+    };
+    fw_ref_t ref;
+    fw_ref_init(&ref, &rcfg);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
+    lco_t sig = {0};
+    double err_max = 0.0, sig_power = 0.0, noise_power = 0.0, v_peak = 0.0;
+    const long steps = lround(10.0 / dt);
+    int clamped = 0;
+    for (long n = 0; n < steps; n++) {
+        int32_t y, ydot;
+        lco_sample(&sig, (double)n * dt, dt, &y, &ydot);
+        (void)fw_ctl_step(&ctl, y, ydot, 1, (uint32_t)n * cfg.tracker.dt_us);
+        const double r = fw_ref_step(&ref, y, ydot, 1);
+        const double e = v_fs(&ctl) - r;
+        err_max = fmax(err_max, fabs(e));
+        sig_power += r * r;
+        noise_power += e * e;
+        v_peak = fmax(v_peak, fabs(r));
+        clamped += ctl.clamped;
+    }
+    const double snr_db = 10.0 * log10(sig_power / fmax(noise_power, 1e-300));
+    print_message("ctl golden at %4.0f Hz, 10 s TRACKING: max |V - V_ref| %.2e of full scale, SNR %.1f dB "
+                  "(peak |V| %.3f FS, %d clamped steps); wc %u mrad/s, tracked %u mHz\n",
+                  fs_hz, err_max, snr_db, v_peak, clamped, fw_ctl_wc_mrad_s(&ctl), fw_ctl_f_flutter_mhz(&ctl));
+    assert_true(v_peak > 0.05); /* the law did something worth comparing */
+    assert_true(err_max <= 1e-3);
+    assert_true(snr_db >= 60.0);
+}
+
+static void test_golden_330_hz(void **state)
+{
+    (void)state;
+    golden(330.0);
+}
+
+static void test_golden_1_khz(void **state)
+{
+    (void)state;
+    golden(1000.0);
+}
+
+/*
+ * The fluttering mode as a self-excited oscillator with a limit cycle
+ * (negative linear damping, amplitude-limited): yddot - e w (1 - (y/A)^2) ydot
+ * + w^2 y = a2K1 tanh(K2 V^2), V held over each sample as the actuator does.
+ */
+typedef struct {
+    double y, ydot;
+} flutter_mode_t;
+
+static void mode_advance(flutter_mode_t *m, double torque, double dt)
+{
+    const double w = 2.0 * M_PI * 11.0, e = 0.02, a = 0.01;
+    const int sub = 8;
+    const double h = dt / sub;
+    for (int i = 0; i < sub; i++) {
+        double k[4][2];
+        double s[2] = {m->y, m->ydot};
+        for (int j = 0; j < 4; j++) {
+            const double c = (j == 0) ? 0.0 : (j == 3) ? 1.0 : 0.5;
+            const double y = m->y + c * h * (j ? k[j - 1][0] : 0.0), yd = m->ydot + c * h * (j ? k[j - 1][1] : 0.0);
+            k[j][0] = yd;
+            k[j][1] = e * w * (1.0 - (y / a) * (y / a)) * yd - w * w * y + torque;
+        }
+        s[0] += h / 6.0 * (k[0][0] + 2 * k[1][0] + 2 * k[2][0] + k[3][0]);
+        s[1] += h / 6.0 * (k[0][1] + 2 * k[1][1] + 2 * k[2][1] + k[3][1]);
+        m->y = s[0];
+        m->ydot = s[1];
+    }
+}
+
+typedef struct {
+    double amplitude;      /* half peak-to-peak of y over the last 2 s, rad */
+    double clamped_share;  /* of the steps in the last 2 s */
+} closed_loop_t;
+
+/* 40 s; control (TRACKING) from t = 5 s unless `control` is false. */
+static closed_loop_t closed_loop(double a2k1, int32_t k3_centi, bool control)
+{
+    const double fs = 1000.0, dt = 1.0 / fs, k2 = 1.0 / 1e12; /* 1/V^2, V in uV */
+    fw_ctl_cfg_t cfg = fw_test_ctl_cfg(fs);
+    cfg.gains_min.k3_centi_rad = -30000;
+    fw_ctl_t ctl;
+    assert_int_equal(fw_ctl_init(&ctl, &cfg), FW_CTL_OK);
+    const fw_ctl_gains_t gains = {.wc_fixed_mrad_s = 34558, .mu_c_milli_s = 3000, .k3_centi_rad = k3_centi};
+    assert_int_equal(fw_ctl_set_gains(&ctl, &gains), FW_CTL_OK);
+    flutter_mode_t m = {0.001, 0.0};
+    closed_loop_t out = {0};
+    double lo = 1e9, hi = -1e9;
+    int clamped = 0, counted = 0;
+    const long steps = lround(40.0 / dt), on = lround(5.0 / dt);
+    for (long n = 0; n < steps; n++) {
+        const uint32_t now = (uint32_t)n * 1000u;
+        if (n == on && control) {
+            assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, now), FW_CTL_OK);
+        }
+        const int32_t v_uv = fw_ctl_step(&ctl, (int32_t)lround(m.y * 1e6), (int32_t)lround(m.ydot * 1e6), 1, now);
+        const double v = v_uv;
+        mode_advance(&m, a2k1 * tanh(k2 * v * v), dt);
+        if (n >= steps - lround(2.0 / dt)) {
+            lo = fmin(lo, m.y);
+            hi = fmax(hi, m.y);
+            clamped += ctl.clamped;
+            counted++;
+        }
+    }
+    out.amplitude = 0.5 * (hi - lo);
+    out.clamped_share = (double)clamped / counted;
+    return out;
+}
+
+static void test_k3_with_the_sign_of_alpha2_k1_k2_suppresses_flutter(void **state)
+{
+    (void)state;
+    const double signs[] = {1.0, -1.0};
+    for (int i = 0; i < 2; i++) {
+        const double a2k1 = 50.0 * signs[i];
+        const closed_loop_t open = closed_loop(a2k1, 0, false);
+        const closed_loop_t right = closed_loop(a2k1, (int32_t)(10000 * signs[i]), true);
+        const closed_loop_t wrong = closed_loop(a2k1, (int32_t)(-10000 * signs[i]), true);
+        print_message("ctl on the mode model, alpha2 K1 %+.0f: LCO %.2f mrad uncontrolled; K3 %+d: %.2f mrad "
+                      "(V clamped %.0f %%), K3 %+d: %.2f mrad (V clamped %.0f %%)\n",
+                      a2k1, 1e3 * open.amplitude, (int)(100 * signs[i]), 1e3 * right.amplitude,
+                      100 * right.clamped_share, (int)(-100 * signs[i]), 1e3 * wrong.amplitude,
+                      100 * wrong.clamped_share);
+        assert_true(right.amplitude < 0.6 * open.amplitude);
+        assert_true(wrong.amplitude > open.amplitude);
+        assert_true(wrong.clamped_share > 0.2);
+    }
+}
+
+static void run_tone(fw_ctl_t *ctl, double fs, double f_hz, double seconds, uint32_t *now)
+{
+    const uint32_t dt_us = ctl->dt_us;
+    for (long n = 0; n < lround(seconds * fs); n++) {
+        const double t = *now * 1e-6;
+        (void)fw_ctl_step(ctl, (int32_t)lround(1000.0 + 5000.0 * sin(2 * M_PI * f_hz * t)),
+                          (int32_t)lround(5000.0 * 2 * M_PI * f_hz * cos(2 * M_PI * f_hz * t)), 1, *now);
+        *now += dt_us;
+    }
+}
+
+static void test_off_outputs_zero_while_the_tracker_runs(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(1000.0);
+    uint32_t now = 0;
+    for (int n = 0; n < 3000; n++) {
+        const double t = n * 1e-3;
+        assert_int_equal(fw_ctl_step(&ctl, (int32_t)lround(5000 * sin(2 * M_PI * 11.3 * t)), 1000, 1, now), 0);
+        now += 1000u;
+    }
+    assert_int_equal(ctl.mode, FW_CTL_OFF);
+    assert_true(fw_zc_valid(&ctl.zc));
+    assert_int_between(fw_ctl_f_flutter_mhz(&ctl), 11289, 11311); /* 11.3 Hz within 0.1 % */
+    assert_int_equal(fw_ctl_wc_mrad_s(&ctl), 0);
+}
+
+static void test_activation_seeds_v0(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(1000.0);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_FIXED, 0), FW_CTL_OK);
+    assert_int_equal(fw_ctl_v_uv(&ctl), FW_TEST_V0_UV);
+    assert_int_equal(fw_ctl_wc_mrad_s(&ctl), 34558);
+}
+
+static void test_fixed_mode_runs_at_wc_fixed(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(1000.0);
+    const fw_ctl_gains_t gains = {.wc_fixed_mrad_s = 31416, .mu_c_milli_s = 0, .k3_centi_rad = 0};
+    assert_int_equal(fw_ctl_set_gains(&ctl, &gains), FW_CTL_OK);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_FIXED, 0), FW_CTL_OK);
+    double prev = v_fs(&ctl), first = -1, last = -1;
+    int crossings = 0;
+    for (int n = 1; n <= 20000; n++) {
+        (void)fw_ctl_step(&ctl, 0, 0, 1, (uint32_t)n * 1000u);
+        const double v = v_fs(&ctl);
+        if (prev < 0 && v >= 0) {
+            const double t = (n - 1 + (-prev) / (v - prev)) * 1e-3;
+            first = first < 0 ? t : first;
+            last = t;
+            crossings++;
+        }
+        prev = v;
+    }
+    const double f = (crossings - 1) / (last - first), theta = 31.416e-3;
+    /* the scheme's frequency sits theta^2/24 above wc */
+    assert_double_near(2 * M_PI * f / 31.416, 1.0 + theta * theta / 24.0, 1e-5);
+}
+
+static void test_tracking_wc_is_half_the_flutter_frequency(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(330.0);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
+    uint32_t now = 0;
+    run_tone(&ctl, 330.0, 12.7, 5.0, &now);
+    const double expected = M_PI * 12.7 * 1e3; /* wc = (2 pi f) / 2, mrad/s */
+    print_message("ctl: 12.7 Hz tracked as %u mHz, wc %u mrad/s (expected %.0f)\n", fw_ctl_f_flutter_mhz(&ctl),
+                  fw_ctl_wc_mrad_s(&ctl), expected);
+    assert_double_near(fw_ctl_wc_mrad_s(&ctl) / expected, 1.0, 1e-3);
+}
+
+static void test_fixed_to_tracking_is_bumpless_and_slewed(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(1000.0);
+    const fw_ctl_gains_t gains = {.wc_fixed_mrad_s = 25000, .mu_c_milli_s = 0, .k3_centi_rad = 0};
+    assert_int_equal(fw_ctl_set_gains(&ctl, &gains), FW_CTL_OK);
+    uint32_t now = 0;
+    run_tone(&ctl, 1000.0, 11.0, 2.0, &now); /* the tracker warms up in OFF */
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_FIXED, now), FW_CTL_OK);
+    run_tone(&ctl, 1000.0, 11.0, 1.0, &now);
+    double biggest_step_before = 0.0, prev = v_fs(&ctl);
+    for (int n = 0; n < 500; n++) {
+        run_tone(&ctl, 1000.0, 11.0, 1e-3, &now);
+        biggest_step_before = fmax(biggest_step_before, fabs(v_fs(&ctl) - prev));
+        prev = v_fs(&ctl);
+    }
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, now), FW_CTL_OK);
+    uint32_t wc_prev = fw_ctl_wc_mrad_s(&ctl);
+    double biggest_step_after = 0.0;
+    const double max_wc_change = 50.0 * 1e-3 * 1e3 + 2.0; /* 50 rad/s^2 over 1 ms, in mrad/s, + rounding */
+    for (int n = 0; n < 2000; n++) {
+        run_tone(&ctl, 1000.0, 11.0, 1e-3, &now);
+        biggest_step_after = fmax(biggest_step_after, fabs(v_fs(&ctl) - prev));
+        prev = v_fs(&ctl);
+        const uint32_t wc = fw_ctl_wc_mrad_s(&ctl);
+        assert_true(fabs((double)wc - (double)wc_prev) <= max_wc_change);
+        wc_prev = wc;
+    }
+    print_message("ctl: FIXED -> TRACKING: largest |dV| a step %.2e before, %.2e after; wc %u mrad/s\n",
+                  biggest_step_before, biggest_step_after, wc_prev);
+    assert_true(biggest_step_after <= 1.6 * biggest_step_before); /* wc 25 -> 34.6 rad/s raises |dV| by 1.4 */
+    assert_double_near(wc_prev / (M_PI * 11e3), 1.0, 1e-3);
+}
+
+static void fade_check(fw_ctl_t *ctl, uint32_t start_us, bool failsafe)
+{
+    const double from = fabs(v_fs(ctl));
+    assert_true(from > 0.0);
+    uint32_t now = start_us;
+    if (failsafe) {
+        fw_ctl_failsafe(ctl, now);
+        assert_int_equal(ctl->mode, FW_CTL_FAILSAFE);
+    } else {
+        assert_int_equal(fw_ctl_set_mode(ctl, FW_CTL_OFF, now), FW_CTL_OK);
+    }
+    const uint32_t fade_us = 200000;
+    for (int n = 0; n < 400; n++) {
+        now += 1000u;
+        (void)fw_ctl_step(ctl, 0, 0, 1, now);
+        const double elapsed = (now - start_us) * 1e-6;
+        /* linear in time from where V was: no step, no overshoot */
+        assert_true(fabs(v_fs(ctl)) <= from * fmax(0.0, 1.0 - elapsed / (fade_us * 1e-6)) + 1e-9);
+        if (now - start_us >= fade_us) {
+            assert_int_equal(fw_ctl_v_uv(ctl), 0);
+        }
+    }
+    assert_false(fw_ctl_output_live(ctl));
+}
+
+static void test_failsafe_fades_to_zero_in_bounded_time_and_stays(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(1000.0);
+    uint32_t now = 0;
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, now), FW_CTL_OK);
+    run_tone(&ctl, 1000.0, 11.0, 3.0, &now);
+    fade_check(&ctl, now, true);
+    /* idle (no samples) keeps it at 0 */
+    assert_int_equal(fw_ctl_idle(&ctl, now + 5000000u), 0);
+    assert_int_equal(ctl.mode, FW_CTL_FAILSAFE);
+    /* re-armed by a new mode, seeded again */
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, now), FW_CTL_OK);
+    assert_int_equal(fw_ctl_v_uv(&ctl), FW_TEST_V0_UV);
+}
+
+static void test_off_from_an_active_mode_fades(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(1000.0);
+    uint32_t now = 0;
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_FIXED, now), FW_CTL_OK);
+    run_tone(&ctl, 1000.0, 11.0, 3.0, &now);
+    fade_check(&ctl, now, false);
+}
+
+static void test_rearm_during_a_fade_is_bumpless(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(1000.0);
+    uint32_t now = 0;
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, now), FW_CTL_OK);
+    run_tone(&ctl, 1000.0, 11.0, 3.0, &now);
+    while (fabs(v_fs(&ctl)) < 0.05) { /* wait for a sizeable V */
+        run_tone(&ctl, 1000.0, 11.0, 1e-3, &now);
+    }
+    fw_ctl_failsafe(&ctl, now);
+    run_tone(&ctl, 1000.0, 11.0, 0.02, &now);
+    const int32_t fading = fw_ctl_v_uv(&ctl);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, now), FW_CTL_OK);
+    assert_int_equal(fw_ctl_v_uv(&ctl), fading);
+}
+
+static void test_gains_outside_the_bounds_change_nothing(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(1000.0);
+    const fw_ctl_t before = ctl;
+    const fw_ctl_gains_t bad[] = {
+        {.wc_fixed_mrad_s = 4999, .mu_c_milli_s = 1000, .k3_centi_rad = 3000},
+        {.wc_fixed_mrad_s = 120001, .mu_c_milli_s = 1000, .k3_centi_rad = 3000},
+        {.wc_fixed_mrad_s = 30000, .mu_c_milli_s = 20001, .k3_centi_rad = 3000},
+        {.wc_fixed_mrad_s = 30000, .mu_c_milli_s = 1000, .k3_centi_rad = -1}, /* wrong sign for this wing */
+        {.wc_fixed_mrad_s = 30000, .mu_c_milli_s = 1000, .k3_centi_rad = 30001},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(fw_ctl_set_gains(&ctl, &bad[i]), FW_CTL_ERR_BOUNDS);
+        assert_memory_equal(&ctl, &before, sizeof ctl);
+    }
+    const fw_ctl_gains_t good = {.wc_fixed_mrad_s = 120000, .mu_c_milli_s = 0, .k3_centi_rad = 30000};
+    assert_int_equal(fw_ctl_set_gains(&ctl, &good), FW_CTL_OK);
+    assert_int_equal(ctl.gains.k3_centi_rad, 30000);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_FAILSAFE, 0), FW_CTL_ERR_ARG);
+    assert_int_equal(fw_ctl_set_mode(&ctl, (fw_ctl_mode_t)7, 0), FW_CTL_ERR_ARG);
+}
+
+static void test_clamping_is_counted_and_bounded(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(1000.0);
+    const fw_ctl_gains_t hard = {.wc_fixed_mrad_s = 34558, .mu_c_milli_s = 0, .k3_centi_rad = 30000};
+    assert_int_equal(fw_ctl_set_gains(&ctl, &hard), FW_CTL_OK);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
+    uint32_t now = 0;
+    run_tone(&ctl, 1000.0, 11.0, 5.0, &now);
+    assert_true(ctl.clamp_steps > 0);
+    assert_true(abs(fw_ctl_v_uv(&ctl)) <= FW_TEST_V_MAX_UV);
+}
+
+static void test_two_half_runs_equal_one_run(void **state)
+{
+    (void)state;
+    fw_ctl_t whole = make_ctl(330.0), half = make_ctl(330.0);
+    assert_int_equal(fw_ctl_set_mode(&whole, FW_CTL_TRACKING, 0), FW_CTL_OK);
+    assert_int_equal(fw_ctl_set_mode(&half, FW_CTL_TRACKING, 0), FW_CTL_OK);
+    uint32_t t_whole = 0, t_half = 0;
+    run_tone(&whole, 330.0, 11.0, 4.0, &t_whole);
+    run_tone(&half, 330.0, 11.0, 2.0, &t_half);
+    fw_ctl_t resumed;
+    memcpy(&resumed, &half, sizeof resumed);
+    run_tone(&resumed, 330.0, 11.0, 2.0, &t_half);
+    assert_memory_equal(&whole, &resumed, sizeof whole);
+}
+
+static void test_init_rejects_bad_configurations(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl;
+    const fw_ctl_cfg_t good = fw_test_ctl_cfg(1000.0);
+    assert_int_equal(fw_ctl_init(NULL, &good), FW_CTL_ERR_ARG);
+    assert_int_equal(fw_ctl_init(&ctl, NULL), FW_CTL_ERR_ARG);
+    fw_ctl_cfg_t bad = good;
+    bad.v0_uv = good.v_max_uv + 1;
+    assert_int_equal(fw_ctl_init(&ctl, &bad), FW_CTL_ERR_ARG);
+    bad = good;
+    bad.gains_default.k3_centi_rad = -5; /* outside its own bounds */
+    assert_int_equal(fw_ctl_init(&ctl, &bad), FW_CTL_ERR_ARG);
+    bad = good;
+    bad.gains_max.wc_fixed_mrad_s = 800000; /* wc dt above pi/4 */
+    assert_int_equal(fw_ctl_init(&ctl, &bad), FW_CTL_ERR_ARG);
+    bad = good;
+    bad.fade_us = 10;
+    assert_int_equal(fw_ctl_init(&ctl, &bad), FW_CTL_ERR_ARG);
+    bad = good;
+    bad.tracker.f_min_mhz = 0;
+    assert_int_equal(fw_ctl_init(&ctl, &bad), FW_CTL_ERR_ARG);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_golden_330_hz),
+        cmocka_unit_test(test_golden_1_khz),
+        cmocka_unit_test(test_k3_with_the_sign_of_alpha2_k1_k2_suppresses_flutter),
+        cmocka_unit_test(test_off_outputs_zero_while_the_tracker_runs),
+        cmocka_unit_test(test_activation_seeds_v0),
+        cmocka_unit_test(test_fixed_mode_runs_at_wc_fixed),
+        cmocka_unit_test(test_tracking_wc_is_half_the_flutter_frequency),
+        cmocka_unit_test(test_fixed_to_tracking_is_bumpless_and_slewed),
+        cmocka_unit_test(test_failsafe_fades_to_zero_in_bounded_time_and_stays),
+        cmocka_unit_test(test_off_from_an_active_mode_fades),
+        cmocka_unit_test(test_rearm_during_a_fade_is_bumpless),
+        cmocka_unit_test(test_gains_outside_the_bounds_change_nothing),
+        cmocka_unit_test(test_clamping_is_counted_and_bounded),
+        cmocka_unit_test(test_two_half_runs_equal_one_run),
+        cmocka_unit_test(test_init_rejects_bad_configurations),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
