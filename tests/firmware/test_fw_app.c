@@ -1,0 +1,378 @@
+/*
+ * The firmware application (firmware/core/fw_app): frames in, frames out,
+ * and the supervisor's rules - every transition, FAILSAFE timing, bounds on
+ * CTRL_MODE, garbage frames.
+ */
+#include "sf_test.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "fw_app.h"
+#include "fw_test_cfg.h"
+
+#define DT_US 1000u
+
+static fw_app_cfg_t app_cfg(void)
+{
+    const fw_app_cfg_t cfg = {
+        .ctl = fw_test_ctl_cfg(1e6 / DT_US),
+        .stale_periods = 20,       /* 20 ms */
+        .error_streak_max = 5,
+        .sense_max_delta = 3,
+        .telemetry_us = 100000,
+    };
+    return cfg;
+}
+
+typedef struct {
+    fw_app_t app;
+    fw_app_tx_t tx;
+    uint32_t now_us;
+    uint32_t step;
+    uint8_t sense_alive, mode_alive;
+} rig_t;
+
+static void rig_init(rig_t *r)
+{
+    memset(r, 0, sizeof *r);
+    const fw_app_cfg_t cfg = app_cfg();
+    assert_int_equal(fw_app_init(&r->app, &cfg, 0), FW_APP_OK);
+}
+
+static sf_frame_t sense_frame(rig_t *r, int32_t y_urad, int32_t ydot_urad_s)
+{
+    const sf_wing_sense_t sense = {.step = (int32_t)(r->step % 4096u), .y2_urad = y_urad,
+                                   .y2dot_urad_s = ydot_urad_s};
+    sf_frame_t frame;
+    assert_int_equal(sf_pack(SF_MSG_WING_SENSE, &sense, r->sense_alive, &frame), SF_OK);
+    r->sense_alive = (uint8_t)((r->sense_alive + 1u) % 16u);
+    r->step++;
+    return frame;
+}
+
+static sf_frame_t mode_frame(rig_t *r, int32_t mode, int32_t wc_mrad_s, int32_t mu_milli, int32_t k3_centi)
+{
+    const sf_ctrl_mode_t request = {.mode = mode, .wc_fixed_mrad_s = wc_mrad_s, .mu_c_milli_s = mu_milli,
+                                    .k3_centi_rad = k3_centi};
+    sf_frame_t frame;
+    assert_int_equal(sf_pack(SF_MSG_CTRL_MODE, &request, r->mode_alive, &frame), SF_OK);
+    r->mode_alive = (uint8_t)((r->mode_alive + 1u) % 16u);
+    return frame;
+}
+
+static void deliver(rig_t *r, const sf_frame_t *frame)
+{
+    fw_app_on_frame(&r->app, frame, r->now_us, &r->tx);
+}
+
+/* One plant step of an 11 Hz LCO: WING_SENSE in, the CTRL_CMD out (checked). */
+static sf_ctrl_cmd_t plant_step(rig_t *r)
+{
+    const double t = r->now_us * 1e-6, w = 2 * M_PI * 11.0;
+    const uint32_t step = r->step % 4096u;
+    const sf_frame_t frame = sense_frame(r, (int32_t)lround(5000 * sin(w * t)),
+                                         50 * (int32_t)lround(5000 * w * cos(w * t) / 50));
+    deliver(r, &frame);
+    assert_int_equal(r->tx.count, 1);
+    sf_ctrl_cmd_t cmd;
+    sf_seq_t any;
+    assert_int_equal(sf_seq_init(&any, 15), SF_OK);
+    assert_int_equal(sf_unpack_frame(SF_MSG_CTRL_CMD, &r->tx.frame[0], &any, &cmd), SF_OK);
+    assert_int_equal(cmd.step, step);
+    r->now_us += DT_US;
+    return cmd;
+}
+
+static void poll(rig_t *r)
+{
+    fw_app_poll(&r->app, r->now_us, &r->tx);
+}
+
+static void test_each_wing_sense_gets_one_ctrl_cmd(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    for (int n = 0; n < 100; n++) {
+        const sf_ctrl_cmd_t cmd = plant_step(&r);
+        assert_int_equal(cmd.mode, SF_MODE_OFF);
+        assert_int_equal(cmd.v_uv, 0);
+    }
+}
+
+static void test_ctrl_mode_arms_and_the_command_carries_v(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    for (int n = 0; n < 500; n++) {
+        (void)plant_step(&r);
+    }
+    const sf_frame_t arm = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver(&r, &arm);
+    assert_int_equal(r.tx.count, 0);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_TRACKING);
+    double peak = 0.0;
+    for (int n = 0; n < 2000; n++) {
+        const sf_ctrl_cmd_t cmd = plant_step(&r);
+        assert_int_equal(cmd.mode, SF_MODE_TRACKING);
+        peak = fmax(peak, fabs((double)cmd.v_uv));
+    }
+    assert_true(peak > FW_TEST_V0_UV);
+    assert_true(peak <= FW_TEST_V_MAX_UV);
+}
+
+static void test_ctrl_mode_outside_the_bounds_is_rejected_and_counted(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    const fw_ctl_gains_t before = r.app.ctl.gains;
+    const sf_frame_t too_fast = mode_frame(&r, SF_MODE_FIXED, 130000, 1000, 3000);
+    deliver(&r, &too_fast);
+    const sf_frame_t wrong_sign = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, -3000);
+    deliver(&r, &wrong_sign);
+    const sf_frame_t too_much_damping = mode_frame(&r, SF_MODE_TRACKING, 34558, 30000, 3000);
+    deliver(&r, &too_much_damping);
+    assert_int_equal(r.app.counts.rejected_cmds, 3);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+    assert_memory_equal(&r.app.ctl.gains, &before, sizeof before);
+    /* a mode the table does not allow (3 = FAILSAFE cannot be requested): range error */
+    sf_frame_t failsafe_request = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, 3000);
+    failsafe_request.data[1] = (uint8_t)((failsafe_request.data[1] & 0x0Fu) | (SF_MODE_FAILSAFE << 4));
+    failsafe_request.data[0] = sf_frame_crc(failsafe_request.id, failsafe_request.data);
+    deliver(&r, &failsafe_request);
+    assert_int_equal(r.app.counts.rejected_cmds, 4);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+}
+
+static void test_garbage_frames_are_counted_and_never_answered(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    (void)plant_step(&r);
+    sf_frame_t bad_crc = sense_frame(&r, 1000, 0);
+    bad_crc.data[3] ^= 0x10u;
+    deliver(&r, &bad_crc);
+    assert_int_equal(r.tx.count, 0);
+    sf_frame_t short_frame = sense_frame(&r, 1000, 0);
+    short_frame.dlc = 5;
+    deliver(&r, &short_frame);
+    assert_int_equal(r.tx.count, 0);
+    sf_frame_t repeated = sense_frame(&r, 1000, 0);
+    deliver(&r, &repeated); /* accepted */
+    assert_int_equal(r.tx.count, 1);
+    deliver(&r, &repeated); /* the same alive counter again */
+    assert_int_equal(r.tx.count, 0);
+    const sf_frame_t unknown = {.id = 0x123, .dlc = 8, .data = {0}};
+    deliver(&r, &unknown);
+    assert_int_equal(r.tx.count, 0);
+    sf_frame_t bad_mode = mode_frame(&r, SF_MODE_FIXED, 34558, 1000, 3000);
+    bad_mode.data[7] ^= 0x01u;
+    deliver(&r, &bad_mode);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+    assert_int_equal(r.app.counts.crc_errors, 2);
+    assert_int_equal(r.app.counts.format_errors, 1);
+    assert_int_equal(r.app.counts.seq_errors, 1);
+    assert_int_equal(r.app.counts.ignored_frames, 1);
+}
+
+static void arm_and_fly(rig_t *r, int steps)
+{
+    const sf_frame_t arm = mode_frame(r, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver(r, &arm);
+    for (int n = 0; n < steps; n++) {
+        (void)plant_step(r);
+        poll(r);
+    }
+    assert_int_equal(r->app.ctl.mode, FW_CTL_TRACKING);
+}
+
+static void test_stale_input_enters_failsafe_and_fades_to_zero(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    arm_and_fly(&r, 3000);
+    assert_true(r.app.last_v_sent_uv != 0);
+    /* the plant goes silent: poll every millisecond */
+    uint32_t failsafe_at = 0, zero_at = 0;
+    int idle_cmds = 0;
+    for (int n = 0; n < 1000; n++) {
+        r.now_us += DT_US;
+        poll(&r);
+        if (r.app.ctl.mode == FW_CTL_FAILSAFE && failsafe_at == 0) {
+            failsafe_at = r.now_us;
+        }
+        for (uint8_t i = 0; i < r.tx.count; i++) {
+            if (r.tx.frame[i].id == SF_ID_CTRL_CMD) {
+                sf_ctrl_cmd_t cmd;
+                sf_seq_t any;
+                assert_int_equal(sf_seq_init(&any, 15), SF_OK);
+                assert_int_equal(sf_unpack_frame(SF_MSG_CTRL_CMD, &r.tx.frame[i], &any, &cmd), SF_OK);
+                assert_int_equal(cmd.mode, SF_MODE_FAILSAFE);
+                idle_cmds++;
+                if (cmd.v_uv == 0 && zero_at == 0) {
+                    zero_at = r.now_us;
+                }
+            }
+        }
+    }
+    const uint32_t last_sense = r.now_us - 1000u * DT_US - DT_US; /* when the last frame went in */
+    print_message("app: stale after %u us, V = 0 sent %u us after that, %d idle commands\n",
+                  failsafe_at - last_sense, zero_at - failsafe_at, idle_cmds);
+    /* 20 periods of silence, then within one poll */
+    assert_int_between(failsafe_at - last_sense, 20 * DT_US, 22 * DT_US);
+    /* the fade lasts fade_us (200 ms); the zero goes out within one dt of its end */
+    assert_int_between(zero_at - failsafe_at, 1, 200000 + DT_US);
+    assert_int_equal(r.app.counts.stale_events, 1);
+    assert_int_equal(r.app.counts.failsafe_entries, 1);
+    assert_int_equal(r.app.last_v_sent_uv, 0);
+    /* after that, silence stays silent: no more commands */
+    r.now_us += 100 * DT_US;
+    poll(&r);
+    for (uint8_t i = 0; i < r.tx.count; i++) {
+        assert_true(r.tx.frame[i].id != SF_ID_CTRL_CMD);
+    }
+}
+
+static void test_error_streak_enters_failsafe_and_ctrl_mode_rearms(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    arm_and_fly(&r, 2000);
+    /* corrupted frames still use up the sender's alive counter: after two, the
+     * next good frame has advanced by 3 = sense_max_delta and is accepted */
+    for (int n = 0; n < 2; n++) {
+        sf_frame_t bad = sense_frame(&r, 1000, 0);
+        bad.data[2] ^= 0x01u;
+        deliver(&r, &bad);
+    }
+    (void)plant_step(&r); /* resets the streak */
+    assert_int_equal(r.app.ctl.mode, FW_CTL_TRACKING);
+    assert_int_equal(r.app.sense_seq.lost, 2);
+    for (int n = 0; n < 5; n++) {
+        sf_frame_t bad = sense_frame(&r, 1000, 0);
+        bad.data[2] ^= 0x01u;
+        deliver(&r, &bad);
+    }
+    assert_int_equal(r.app.ctl.mode, FW_CTL_FAILSAFE);
+    assert_int_equal(r.app.counts.failsafe_entries, 1);
+    /* the first good frame after that jumps by 6: dropped, and the stream re-synchronises */
+    const sf_frame_t resync = sense_frame(&r, 1000, 0);
+    deliver(&r, &resync);
+    assert_int_equal(r.tx.count, 0);
+    /* good frames again: answered, fading, FAILSAFE held */
+    for (int n = 0; n < 300; n++) {
+        const sf_ctrl_cmd_t cmd = plant_step(&r);
+        assert_int_equal(cmd.mode, SF_MODE_FAILSAFE);
+        if (n >= 201) {
+            assert_int_equal(cmd.v_uv, 0);
+        }
+    }
+    /* a valid CTRL_MODE re-arms */
+    const sf_frame_t arm = mode_frame(&r, SF_MODE_FIXED, 34558, 1000, 3000);
+    deliver(&r, &arm);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_FIXED);
+    const sf_ctrl_cmd_t cmd = plant_step(&r);
+    assert_int_equal(cmd.mode, SF_MODE_FIXED);
+    assert_true(cmd.v_uv != 0);
+}
+
+static void test_lost_frames_advance_the_step(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    arm_and_fly(&r, 100);
+    (void)sense_frame(&r, 0, 0); /* lost on the bus: alive and step advance by 2 */
+    const sf_ctrl_cmd_t cmd = plant_step(&r);
+    assert_int_equal(r.app.sense_seq.lost, 1);
+    assert_int_equal(r.app.counts.seq_errors, 0);
+    (void)cmd;
+    /* a plant restart (step jumps) re-synchronises, counted */
+    r.step += 1000;
+    (void)plant_step(&r); /* alive advanced by 1, step by 1001 */
+    assert_int_equal(r.app.counts.seq_errors, 1);
+}
+
+static void test_telemetry_every_period(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    int status_frames = 0;
+    sf_ctrl_status_t status = {0};
+    sf_ctrl_faults_t faults = {0};
+    sf_fw_hb_t hb = {0};
+    sf_seq_t s1, s2, s3;
+    assert_int_equal(sf_seq_init(&s1, 1), SF_OK);
+    assert_int_equal(sf_seq_init(&s2, 1), SF_OK);
+    assert_int_equal(sf_seq_init(&s3, 1), SF_OK);
+    const sf_frame_t arm = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver(&r, &arm);
+    sf_frame_t bad = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, -3000);
+    deliver(&r, &bad);
+    for (int n = 0; n < 1000; n++) { /* 1 s */
+        (void)plant_step(&r);
+        poll(&r);
+        for (uint8_t i = 0; i < r.tx.count; i++) {
+            const sf_frame_t *f = &r.tx.frame[i];
+            if (f->id == SF_ID_CTRL_STATUS) {
+                assert_int_equal(sf_unpack_frame(SF_MSG_CTRL_STATUS, f, &s1, &status), SF_OK);
+                status_frames++;
+            } else if (f->id == SF_ID_CTRL_FAULTS) {
+                assert_int_equal(sf_unpack_frame(SF_MSG_CTRL_FAULTS, f, &s2, &faults), SF_OK);
+            } else if (f->id == SF_ID_FW_HB) {
+                assert_int_equal(sf_unpack_frame(SF_MSG_FW_HB, f, &s3, &hb), SF_OK);
+            }
+        }
+    }
+    assert_int_between(status_frames, 10, 11);
+    assert_int_equal(status.mode, SF_MODE_TRACKING);
+    assert_int_equal(status.tracking_valid, 1);
+    assert_int_between(status.f_flutter_mhz, 10989, 11011);
+    assert_int_between(status.wc_mrad_s, 34500, 34620);
+    assert_int_equal(faults.rejected_cmds, 1);
+    assert_int_between(hb.uptime_ms, 900, 1000);
+    assert_int_equal(hb.state, SF_NODE_RUNNING);
+}
+
+static void test_init_rejects_bad_configurations(void **state)
+{
+    (void)state;
+    fw_app_t app;
+    const fw_app_cfg_t good = app_cfg();
+    assert_int_equal(fw_app_init(NULL, &good, 0), FW_APP_ERR_ARG);
+    fw_app_cfg_t bad = good;
+    bad.stale_periods = 1;
+    assert_int_equal(fw_app_init(&app, &bad, 0), FW_APP_ERR_ARG);
+    bad = good;
+    bad.sense_max_delta = 16;
+    assert_int_equal(fw_app_init(&app, &bad, 0), FW_APP_ERR_ARG);
+    bad = good;
+    bad.telemetry_us = 10;
+    assert_int_equal(fw_app_init(&app, &bad, 0), FW_APP_ERR_ARG);
+    bad = good;
+    bad.ctl.v_max_uv = 0;
+    assert_int_equal(fw_app_init(&app, &bad, 0), FW_APP_ERR_ARG);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_wing_sense_gets_one_ctrl_cmd),
+        cmocka_unit_test(test_ctrl_mode_arms_and_the_command_carries_v),
+        cmocka_unit_test(test_ctrl_mode_outside_the_bounds_is_rejected_and_counted),
+        cmocka_unit_test(test_garbage_frames_are_counted_and_never_answered),
+        cmocka_unit_test(test_stale_input_enters_failsafe_and_fades_to_zero),
+        cmocka_unit_test(test_error_streak_enters_failsafe_and_ctrl_mode_rearms),
+        cmocka_unit_test(test_lost_frames_advance_the_step),
+        cmocka_unit_test(test_telemetry_every_period),
+        cmocka_unit_test(test_init_rejects_bad_configurations),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
