@@ -38,9 +38,9 @@ include firmware/firmware.mk
 include tests/tests.mk
 
 # ---- top-level targets ------------------------------------------------------
-all: $(DEPS_STAMP) $(COMMON_ALL) $(PLANT_ALL) $(HIL_ALL)
+all: $(DEPS_STAMP) $(COMMON_ALL) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL)
 
-test: $(DEPS_STAMP) $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS) $(HIL_ALL) $(PLANT_ALL)
+test: $(DEPS_STAMP) $(FW_ALL) $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS) $(HIL_ALL) $(PLANT_ALL)
 	@tests/run-suites host $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) \
 	                  vcan $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS)
 

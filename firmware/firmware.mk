@@ -10,7 +10,17 @@ FW_CORE_OBJ     := $(FW_CORE_SRC:%.c=$(BUILD)/%.o)
 FW_CORE_SAN_OBJ := $(FW_CORE_SRC:%.c=$(BUILD)/san/%.o)
 ARM_FW_CORE_OBJ := $(FW_CORE_SRC:%.c=$(BUILD)/arm/%.o)
 
-$(BUILD)/firmware/%.o $(BUILD)/san/firmware/%.o $(BUILD)/arm/firmware/%.o: CPPFLAGS += -Ifirmware/core
+$(BUILD)/firmware/%.o $(BUILD)/san/firmware/%.o $(BUILD)/arm/firmware/%.o: CPPFLAGS += -Ifirmware/core -Ifirmware/port
+
+# ---- the ports: shared loop and configuration, then one main per platform
+FW_PORT_SRC := firmware/port/fw_main.c firmware/port/fw_config.c
+FW_PORT_OBJ := $(FW_PORT_SRC:%.c=$(BUILD)/%.o)
+
+# Linux: build/satctl --can IFACE (SocketCAN through common/sf_socketcan.c)
+SATCTL := $(BUILD)/satctl
+$(SATCTL): $(BUILD)/firmware/port/linux/fw_port_linux.o $(FW_PORT_OBJ) $(FW_CORE_OBJ) $(COMMON_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^
+FW_ALL := $(SATCTL)
 
 ARM_CC   := arm-none-eabi-gcc
 ARM_AR   := arm-none-eabi-ar

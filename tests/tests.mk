@@ -13,7 +13,7 @@ TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_
 TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
                tests/plant/test_uvlm tests/plant/test_wingsim
 TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app
-TEST_VCAN   := tests/common/test_vcan
+TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl
 
 TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_FW:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%)
 TEST_HOST_SAN_BINS   := $(TEST_COMMON:%=$(BUILD)/san/%) $(TEST_FW:%=$(BUILD)/san/%) $(TEST_PLANT:%=$(BUILD)/san/%)

@@ -1,0 +1,25 @@
+/*
+ * fw_config - the controller configuration for the reference wing
+ * (plant/configs/hale.ini: flutter near 11 Hz at 65 m/s), shared by the
+ * ports.  A port may change the sample period and narrow the K3 sign.
+ */
+#ifndef FW_CONFIG_H
+#define FW_CONFIG_H
+
+#include <stdint.h>
+
+#include "fw_app.h"
+
+/* The paper's mesh: wake panel = chordwise panel, (1.2 m / 5) / 65 m/s. */
+#define FW_CONFIG_DT_US 3692u
+
+typedef enum {
+    FW_CONFIG_K3_ANY = 0,        /* bounds [-327.67, 327.67] 1/rad: for test stands */
+    FW_CONFIG_K3_POSITIVE = 1,   /* a wing with alpha_2 K1 K2 > 0 */
+    FW_CONFIG_K3_NEGATIVE = 2,
+} fw_config_k3_sign_t;
+
+/* The reference configuration at sample period dt_us (100..65535) with the given K3 sign. */
+fw_app_cfg_t fw_config_reference(uint16_t dt_us, fw_config_k3_sign_t k3_sign);
+
+#endif

@@ -1,0 +1,52 @@
+#include "fw_main.h"
+
+#include "fw_port.h"
+
+static void count(uint32_t *counter)
+{
+    if (*counter < UINT32_MAX) {
+        (*counter)++;
+    }
+}
+
+static void send_all(const fw_app_tx_t *tx, fw_main_counts_t *counts)
+{
+    for (uint8_t i = 0u; i < tx->count; i++) {
+        if (fw_port_can_send(&tx->frame[i]) == FW_PORT_OK) {
+            count(&counts->frames_out);
+        } else {
+            count(&counts->send_errors);
+        }
+    }
+}
+
+int fw_main_run(fw_app_t *app, fw_main_counts_t *counts)
+{
+    *counts = (fw_main_counts_t){0};
+    if (fw_app_init(app, fw_port_config(), fw_port_now_us()) != FW_APP_OK) {
+        return -1;
+    }
+    fw_app_tx_t tx;
+    uint32_t next_poll_us = fw_port_now_us();
+    while (!fw_port_stop_requested()) {
+        const uint32_t now_us = fw_port_now_us();
+        const uint32_t until_poll_us = next_poll_us - now_us;
+        const uint32_t timeout_us = (until_poll_us > FW_MAIN_POLL_US) ? 0u : until_poll_us;
+        sf_frame_t frame;
+        const fw_port_status_t status = fw_port_can_recv(&frame, timeout_us);
+        if (status == FW_PORT_OK) {
+            count(&counts->frames_in);
+            fw_app_on_frame(app, &frame, fw_port_now_us(), &tx);
+            send_all(&tx, counts);
+        } else if (status == FW_PORT_ERR) {
+            count(&counts->recv_errors);
+        }
+        const uint32_t after_us = fw_port_now_us();
+        if ((after_us - next_poll_us) < (UINT32_C(1) << 31)) { /* the poll is due */
+            fw_app_poll(app, after_us, &tx);
+            send_all(&tx, counts);
+            next_poll_us = after_us + FW_MAIN_POLL_US;
+        }
+    }
+    return 0;
+}

@@ -1,0 +1,39 @@
+/*
+ * fw_port - what the firmware needs from the platform it runs on, and no
+ * more (the role of tinyusb's dcd.h).  A port is chosen at link time:
+ *   port/linux/     a Linux process on a SocketCAN interface (build/satctl)
+ *   port/cortex-m/  an STM32F405 with its bxCAN peripheral (build/arm/satctl.elf)
+ *   port/template/  compiles and does nothing: the contract, to copy from
+ * fw_main.c runs the firmware on top of these five functions.
+ */
+#ifndef FW_PORT_H
+#define FW_PORT_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fw_app.h"
+#include "sf_proto.h"
+
+typedef enum {
+    FW_PORT_OK = 0,
+    FW_PORT_TIMEOUT = 1,   /* recv: nothing arrived in time */
+    FW_PORT_ERR = -1,      /* the bus or the driver failed; the caller counts it and goes on */
+} fw_port_status_t;
+
+/* The firmware's configuration for this board (gains bounds, dt, ...). */
+const fw_app_cfg_t *fw_port_config(void);
+
+/* Queue one frame for sending; never blocks for long (a full queue is FW_PORT_ERR). */
+fw_port_status_t fw_port_can_send(const sf_frame_t *frame);
+
+/* Wait at most timeout_us for one received frame. */
+fw_port_status_t fw_port_can_recv(sf_frame_t *frame, uint32_t timeout_us);
+
+/* A free-running microsecond clock (wraps at 2^32). */
+uint32_t fw_port_now_us(void);
+
+/* true once the firmware should stop (SIGINT/SIGTERM on Linux; never on a board). */
+bool fw_port_stop_requested(void);
+
+#endif

@@ -1,0 +1,152 @@
+/*
+ * The Linux port: the firmware as a process on a SocketCAN interface.
+ *
+ *   build/satctl --can IFACE [--dt-us N] [--k3-sign any|positive|negative]
+ *
+ * SIGINT and SIGTERM stop it cleanly: the loop ends within a millisecond,
+ * the counters go to stderr, the socket is closed, exit status 0.  Exit 2
+ * on a usage error, 1 when the interface cannot be opened.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "fw_config.h"
+#include "fw_main.h"
+#include "fw_port.h"
+#include "sf_socketcan.h"
+
+static sf_sock_t g_sock;
+static fw_app_cfg_t g_cfg;
+static volatile sig_atomic_t g_stop;
+
+static void on_signal(int signo)
+{
+    (void)signo;
+    g_stop = 1;
+}
+
+const fw_app_cfg_t *fw_port_config(void)
+{
+    return &g_cfg;
+}
+
+fw_port_status_t fw_port_can_send(const sf_frame_t *frame)
+{
+    return (sf_sock_send(&g_sock, frame) == SF_SOCK_OK) ? FW_PORT_OK : FW_PORT_ERR;
+}
+
+fw_port_status_t fw_port_can_recv(sf_frame_t *frame, uint32_t timeout_us)
+{
+    const int timeout_ms = (int)((timeout_us + 999u) / 1000u);
+    const sf_sock_status_t status = sf_sock_recv(&g_sock, frame, timeout_ms, NULL, NULL);
+    if (status == SF_SOCK_OK) {
+        return FW_PORT_OK;
+    }
+    return (status == SF_SOCK_TIMEOUT) ? FW_PORT_TIMEOUT : FW_PORT_ERR;
+}
+
+uint32_t fw_port_now_us(void)
+{
+    struct timespec ts;
+    (void)clock_gettime(CLOCK_MONOTONIC, &ts);
+    const uint64_t us = (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+    return (uint32_t)us; /* modulo 2^32, as the contract says */
+}
+
+bool fw_port_stop_requested(void)
+{
+    return g_stop != 0;
+}
+
+static int usage(const char *why)
+{
+    fprintf(stderr, "satctl: %s\nusage: satctl --can IFACE [--dt-us N] [--k3-sign any|positive|negative]\n", why);
+    return 2;
+}
+
+static int parse_dt(const char *text, uint16_t *dt_us)
+{
+    char *end = NULL;
+    const long value = strtol(text, &end, 10);
+    if (end == text || *end != '\0' || value < 100 || value > 65535) {
+        return -1;
+    }
+    *dt_us = (uint16_t)value;
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *iface = NULL;
+    uint16_t dt_us = FW_CONFIG_DT_US;
+    fw_config_k3_sign_t k3_sign = FW_CONFIG_K3_ANY;
+    for (int i = 1; i < argc; i++) {
+        const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
+        if (strcmp(argv[i], "--help") == 0) {
+            (void)usage("the saturation controller on SocketCAN");
+            return 0;
+        } else if (strcmp(argv[i], "--can") == 0 && value != NULL) {
+            iface = value;
+        } else if (strcmp(argv[i], "--dt-us") == 0 && value != NULL) {
+            if (parse_dt(value, &dt_us) != 0) {
+                return usage("--dt-us takes an integer from 100 to 65535 (us)");
+            }
+        } else if (strcmp(argv[i], "--k3-sign") == 0 && value != NULL) {
+            if (strcmp(value, "any") == 0) {
+                k3_sign = FW_CONFIG_K3_ANY;
+            } else if (strcmp(value, "positive") == 0) {
+                k3_sign = FW_CONFIG_K3_POSITIVE;
+            } else if (strcmp(value, "negative") == 0) {
+                k3_sign = FW_CONFIG_K3_NEGATIVE;
+            } else {
+                return usage("--k3-sign takes any, positive or negative");
+            }
+        } else {
+            return usage("unknown or incomplete option");
+        }
+        i++;
+    }
+    if (iface == NULL) {
+        return usage("--can IFACE is required");
+    }
+    g_cfg = fw_config_reference(dt_us, k3_sign);
+
+    struct sigaction action;
+    memset(&action, 0, sizeof action);
+    action.sa_handler = on_signal;
+    (void)sigaction(SIGINT, &action, NULL);
+    (void)sigaction(SIGTERM, &action, NULL);
+
+    const sf_sock_status_t opened = sf_sock_open(&g_sock, iface);
+    if (opened != SF_SOCK_OK) {
+        fprintf(stderr, "satctl: cannot open %s: %s\n", iface, sf_sock_status_name(opened));
+        return 1;
+    }
+    const uint32_t ids[] = {SF_ID_WING_SENSE, SF_ID_CTRL_MODE};
+    if (sf_sock_set_filter(&g_sock, ids, sizeof ids / sizeof ids[0]) != SF_SOCK_OK) {
+        fprintf(stderr, "satctl: cannot set the receive filter on %s\n", iface);
+        sf_sock_close(&g_sock);
+        return 1;
+    }
+    fprintf(stderr, "satctl: running on %s, dt %u us\n", iface, (unsigned)dt_us);
+    static fw_app_t app;
+    fw_main_counts_t counts;
+    const int rc = fw_main_run(&app, &counts);
+    const fw_app_counts_t *c = &app.counts;
+    fprintf(stderr,
+            "satctl: stopped; frames in %u, out %u, send errors %u; crc %u, seq %u, format %u, rejected cmds %u, "
+            "stale %u, failsafe %u, clamped steps %u\n",
+            counts.frames_in, counts.frames_out, counts.send_errors, c->crc_errors, c->seq_errors, c->format_errors,
+            c->rejected_cmds, c->stale_events, c->failsafe_entries, app.ctl.clamp_steps);
+    sf_sock_close(&g_sock);
+    if (rc != 0) {
+        fprintf(stderr, "satctl: the configuration was rejected\n");
+        return 1;
+    }
+    return 0;
+}
