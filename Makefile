@@ -47,8 +47,7 @@ test: $(DEPS_STAMP) $(FW_ALL) $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) $(TEST_VCA
 run:
 	@echo "make run: the closed-loop flutter-suppression demo is not built yet (HIL issue); nothing to run"
 
-firmware: firmware-proto-check
-	@echo "make firmware: the controller and build/arm/satctl.elf do not exist yet (firmware issue)"
+firmware: firmware-proto-check firmware-elf-check
 
 pil:
 	@echo "make pil: processor-in-the-loop tests do not exist yet (firmware issue)"

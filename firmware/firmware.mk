@@ -26,15 +26,47 @@ ARM_CC   := arm-none-eabi-gcc
 ARM_AR   := arm-none-eabi-ar
 ARM_NM   := arm-none-eabi-nm
 ARM_SIZE := arm-none-eabi-size
+ARM_OBJDUMP := arm-none-eabi-objdump
 ARM_ARCH := -mcpu=cortex-m4 -mthumb -mgeneral-regs-only
-ARM_CFLAGS := $(CSTD) $(WARN) -Os -g -ffunction-sections -fdata-sections -ffreestanding $(ARM_ARCH)
+ARM_CFLAGS := $(CSTD) $(WARN) -Os -g -ffunction-sections -fdata-sections -ffreestanding $(ARM_ARCH) \
+              -fcallgraph-info=su
 
 ARM_PROTO_OBJ := $(COMMON_CORE_SRC:%.c=$(BUILD)/arm/%.o) $(ARM_FW_CORE_OBJ)
 ARM_PROTO_LIB := $(BUILD)/arm/libfwcore.a
 
 $(BUILD)/arm/%.o: %.c | $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	$(ARM_CC) $(CPPFLAGS) $(ARM_CFLAGS) $(DEPFLAGS) -c $< -o $@
+	$(ARM_CC) $(CPPFLAGS) $(ARM_CFLAGS) $(DEPFLAGS) -c $< -o $@ -dumpbase $(basename $@)
+
+# ---- build/arm/satctl.elf: the STM32F405 board (port/cortex-m), budgets checked
+FW_FLASH_BUDGET := 16384
+FW_RAM_BUDGET   := 1024
+FW_STACK_BUDGET := 512
+ARM_BOARD_SRC := firmware/port/cortex-m/startup_stm32f4.c firmware/port/cortex-m/board_stm32f4.c \
+                 firmware/port/cortex-m/bxcan.c
+ARM_ELF_OBJ := $(ARM_BOARD_SRC:%.c=$(BUILD)/arm/%.o) $(FW_PORT_SRC:%.c=$(BUILD)/arm/%.o) $(COMMON_CORE_SRC:%.c=$(BUILD)/arm/%.o) \
+               $(ARM_FW_CORE_OBJ)
+ARM_ELF := $(BUILD)/arm/satctl.elf
+ARM_LDSCRIPT := firmware/port/cortex-m/stm32f405.ld
+# No heap: malloc and friends are wrapped and no wrapper exists, so any use fails to link.
+ARM_NO_HEAP := -Wl,--wrap=malloc -Wl,--wrap=free -Wl,--wrap=calloc -Wl,--wrap=realloc
+$(BUILD)/arm/firmware/port/cortex-m/%.o: CPPFLAGS += -Ifirmware/port/cortex-m
+$(BUILD)/arm/firmware/port/%.o: CPPFLAGS += -Ifirmware/port
+
+$(ARM_ELF): $(ARM_ELF_OBJ) $(ARM_LDSCRIPT)
+	$(ARM_CC) $(ARM_ARCH) -nostartfiles --specs=nano.specs -Wl,--gc-sections $(ARM_NO_HEAP) \
+	    -T $(ARM_LDSCRIPT) -Wl,-Map=$(BUILD)/arm/satctl.map -o $@ $(ARM_ELF_OBJ)
+
+# The template port must keep compiling: it is the contract's executable form.
+ARM_TEMPLATE_OBJ := $(BUILD)/arm/firmware/port/template/fw_port_template.o
+
+.PHONY: firmware-elf-check
+firmware-elf-check: $(ARM_ELF) $(ARM_TEMPLATE_OBJ)
+	@if $(ARM_NM) $(ARM_ELF) | grep -E ' (__aeabi_(d|f)[a-z0-9]+|__aeabi_[a-z0-9]*2[df]|malloc|_sbrk)$$'; then \
+	    echo "firmware: satctl.elf links floating point or the heap (above)" >&2; exit 1; \
+	fi
+	@$(PYTHON) firmware/tools/fw_budget.py $(ARM_ELF) $(ARM_SIZE) $(ARM_OBJDUMP) $(FW_FLASH_BUDGET) $(FW_RAM_BUDGET) \
+	    $(FW_STACK_BUDGET) $(ARM_ELF_OBJ:%.o=%.ci)
 
 $(ARM_PROTO_LIB): $(ARM_PROTO_OBJ)
 	rm -f $@

@@ -1,6 +1,7 @@
 #include "fw_app.h"
 
 #include <stddef.h>
+#include <string.h>
 
 _Static_assert((int)FW_CTL_OFF == SF_MODE_OFF && (int)FW_CTL_FIXED == SF_MODE_FIXED &&
                    (int)FW_CTL_TRACKING == SF_MODE_TRACKING && (int)FW_CTL_FAILSAFE == SF_MODE_FAILSAFE,
@@ -30,15 +31,14 @@ fw_app_status_t fw_app_init(fw_app_t *self, const fw_app_cfg_t *cfg, uint32_t no
 {
     if (self == NULL || cfg == NULL || cfg->stale_periods < 2u || cfg->error_streak_max < 1u ||
         cfg->sense_max_delta < 1u || cfg->sense_max_delta > FW_APP_STEP_MAX_ADVANCE ||
-        cfg->telemetry_us < FW_APP_TELEMETRY_MIN_US || cfg->telemetry_us > FW_APP_TELEMETRY_MAX_US) {
+        cfg->telemetry_us < FW_APP_TELEMETRY_MIN_US || cfg->telemetry_us > FW_APP_TELEMETRY_MAX_US ||
+        !fw_ctl_cfg_valid(&cfg->ctl)) {
         return FW_APP_ERR_ARG;
     }
-    fw_ctl_t ctl;
-    if (fw_ctl_init(&ctl, &cfg->ctl) != FW_CTL_OK) {
-        return FW_APP_ERR_ARG;
+    (void)memset(self, 0, sizeof *self);
+    if (fw_ctl_init(&self->ctl, &cfg->ctl) != FW_CTL_OK) {
+        return FW_APP_ERR_ARG; /* cannot happen: fw_ctl_cfg_valid checked it */
     }
-    *self = (fw_app_t){0};
-    self->ctl = ctl;
     /* CTRL_MODE comes from an operator, whose frames may be far apart: any advance is accepted */
     if (sf_seq_init(&self->sense_seq, cfg->sense_max_delta) != SF_OK ||
         sf_seq_init(&self->mode_seq, SF_ALIVE_MODULO - 1u) != SF_OK) {

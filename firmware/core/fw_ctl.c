@@ -1,6 +1,7 @@
 #include "fw_ctl.h"
 
 #include <stddef.h>
+#include <string.h>
 
 #define FW_CTL_V_MAX_UV 100000000
 #define FW_CTL_RATE_MAX 10000000u
@@ -27,21 +28,20 @@ static bool gains_inside(const fw_ctl_t *self, const fw_ctl_gains_t *g)
            g->k3_centi_rad <= self->gains_max.k3_centi_rad;
 }
 
-/* The gains' factors; false when one cannot be formed (then nothing is written). */
-static bool apply_gains(fw_ctl_t *self, const fw_ctl_gains_t *g)
+/* K3 dt 2^31 / 1e14: Q31 of g per urad/s of y2dot; false when it cannot be formed. */
+static bool k3_factor(const fw_ctl_gains_t *g, uint16_t dt_us, fw_scale_t *out)
 {
     const bool negative = g->k3_centi_rad < 0;
     const uint64_t k3_magnitude = (uint64_t)(negative ? -(int64_t)g->k3_centi_rad : (int64_t)g->k3_centi_rad);
-    fw_scale_t k3_t;
-    if (!fw_scale_make(k3_magnitude * self->dt_us * FW_CTL_Q31_SCALE, UINT64_C(100000000000000), negative,
-                       &k3_t)) {
-        return false;
-    }
+    return fw_scale_make(k3_magnitude * dt_us * FW_CTL_Q31_SCALE, UINT64_C(100000000000000), negative, out);
+}
+
+static void apply_gains(fw_ctl_t *self, const fw_ctl_gains_t *g, fw_scale_t k3_t)
+{
     self->gains = *g;
     self->k3_t = k3_t;
     self->theta_fixed_q31 = fw_scale_apply(self->q31_per_milli, (int32_t)g->wc_fixed_mrad_s);
     self->mu_t_q31 = fw_scale_apply(self->q31_per_milli, (int32_t)g->mu_c_milli_s);
-    return true;
 }
 
 static bool bounds_valid(const fw_ctl_cfg_t *cfg)
@@ -56,16 +56,17 @@ static bool bounds_valid(const fw_ctl_cfg_t *cfg)
            def->k3_centi_rad >= lo->k3_centi_rad && def->k3_centi_rad <= hi->k3_centi_rad;
 }
 
+bool fw_ctl_cfg_valid(const fw_ctl_cfg_t *cfg)
+{
+    return cfg != NULL && cfg->v_max_uv >= 1 && cfg->v_max_uv <= FW_CTL_V_MAX_UV && cfg->v0_uv >= 1 &&
+           cfg->v0_uv <= cfg->v_max_uv && cfg->wc_rate_mrad_s2 >= 1u && cfg->wc_rate_mrad_s2 <= FW_CTL_RATE_MAX &&
+           cfg->fade_us >= FW_CTL_FADE_MIN_US && cfg->fade_us <= FW_CTL_FADE_MAX_US && bounds_valid(cfg) &&
+           fw_zc_cfg_valid(&cfg->tracker);
+}
+
 fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg)
 {
-    if (self == NULL || cfg == NULL || cfg->v_max_uv < 1 || cfg->v_max_uv > FW_CTL_V_MAX_UV ||
-        cfg->v0_uv < 1 || cfg->v0_uv > cfg->v_max_uv || cfg->wc_rate_mrad_s2 < 1u ||
-        cfg->wc_rate_mrad_s2 > FW_CTL_RATE_MAX || cfg->fade_us < FW_CTL_FADE_MIN_US ||
-        cfg->fade_us > FW_CTL_FADE_MAX_US || !bounds_valid(cfg)) {
-        return FW_CTL_ERR_ARG;
-    }
-    fw_zc_t zc;
-    if (fw_zc_init(&zc, &cfg->tracker) != FW_ZC_OK) {
+    if (self == NULL || !fw_ctl_cfg_valid(cfg)) {
         return FW_CTL_ERR_ARG;
     }
     const uint64_t dt = cfg->tracker.dt_us;
@@ -78,8 +79,14 @@ fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg)
         !fw_scale_make(dt * dt * FW_CTL_Q31_SCALE, UINT64_C(1000000000000000), false, &slew)) {
         return FW_CTL_ERR_ARG;
     }
-    *self = (fw_ctl_t){0};
-    self->zc = zc;
+    fw_scale_t k3_t;
+    if (!k3_factor(&cfg->gains_default, cfg->tracker.dt_us, &k3_t)) {
+        return FW_CTL_ERR_ARG;
+    }
+    (void)memset(self, 0, sizeof *self);
+    if (fw_zc_init(&self->zc, &cfg->tracker) != FW_ZC_OK) {
+        return FW_CTL_ERR_ARG; /* cannot happen: fw_ctl_cfg_valid checked the tracker's cfg */
+    }
     self->mode = FW_CTL_OFF;
     self->dt_us = cfg->tracker.dt_us;
     self->v_max_uv = cfg->v_max_uv;
@@ -93,9 +100,7 @@ fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg)
     self->f_mhz_per_q31 = f_per_q31;
     self->gains_min = cfg->gains_min;
     self->gains_max = cfg->gains_max;
-    if (!apply_gains(self, &cfg->gains_default)) {
-        return FW_CTL_ERR_ARG;
-    }
+    apply_gains(self, &cfg->gains_default, k3_t);
     fw_osc_init(&self->osc, 0);
     return FW_CTL_OK;
 }
@@ -105,9 +110,11 @@ fw_ctl_status_t fw_ctl_set_gains(fw_ctl_t *self, const fw_ctl_gains_t *gains)
     if (self == NULL || gains == NULL) {
         return FW_CTL_ERR_ARG;
     }
-    if (!gains_inside(self, gains) || !apply_gains(self, gains)) {
+    fw_scale_t k3_t;
+    if (!gains_inside(self, gains) || !k3_factor(gains, self->dt_us, &k3_t)) {
         return FW_CTL_ERR_BOUNDS;
     }
+    apply_gains(self, gains, k3_t);
     return FW_CTL_OK;
 }
 

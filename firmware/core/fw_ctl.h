@@ -121,6 +121,9 @@ typedef struct {
     uint32_t clamp_steps;          /* steps with V clamped, saturating */
 } fw_ctl_t;
 
+/* true when every cfg value lies in its range, the tracker's included (NULL: false). */
+bool fw_ctl_cfg_valid(const fw_ctl_cfg_t *cfg);
+
 /* Check every cfg value, then start in OFF with the default gains. */
 FW_CHECK_RESULT fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg);
 

@@ -1,6 +1,7 @@
 #include "fw_zc.h"
 
 #include <stddef.h>
+#include <string.h>
 
 #define FW_ZC_Y_MAX_URAD 1000000
 #define FW_ZC_D_MAX 4095u
@@ -62,23 +63,27 @@ static void set_period(fw_zc_t *self, uint32_t period_q16)
     self->mean_shift = mean_shift_of(period_q16);
 }
 
-fw_zc_status_t fw_zc_init(fw_zc_t *self, const fw_zc_cfg_t *cfg)
+bool fw_zc_cfg_valid(const fw_zc_cfg_t *cfg)
 {
-    if (self == NULL || cfg == NULL || cfg->dt_us < 100u || cfg->f_min_mhz == 0u ||
+    if (cfg == NULL || cfg->dt_us < 100u || cfg->f_min_mhz == 0u ||
         cfg->f_min_mhz >= cfg->f_max_mhz || cfg->f_default_mhz < cfg->f_min_mhz ||
         cfg->f_default_mhz > cfg->f_max_mhz || cfg->hyst_min_urad <= 0 ||
         cfg->hyst_min_urad > FW_ZC_Y_MAX_URAD || cfg->hyst_shift < 1u || cfg->hyst_shift > 6u) {
+        return false;
+    }
+    /* the band must span 4..1024 samples a period */
+    return period_q16_of(cfg->f_max_mhz, cfg->dt_us) >= ((uint64_t)FW_ZC_PERIOD_MIN_SAMPLES << 16) &&
+           period_q16_of(cfg->f_min_mhz, cfg->dt_us) <= ((uint64_t)FW_ZC_PERIOD_MAX_SAMPLES << 16);
+}
+
+fw_zc_status_t fw_zc_init(fw_zc_t *self, const fw_zc_cfg_t *cfg)
+{
+    if (self == NULL || !fw_zc_cfg_valid(cfg)) {
         return FW_ZC_ERR_ARG;
     }
-    const uint64_t period_min = period_q16_of(cfg->f_max_mhz, cfg->dt_us);
-    const uint64_t period_max = period_q16_of(cfg->f_min_mhz, cfg->dt_us);
-    if (period_min < ((uint64_t)FW_ZC_PERIOD_MIN_SAMPLES << 16) ||
-        period_max > ((uint64_t)FW_ZC_PERIOD_MAX_SAMPLES << 16)) {
-        return FW_ZC_ERR_ARG; /* the band must span 4..1024 samples a period */
-    }
-    *self = (fw_zc_t){0};
-    self->period_min_q16 = (uint32_t)period_min;
-    self->period_max_q16 = (uint32_t)period_max;
+    (void)memset(self, 0, sizeof *self);
+    self->period_min_q16 = (uint32_t)period_q16_of(cfg->f_max_mhz, cfg->dt_us);
+    self->period_max_q16 = (uint32_t)period_q16_of(cfg->f_min_mhz, cfg->dt_us);
     self->hyst_min_q8 = cfg->hyst_min_urad * 256;
     self->hyst_shift = cfg->hyst_shift;
     self->threshold_q8 = self->hyst_min_q8;

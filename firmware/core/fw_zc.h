@@ -104,6 +104,9 @@ typedef struct {
     uint32_t rejected;                       /* periods outside the band */
 } fw_zc_t;
 
+/* true when every cfg value lies in its range (NULL: false). */
+bool fw_zc_cfg_valid(const fw_zc_cfg_t *cfg);
+
 /* Check cfg, then start with the default period and no mean.  No work beyond a few divisions. */
 FW_CHECK_RESULT fw_zc_status_t fw_zc_init(fw_zc_t *self, const fw_zc_cfg_t *cfg);
 

@@ -1,0 +1,73 @@
+/*
+ * stm32f4_regs - the few STM32F405 registers this port touches (RM0090),
+ * as fixed addresses.  Written out here instead of the vendor's CMSIS
+ * device header, which Debian does not package.
+ */
+#ifndef STM32F4_REGS_H
+#define STM32F4_REGS_H
+
+#include <stdint.h>
+
+#define STM32_REG(addr) (*(volatile uint32_t *)(uintptr_t)(addr))
+
+/* RCC (RM0090 section 7.3) */
+#define RCC_BASE 0x40023800u
+#define RCC_AHB1ENR STM32_REG(RCC_BASE + 0x30u)
+#define RCC_APB1ENR STM32_REG(RCC_BASE + 0x40u)
+#define RCC_AHB1ENR_GPIOAEN (1u << 0)
+#define RCC_APB1ENR_CAN1EN (1u << 25)
+
+/* GPIOA (section 8.4): PA11 = CAN1_RX, PA12 = CAN1_TX, alternate function 9 */
+#define GPIOA_BASE 0x40020000u
+#define GPIOA_MODER STM32_REG(GPIOA_BASE + 0x00u)
+#define GPIOA_OSPEEDR STM32_REG(GPIOA_BASE + 0x08u)
+#define GPIOA_AFRH STM32_REG(GPIOA_BASE + 0x24u)
+#define GPIO_MODE_AF 2u
+#define GPIO_AF_CAN1 9u
+
+/* bxCAN (section 32.9) */
+#define CAN1_BASE 0x40006400u
+#define CAN_MCR STM32_REG(CAN1_BASE + 0x000u)
+#define CAN_MSR STM32_REG(CAN1_BASE + 0x004u)
+#define CAN_TSR STM32_REG(CAN1_BASE + 0x008u)
+#define CAN_RF0R STM32_REG(CAN1_BASE + 0x00Cu)
+#define CAN_ESR STM32_REG(CAN1_BASE + 0x018u)
+#define CAN_BTR STM32_REG(CAN1_BASE + 0x01Cu)
+#define CAN_TIR(n) STM32_REG(CAN1_BASE + 0x180u + 0x10u * (n))
+#define CAN_TDTR(n) STM32_REG(CAN1_BASE + 0x184u + 0x10u * (n))
+#define CAN_TDLR(n) STM32_REG(CAN1_BASE + 0x188u + 0x10u * (n))
+#define CAN_TDHR(n) STM32_REG(CAN1_BASE + 0x18Cu + 0x10u * (n))
+#define CAN_RI0R STM32_REG(CAN1_BASE + 0x1B0u)
+#define CAN_RDT0R STM32_REG(CAN1_BASE + 0x1B4u)
+#define CAN_RDL0R STM32_REG(CAN1_BASE + 0x1B8u)
+#define CAN_RDH0R STM32_REG(CAN1_BASE + 0x1BCu)
+#define CAN_FMR STM32_REG(CAN1_BASE + 0x200u)
+#define CAN_FM1R STM32_REG(CAN1_BASE + 0x204u)
+#define CAN_FS1R STM32_REG(CAN1_BASE + 0x20Cu)
+#define CAN_FFA1R STM32_REG(CAN1_BASE + 0x214u)
+#define CAN_FA1R STM32_REG(CAN1_BASE + 0x21Cu)
+#define CAN_F0R1 STM32_REG(CAN1_BASE + 0x240u)
+#define CAN_F0R2 STM32_REG(CAN1_BASE + 0x244u)
+
+#define CAN_MCR_INRQ (1u << 0)
+#define CAN_MCR_SLEEP (1u << 1)
+#define CAN_MCR_TXFP (1u << 2)
+#define CAN_MCR_ABOM (1u << 6)
+#define CAN_MSR_INAK (1u << 0)
+#define CAN_TSR_TME_SHIFT 26u
+#define CAN_RF0R_FMP0 3u
+#define CAN_RF0R_FOVR0 (1u << 4)
+#define CAN_RF0R_RFOM0 (1u << 5)
+#define CAN_TIR_TXRQ (1u << 0)
+#define CAN_RIR_IDE (1u << 2)
+#define CAN_RIR_RTR (1u << 1)
+#define CAN_ID_SHIFT 21u
+#define CAN_FMR_FINIT (1u << 0)
+
+/* Cortex-M4 SysTick (ARMv7-M ARM B3.3) */
+#define SYST_CSR STM32_REG(0xE000E010u)
+#define SYST_RVR STM32_REG(0xE000E014u)
+#define SYST_CVR STM32_REG(0xE000E018u)
+#define SYST_CSR_ENABLE_TICKINT_CORE 7u
+
+#endif
