@@ -49,8 +49,7 @@ run:
 
 firmware: firmware-proto-check firmware-elf-check
 
-pil:
-	@echo "make pil: processor-in-the-loop tests do not exist yet (firmware issue)"
+pil: $(DEPS_STAMP) pil-run
 
 hil:
 	@echo "make hil: the hardware-in-the-loop harness does not exist yet (HIL issue)"

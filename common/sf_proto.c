@@ -1,7 +1,8 @@
 /*
- * sf_proto.c - one generic engine driven by descriptor tables expanded from
- * sf_msg_table.h.  Bit fields are handled in a 64-bit little-endian word, so
- * no signal needs special casing at byte boundaries.
+ * sf_proto.c - pack and unpack, expanded message by message from
+ * sf_msg_table.h, plus the descriptor tables generic tools read.  Bit fields
+ * are handled in a 64-bit little-endian word, so no signal needs special
+ * casing at byte boundaries.
  */
 #include "sf_proto.h"
 
@@ -103,72 +104,183 @@ const char *sf_status_name(sf_status_t status)
     }
 }
 
+#if defined(__GNUC__)
+#define SF_INLINE static inline __attribute__((always_inline))
+#else
+#define SF_INLINE static inline
+#endif
+
+/* sf_crc8_update's table step written out (it runs twice per control step);
+ * inlined where id is a constant, the two ID lookups fold away. */
+SF_INLINE uint8_t sf_crc_of(uint32_t id, const uint8_t data[SF_DLC])
+{
+    uint8_t crc = sf_crc8_table[SF_CRC8_INIT ^ (id & 0xFFu)];
+    crc = sf_crc8_table[crc ^ ((id >> 8) & 0xFFu)];
+    for (unsigned b = 1u; b < SF_DLC; b++) {
+        crc = sf_crc8_table[crc ^ data[b]];
+    }
+    return (uint8_t)(crc ^ 0xFFu); /* sf_crc8_final */
+}
+
 uint8_t sf_frame_crc(uint32_t id, const uint8_t data[SF_DLC])
 {
-    const uint8_t id_bytes[2] = {(uint8_t)(id & 0xFFu), (uint8_t)((id >> 8) & 0xFFu)};
-    uint8_t crc = sf_crc8_update(SF_CRC8_INIT, id_bytes, sizeof id_bytes);
-    crc = sf_crc8_update(crc, &data[1], SF_DLC - 1u);
-    return sf_crc8_final(crc);
+    return sf_crc_of(id, data);
 }
 
-static uint64_t sf_mask(uint8_t bits)
+/* The frame's bytes as one little-endian word, assembled in 32-bit halves (cheap on a 32-bit core). */
+static uint64_t sf_word_of(const uint8_t data[SF_DLC])
 {
-    return (bits >= 64u) ? UINT64_MAX : ((1ULL << bits) - 1u);
+    const uint32_t low = (uint32_t)data[0] | ((uint32_t)data[1] << 8) | ((uint32_t)data[2] << 16) |
+                         ((uint32_t)data[3] << 24);
+    const uint32_t high = (uint32_t)data[4] | ((uint32_t)data[5] << 8) | ((uint32_t)data[6] << 16) |
+                          ((uint32_t)data[7] << 24);
+    return ((uint64_t)high << 32) | low;
 }
 
-static int32_t sf_field_get(const void *values, uint16_t offset)
+static void sf_bytes_of(uint64_t word, uint8_t data[SF_DLC])
 {
-    int32_t v;
-    memcpy(&v, (const uint8_t *)values + offset, sizeof v);
-    return v;
+    const uint32_t low = (uint32_t)word, high = (uint32_t)(word >> 32);
+    for (unsigned b = 0u; b < 4u; b++) {
+        data[b] = (uint8_t)(low >> (8u * b));
+        data[4u + b] = (uint8_t)(high >> (8u * b));
+    }
 }
 
-static void sf_field_set(void *values, uint16_t offset, int32_t v)
-{
-    memcpy((uint8_t *)values + offset, &v, sizeof v);
-}
+#define SF_MASK(bits) (((bits) >= 64u) ? UINT64_MAX : ((UINT64_C(1) << (bits)) - 1u))
 
 /* Nearest multiple, ties away from zero.  In 32-bit unsigned magnitudes
- * (|v| + scale/2 <= 2^31 + 2^30 fits): a hardware UDIV on Cortex-M, where
- * a 64-bit divide would be a library call. */
-static int64_t sf_round_div(int32_t v, int32_t scale)
+ * (|v| + scale/2 <= 2^31 + 2^30 fits): with the scale a constant this is a
+ * multiply on Cortex-M, where a 64-bit divide would be a library call. */
+SF_INLINE int64_t sf_round_div(int32_t v, int32_t scale)
 {
     const uint32_t mag = (v >= 0) ? (uint32_t)v : (uint32_t)(-(int64_t)v);
     const uint32_t q = (mag + (uint32_t)scale / 2u) / (uint32_t)scale;
     return (v >= 0) ? (int64_t)q : -(int64_t)q;
 }
 
-sf_status_t sf_pack(sf_msg_t msg, const void *values, uint8_t alive, sf_frame_t *out)
+/*
+ * One signal into / out of the frame's 64-bit word.  Each message's codec
+ * below calls these with its table's constants, so after inlining every
+ * shift, mask and scale is a constant: the generic table costs nothing at
+ * run time (the firmware's step budget counts these instructions).
+ */
+SF_INLINE uint64_t sf_put(int32_t v, int32_t min, int32_t max, int32_t scale, unsigned start, unsigned bits,
+                          sf_status_t *status)
 {
-    const sf_msg_desc_t *d = sf_msg_desc(msg);
-    if (d == NULL || values == NULL || out == NULL) {
-        return SF_ERR_ARG;
+    if (v < min) {
+        v = min;
+        *status = SF_SATURATED;
+    } else if (v > max) {
+        v = max;
+        *status = SF_SATURATED;
     }
-    sf_status_t status = SF_OK;
-    uint64_t word = (uint64_t)(alive & 0x0Fu) << 8;
-    for (uint8_t i = 0; i < d->n_signals; i++) {
-        const sf_signal_t *s = &d->signals[i];
-        int32_t v = sf_field_get(values, s->offset);
-        if (v < s->min) {
-            v = s->min;
-            status = SF_SATURATED;
-        } else if (v > s->max) {
-            v = s->max;
-            status = SF_SATURATED;
-        }
-        const int64_t raw = sf_round_div(v, s->scale);
-        word |= ((uint64_t)raw & sf_mask(s->bits)) << s->start_bit;
+    return ((uint64_t)sf_round_div(v, scale) & SF_MASK(bits)) << start;
+}
+
+SF_INLINE bool sf_get(uint64_t word, unsigned start, unsigned bits, bool is_signed, int32_t scale, int32_t min,
+                      int32_t max, int32_t *out)
+{
+    const uint64_t u = (word >> start) & SF_MASK(bits);
+    int64_t raw = (int64_t)u;
+    if (is_signed && ((u >> (bits - 1u)) & 1u) != 0u) {
+        raw -= (int64_t)(UINT64_C(1) << bits);
     }
-    out->id = d->id;
-    out->dlc = (uint8_t)SF_DLC;
-    for (unsigned b = 0; b < SF_DLC; b++) {
-        out->data[b] = (uint8_t)(word >> (8u * b));
+    const int64_t v = raw * scale;
+    if (v < min || v > max) {
+        return false;
     }
-    out->data[0] = sf_frame_crc(d->id, out->data);
-    return status;
+    *out = (int32_t)v;
+    return true;
 }
 
 /* Alive-counter check; see sf_unpack() for what happens to seq. */
+static sf_status_t sf_seq_check(sf_seq_t *seq, uint8_t alive);
+
+/* ID, DLC, CRC and alive counter of a frame for message `id`; the data word on SF_OK. */
+SF_INLINE sf_status_t sf_check(uint32_t want_id, uint32_t id, const uint8_t *data, size_t dlc, sf_seq_t *seq,
+                               uint64_t *word)
+{
+    if (id != want_id) {
+        return SF_ERR_ID;
+    }
+    if (dlc != SF_DLC) {
+        return SF_ERR_DLC;
+    }
+    if (data[0] != sf_crc_of(want_id, data)) {
+        return SF_ERR_CRC;
+    }
+    *word = sf_word_of(data);
+    return sf_seq_check(seq, (uint8_t)((*word >> 8) & 0x0Fu));
+}
+
+SF_INLINE void sf_finish(uint32_t id, uint64_t word, sf_frame_t *out)
+{
+    out->id = id;
+    out->dlc = (uint8_t)SF_DLC;
+    sf_bytes_of(word, out->data);
+    out->data[0] = sf_crc_of(id, out->data);
+}
+
+/*
+ * The typed pack/unpack of each message: encode saturates; decode fills a
+ * scratch struct and copies it out only when every field is in range.
+ */
+#define SF_X_PUT(type, field, dbc_name, start, bits, sgn, scale, exp, unit, min, max, comment) \
+    word |= sf_put(m->field, (min), (max), (scale), (start), (bits), &status);
+#define SF_X_GET(type, field, dbc_name, start, bits, sgn, scale, exp, unit, min, max, comment) \
+    ok = ok && sf_get(word, (start), (bits), (sgn) != 0, (scale), (min), (max), &decoded.field);
+#define SF_X_CODEC(NAME, name, msg_id, tx, rx, cycle, comment)                                              \
+    sf_status_t sf_##name##_pack(const sf_##name##_t *m, uint8_t alive, sf_frame_t *out)                \
+    {                                                                                                   \
+        if (m == NULL || out == NULL) {                                                                 \
+            return SF_ERR_ARG;                                                                          \
+        }                                                                                               \
+        sf_status_t status = SF_OK;                                                                     \
+        uint64_t word = (uint64_t)(alive & 0x0Fu) << 8;                                                 \
+        SF_SIGNALS_##NAME(SF_X_PUT, ~) sf_finish((msg_id), word, out);                                      \
+        return status;                                                                                  \
+    }                                                                                                   \
+    static sf_status_t sf_##name##_decode(uint32_t frame_id, const uint8_t *data, size_t dlc,           \
+                                          sf_seq_t *seq, sf_##name##_t *m)                              \
+    {                                                                                                   \
+        uint64_t word = 0u;                                                                             \
+        const sf_status_t status = sf_check((msg_id), frame_id, data, dlc, seq, &word);                    \
+        if (status != SF_OK) {                                                                          \
+            return status;                                                                              \
+        }                                                                                               \
+        sf_##name##_t decoded;                                                                          \
+        bool ok = true;                                                                                 \
+        SF_SIGNALS_##NAME(SF_X_GET, ~) if (!ok)                                                         \
+        {                                                                                               \
+            return SF_ERR_RANGE;                                                                        \
+        }                                                                                               \
+        *m = decoded;                                                                                   \
+        return SF_OK;                                                                                   \
+    }                                                                                                   \
+    sf_status_t sf_##name##_unpack(const sf_frame_t *frame, sf_seq_t *seq, sf_##name##_t *m)            \
+    {                                                                                                   \
+        if (frame == NULL || seq == NULL || m == NULL) {                                                \
+            return SF_ERR_ARG;                                                                          \
+        }                                                                                               \
+        return sf_##name##_decode(frame->id, frame->data, (frame->dlc > SF_DLC) ? SF_DLC + 1u : frame->dlc, \
+                                  seq, m);                                                              \
+    }
+SF_MESSAGES(SF_X_CODEC)
+#undef SF_X_CODEC
+#undef SF_X_GET
+#undef SF_X_PUT
+
+sf_status_t sf_pack(sf_msg_t msg, const void *values, uint8_t alive, sf_frame_t *out)
+{
+    switch (msg) {
+#define SF_X_CASE(NAME, name, id, tx, rx, cycle, comment) \
+    case SF_MSG_##NAME: return sf_##name##_pack((const sf_##name##_t *)values, alive, out);
+        SF_MESSAGES(SF_X_CASE)
+#undef SF_X_CASE
+    default: return SF_ERR_ARG;
+    }
+}
+
 static sf_status_t sf_seq_check(sf_seq_t *seq, uint8_t alive)
 {
     if (!seq->synced) {
@@ -192,50 +304,16 @@ static sf_status_t sf_seq_check(sf_seq_t *seq, uint8_t alive)
 sf_status_t sf_unpack(sf_msg_t msg, uint32_t id, const uint8_t *data, size_t dlc, sf_seq_t *seq,
                       void *values)
 {
-    const sf_msg_desc_t *d = sf_msg_desc(msg);
-    if (d == NULL || seq == NULL || values == NULL || (data == NULL && dlc != 0u)) {
+    if ((unsigned)msg >= (unsigned)SF_MSG_COUNT || seq == NULL || values == NULL || (data == NULL && dlc != 0u)) {
         return SF_ERR_ARG;
     }
-    if (id != d->id) {
-        return SF_ERR_ID;
+    switch (msg) {
+#define SF_X_CASE(NAME, name, msg_id, tx, rx, cycle, comment) \
+    case SF_MSG_##NAME: return sf_##name##_decode(id, data, dlc, seq, (sf_##name##_t *)values);
+        SF_MESSAGES(SF_X_CASE)
+#undef SF_X_CASE
+    default: return SF_ERR_ARG;
     }
-    if (dlc != SF_DLC) {
-        return SF_ERR_DLC;
-    }
-    if (data[0] != sf_frame_crc(id, data)) {
-        return SF_ERR_CRC;
-    }
-    uint64_t word = 0u;
-    for (unsigned b = 0; b < SF_DLC; b++) {
-        word |= (uint64_t)data[b] << (8u * b);
-    }
-    const sf_status_t seq_status = sf_seq_check(seq, (uint8_t)((word >> 8) & 0x0Fu));
-    if (seq_status != SF_OK) {
-        return seq_status;
-    }
-
-    /* Decode into a scratch copy so that a range error leaves values as is. */
-    int32_t scratch[8];
-    _Static_assert(sizeof scratch >= sizeof(sf_ctrl_mode_t), "scratch too small");
-    if (d->struct_size > sizeof scratch) {
-        return SF_ERR_ARG;
-    }
-    memcpy(scratch, values, d->struct_size);
-    for (uint8_t i = 0; i < d->n_signals; i++) {
-        const sf_signal_t *s = &d->signals[i];
-        const uint64_t u = (word >> s->start_bit) & sf_mask(s->bits);
-        int64_t raw = (int64_t)u;
-        if (s->is_signed && ((u >> (s->bits - 1u)) & 1u) != 0u) {
-            raw -= (int64_t)(1ULL << s->bits);
-        }
-        const int64_t v = raw * s->scale;
-        if (v < s->min || v > s->max) {
-            return SF_ERR_RANGE;
-        }
-        sf_field_set(scratch, s->offset, (int32_t)v);
-    }
-    memcpy(values, scratch, d->struct_size);
-    return SF_OK;
 }
 
 sf_status_t sf_unpack_frame(sf_msg_t msg, const sf_frame_t *frame, sf_seq_t *seq, void *values)

@@ -119,20 +119,17 @@ const char *sf_status_name(sf_status_t status);
 /* The CRC a frame must carry in byte 0 (over the ID and bytes 1..7). */
 uint8_t sf_frame_crc(uint32_t id, const uint8_t data[SF_DLC]);
 
-/* Typed wrappers: sf_wing_sense_pack(&msg, alive, &frame), sf_wing_sense_unpack(&frame, &seq, &msg). */
-#define SF_X_WRAP(NAME, name, id, tx, rx, cycle, comment)                                            \
-    SF_CHECK_RESULT static inline sf_status_t sf_##name##_pack(const sf_##name##_t *m, uint8_t alive, \
-                                                               sf_frame_t *out)                       \
-    {                                                                                                 \
-        return sf_pack(SF_MSG_##NAME, m, alive, out);                                                 \
-    }                                                                                                 \
-    SF_CHECK_RESULT static inline sf_status_t sf_##name##_unpack(const sf_frame_t *f, sf_seq_t *seq,  \
-                                                                 sf_##name##_t *m)                    \
-    {                                                                                                 \
-        return sf_unpack_frame(SF_MSG_##NAME, f, seq, m);                                             \
-    }
-SF_MESSAGES(SF_X_WRAP)
-#undef SF_X_WRAP
+/*
+ * Typed forms, one pair per message (what the firmware calls: the message
+ * is known at compile time, so no dispatch):
+ *   sf_wing_sense_pack(&msg, alive, &frame), sf_wing_sense_unpack(&frame, &seq, &msg), ...
+ * Same checks and results as sf_pack / sf_unpack_frame.
+ */
+#define SF_X_TYPED(NAME, name, id, tx, rx, cycle, comment)                                              \
+    SF_CHECK_RESULT sf_status_t sf_##name##_pack(const sf_##name##_t *m, uint8_t alive, sf_frame_t *out); \
+    SF_CHECK_RESULT sf_status_t sf_##name##_unpack(const sf_frame_t *frame, sf_seq_t *seq, sf_##name##_t *m);
+SF_MESSAGES(SF_X_TYPED)
+#undef SF_X_TYPED
 
 /* Description of one signal, for generic tools (DBC writer, tests, fuzzer). */
 typedef struct {

@@ -79,3 +79,36 @@ firmware-proto-check: $(ARM_PROTO_LIB)
 	    echo "firmware: protocol or core needs floating point or the heap (above)" >&2; exit 1; \
 	fi
 	@$(ARM_SIZE) -t $(ARM_PROTO_OBJ) | tail -n 1 | awk '{print "firmware: protocol + core for Cortex-M4: text " $$1 " B, data " $$2 " B, bss " $$3 " B; no float, no heap"}'
+
+# ---- processor-in-the-loop: tests/firmware/pil on QEMU mps2-an386 (Cortex-M4), semihosting
+# The host build prints the golden hashes into a header; the target build
+# compares against it.  picolibc's semihost crt0 makes main's return value
+# QEMU's exit status.
+PIL_HOST   := $(BUILD)/pil/pil-host
+PIL_HEADER := $(BUILD)/pil/pil_expected.h
+PIL_ELF    := $(BUILD)/arm/pil.elf
+PIL_MEM    := -Wl,--defsym=__flash=0x00000000 -Wl,--defsym=__flash_size=0x400000 \
+              -Wl,--defsym=__ram=0x20000000 -Wl,--defsym=__ram_size=0x400000
+QEMU_M4    := qemu-system-arm -M mps2-an386 -nographic -semihosting-config enable=on,target=native \
+              -icount shift=0 -kernel
+
+$(PIL_HOST): $(BUILD)/tests/firmware/pil/pil_main.o $(FW_CORE_OBJ) $(COMMON_CORE_OBJ)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -o $@ $^
+
+$(PIL_HEADER): $(PIL_HOST)
+	$(PIL_HOST) --emit > $@.tmp && mv $@.tmp $@
+
+$(BUILD)/arm/pil/pil_main.o: tests/firmware/pil/pil_main.c $(PIL_HEADER) | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(CPPFLAGS) -Ifirmware/core -I$(BUILD)/pil $(CSTD) $(WARN) -O2 -g $(ARM_ARCH) \
+	    --specs=picolibc.specs -c $< -o $@
+
+$(PIL_ELF): $(BUILD)/arm/pil/pil_main.o $(ARM_PROTO_OBJ)
+	$(ARM_CC) $(ARM_ARCH) --specs=picolibc.specs --oslib=semihost --crt0=semihost $(PIL_MEM) -T picolibc.ld \
+	    -o $@ $^
+
+.PHONY: pil-run
+pil-run: $(PIL_ELF)
+	@echo "# pil: the firmware core on a Cortex-M4 (QEMU mps2-an386), compared with the host build"
+	@timeout 300 $(QEMU_M4) $(PIL_ELF)

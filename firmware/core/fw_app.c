@@ -109,7 +109,7 @@ static void on_bad_sense(fw_app_t *self, sf_status_t status, uint32_t now_us)
 static void on_sense(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, fw_app_tx_t *tx)
 {
     sf_wing_sense_t sense;
-    const sf_status_t status = sf_unpack_frame(SF_MSG_WING_SENSE, frame, &self->sense_seq, &sense);
+    const sf_status_t status = sf_wing_sense_unpack(frame, &self->sense_seq, &sense);
     if (status != SF_OK) {
         on_bad_sense(self, status, now_us);
         return;
@@ -132,7 +132,7 @@ static void on_sense(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, f
 static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
 {
     sf_ctrl_mode_t request;
-    const sf_status_t status = sf_unpack_frame(SF_MSG_CTRL_MODE, frame, &self->mode_seq, &request);
+    const sf_status_t status = sf_ctrl_mode_unpack(frame, &self->mode_seq, &request);
     if (status == SF_ERR_CRC) {
         count(&self->counts.crc_errors);
         return;

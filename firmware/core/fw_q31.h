@@ -81,4 +81,22 @@ static inline fw_q31_t fw_q31_from_q62(int64_t acc)
     return fw_q31_sat(rounded >> 31);
 }
 
+/*
+ * Leading zero bits of a nonzero 32-bit value (31 for 1).  One CLZ
+ * instruction on Cortex-M3/M4 through the compiler builtin; a bounded loop
+ * elsewhere.  x = 0 gives 32.
+ */
+static inline uint32_t fw_clz32(uint32_t x)
+{
+#if defined(__GNUC__)
+    return (x == 0u) ? 32u : (uint32_t)__builtin_clz(x);
+#else
+    uint32_t n = 0u;
+    while (n < 32u && (x & (UINT32_C(1) << (31u - n))) == 0u) {
+        n++;
+    }
+    return n;
+#endif
+}
+
 #endif

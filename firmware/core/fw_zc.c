@@ -9,7 +9,6 @@
 #define FW_ZC_PERIOD_MIN_SAMPLES 4u
 #define FW_ZC_PERIOD_MAX_SAMPLES 1024u
 #define FW_ZC_PI_Q30 UINT32_C(3373259426) /* pi * 2^30, rounded */
-#define FW_ZC_LEVEL_LIMIT (INT32_C(1) << 15)
 #define FW_ZC_MEAN_SHIFT_MIN 1u
 #define FW_ZC_MEAN_SHIFT_MAX 9u
 
@@ -28,12 +27,15 @@ static fw_q31_t theta_of(uint32_t period_q16)
 {
     uint32_t quotient = FW_ZC_PI_Q30 / period_q16;
     uint32_t remainder = FW_ZC_PI_Q30 % period_q16;
-    const uint8_t chunks[3] = {6u, 6u, 5u};
-    for (uint8_t i = 0u; i < 3u; i++) {
-        const uint32_t shifted = remainder << chunks[i];
-        quotient = (quotient << chunks[i]) + shifted / period_q16;
-        remainder = shifted % period_q16;
-    }
+    uint32_t shifted = remainder << 6;
+    quotient = (quotient << 6) + shifted / period_q16;
+    remainder = shifted % period_q16;
+    shifted = remainder << 6;
+    quotient = (quotient << 6) + shifted / period_q16;
+    remainder = shifted % period_q16;
+    shifted = remainder << 5;
+    quotient = (quotient << 5) + shifted / period_q16;
+    remainder = shifted % period_q16;
     if (remainder >= period_q16 - remainder) {
         quotient++; /* round to nearest */
     }
@@ -43,17 +45,10 @@ static fw_q31_t theta_of(uint32_t period_q16)
 /* Mean time constant 2^k with 2^k in (P/2, P]: k = floor(log2 P). */
 static uint8_t mean_shift_of(uint32_t period_q16)
 {
-    uint32_t samples = period_q16 >> 16;
-    uint8_t log2 = 0u;
-    while (samples > 1u && log2 < 31u) {
-        samples >>= 1u;
-        log2++;
-    }
-    uint8_t k = log2;
-    if (k < FW_ZC_MEAN_SHIFT_MIN) {
-        k = FW_ZC_MEAN_SHIFT_MIN;
-    }
-    return (k > FW_ZC_MEAN_SHIFT_MAX) ? (uint8_t)FW_ZC_MEAN_SHIFT_MAX : k;
+    const uint32_t samples = period_q16 >> 16; /* >= 4 inside any band */
+    const uint32_t k = (samples > 1u) ? 31u - fw_clz32(samples) : 0u;
+    return (uint8_t)((k < FW_ZC_MEAN_SHIFT_MIN) ? FW_ZC_MEAN_SHIFT_MIN
+                     : (k > FW_ZC_MEAN_SHIFT_MAX) ? FW_ZC_MEAN_SHIFT_MAX : k);
 }
 
 static void set_period(fw_zc_t *self, uint32_t period_q16)
@@ -96,26 +91,20 @@ static uint32_t add_sat_u32(uint32_t a, uint32_t b)
     return (a > UINT32_MAX - b) ? UINT32_MAX : a + b;
 }
 
-/* Sorted copy of the window, then the mean of all but its two extremes. */
+/* The mean of the window without its largest and smallest entries (median-of-5, then smoothing). */
 static uint32_t trimmed_mean(const fw_zc_t *self)
 {
-    uint32_t sorted[FW_ZC_WINDOW];
-    const uint8_t n = self->window_count;
+    const uint8_t n = self->window_count; /* 3..5 */
+    uint32_t sum = 0u;                    /* <= 5 * 2^26: periods are at most 1024 samples */
+    uint32_t lo = UINT32_MAX, hi = 0u;
     for (uint8_t i = 0u; i < n; i++) {
         const uint32_t value = self->window_q16[i];
-        uint8_t j = i;
-        while (j > 0u && sorted[j - 1u] > value) {
-            sorted[j] = sorted[j - 1u];
-            j--;
-        }
-        sorted[j] = value;
-    }
-    uint32_t sum = 0u; /* <= 3 * 2^26: periods are at most 1024 samples */
-    for (uint8_t i = 1u; i + 1u < n; i++) {
-        sum += sorted[i];
+        sum += value;
+        lo = (value < lo) ? value : lo;
+        hi = (value > hi) ? value : hi;
     }
     const uint32_t kept = (uint32_t)n - 2u;
-    return (sum + kept / 2u) / kept;
+    return (sum - lo - hi + kept / 2u) / kept;
 }
 
 static bool on_period(fw_zc_t *self, uint32_t period_q16)
@@ -141,33 +130,33 @@ static bool on_period(fw_zc_t *self, uint32_t period_q16)
 /* Fraction of the way from prev (< 0) to x (>= 0) where the line crosses 0, Q16. */
 static uint32_t crossing_fraction_q16(int32_t prev_q8, int32_t x_q8)
 {
-    uint32_t num = (uint32_t)(-(int64_t)prev_q8);
-    uint32_t den = (uint32_t)((int64_t)x_q8 - (int64_t)prev_q8); /* >= num > 0, < 2^31 */
-    while (den >= FW_ZC_ONE_Q16) {
-        den >>= 1u;
-        num >>= 1u;
-    }
-    return ((num << 16) + den / 2u) / den;
+    const uint32_t num = (uint32_t)(-(int64_t)prev_q8);
+    const uint32_t den = (uint32_t)((int64_t)x_q8 - (int64_t)prev_q8); /* >= num > 0, < 2^31 */
+    /* halve both until den < 2^16, so num << 16 fits (one CLZ, no loop) */
+    const uint32_t bits = 32u - fw_clz32(den);
+    const uint32_t shift = (bits > 16u) ? bits - 16u : 0u;
+    const uint32_t n = num >> shift, d = den >> shift;
+    return ((n << 16) + d / 2u) / d;
 }
 
 /*
  * How much later a rising edge of this slope (Q8 per sample) crosses a level
- * delta_q8 higher, in samples Q16.  Both are halved together until
- * delta 2^16 fits int32_t; a shift larger than 2^15 samples saturates (the
- * period it corrects is then rejected by the band).
+ * delta_q8 higher, in samples Q16: delta 2^16 / slope.  Both are halved
+ * together until |delta| < 2^15, so delta 2^16 fits int32_t; a shift that
+ * still does not fit saturates (the period it corrects then leaves the band).
  */
 static int32_t level_shift_q16(int32_t delta_q8, int32_t slope_q8)
 {
-    int32_t num = delta_q8;
-    int32_t den = slope_q8;
-    while ((num >= FW_ZC_LEVEL_LIMIT || num <= -FW_ZC_LEVEL_LIMIT) && den > 1) {
-        num /= 2;
-        den /= 2;
+    const uint32_t magnitude = (delta_q8 < 0) ? (uint32_t)(-(int64_t)delta_q8) : (uint32_t)delta_q8;
+    const uint32_t bits = 32u - fw_clz32(magnitude);
+    const uint32_t shift = (bits > 15u) ? bits - 15u : 0u;
+    const int32_t den = slope_q8 >> shift; /* slope_q8 >= 1 */
+    if (den < 1) {
+        return (delta_q8 > 0) ? INT32_MAX : -INT32_MAX;
     }
-    if (num >= FW_ZC_LEVEL_LIMIT || num <= -FW_ZC_LEVEL_LIMIT) {
-        return (num > 0) ? INT32_MAX : -INT32_MAX;
-    }
-    return (num * 65536) / den;
+    const int32_t num = (int32_t)(magnitude >> shift);
+    const int32_t shift_q16 = (num * 65536) / den;
+    return (delta_q8 < 0) ? -shift_q16 : shift_q16;
 }
 
 bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)

@@ -56,6 +56,19 @@ static void test_every_single_bit_error_detected(void **state)
     }
 }
 
+/* The table against the definition: each entry is its index through 8 MSB-first shifts by 0x1D. */
+static void test_table_matches_the_bitwise_definition(void **state)
+{
+    (void)state;
+    for (unsigned i = 0; i < 256u; i++) {
+        unsigned crc = i;
+        for (unsigned bit = 0; bit < 8u; bit++) {
+            crc = (crc & 0x80u) ? ((crc << 1) ^ 0x1Du) & 0xFFu : (crc << 1) & 0xFFu;
+        }
+        assert_int_equal(sf_crc8_table[i], crc);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -63,6 +76,7 @@ int main(void)
         cmocka_unit_test(test_check_string),
         cmocka_unit_test(test_incremental_equals_one_shot),
         cmocka_unit_test(test_every_single_bit_error_detected),
+        cmocka_unit_test(test_table_matches_the_bitwise_definition),
     };
     return cmocka_run_group_tests_name("common/crc8", tests, NULL, NULL);
 }
