@@ -114,11 +114,17 @@ const char *sf_status_name(sf_status_t status)
  * inlined where id is a constant, the two ID lookups fold away. */
 SF_INLINE uint8_t sf_crc_of(uint32_t id, const uint8_t data[SF_DLC])
 {
-    uint8_t crc = sf_crc8_table[SF_CRC8_INIT ^ (id & 0xFFu)];
-    crc = sf_crc8_table[crc ^ ((id >> 8) & 0xFFu)];
-    for (unsigned b = 1u; b < SF_DLC; b++) {
-        crc = sf_crc8_table[crc ^ data[b]];
-    }
+    const uint8_t *t = sf_crc8_table;
+    uint8_t crc = t[SF_CRC8_INIT ^ (id & 0xFFu)];
+    crc = t[crc ^ ((id >> 8) & 0xFFu)];
+    /* bytes 1..7, unrolled: the loop's own bookkeeping would cost as much as the lookups */
+    crc = t[crc ^ data[1]];
+    crc = t[crc ^ data[2]];
+    crc = t[crc ^ data[3]];
+    crc = t[crc ^ data[4]];
+    crc = t[crc ^ data[5]];
+    crc = t[crc ^ data[6]];
+    crc = t[crc ^ data[7]];
     return (uint8_t)(crc ^ 0xFFu); /* sf_crc8_final */
 }
 
@@ -128,7 +134,7 @@ uint8_t sf_frame_crc(uint32_t id, const uint8_t data[SF_DLC])
 }
 
 /* The frame's bytes as one little-endian word, assembled in 32-bit halves (cheap on a 32-bit core). */
-static uint64_t sf_word_of(const uint8_t data[SF_DLC])
+SF_INLINE uint64_t sf_word_of(const uint8_t data[SF_DLC])
 {
     const uint32_t low = (uint32_t)data[0] | ((uint32_t)data[1] << 8) | ((uint32_t)data[2] << 16) |
                          ((uint32_t)data[3] << 24);
@@ -137,13 +143,17 @@ static uint64_t sf_word_of(const uint8_t data[SF_DLC])
     return ((uint64_t)high << 32) | low;
 }
 
-static void sf_bytes_of(uint64_t word, uint8_t data[SF_DLC])
+SF_INLINE void sf_bytes_of(uint64_t word, uint8_t data[SF_DLC])
 {
     const uint32_t low = (uint32_t)word, high = (uint32_t)(word >> 32);
-    for (unsigned b = 0u; b < 4u; b++) {
-        data[b] = (uint8_t)(low >> (8u * b));
-        data[4u + b] = (uint8_t)(high >> (8u * b));
-    }
+    data[0] = (uint8_t)low;
+    data[1] = (uint8_t)(low >> 8);
+    data[2] = (uint8_t)(low >> 16);
+    data[3] = (uint8_t)(low >> 24);
+    data[4] = (uint8_t)high;
+    data[5] = (uint8_t)(high >> 8);
+    data[6] = (uint8_t)(high >> 16);
+    data[7] = (uint8_t)(high >> 24);
 }
 
 #define SF_MASK(bits) (((bits) >= 64u) ? UINT64_MAX : ((UINT64_C(1) << (bits)) - 1u))
@@ -181,6 +191,19 @@ SF_INLINE bool sf_get(uint64_t word, unsigned start, unsigned bits, bool is_sign
                       int32_t max, int32_t *out)
 {
     const uint64_t u = (word >> start) & SF_MASK(bits);
+    if (bits <= 24u && scale <= 64) {
+        /* raw * scale fits 31 bits: 32-bit arithmetic (the constants pick this branch at compile time) */
+        int32_t raw = (int32_t)(uint32_t)u;
+        if (is_signed && ((u >> (bits - 1u)) & 1u) != 0u) {
+            raw -= (int32_t)(UINT32_C(1) << bits);
+        }
+        const int32_t v = raw * scale;
+        if (v < min || v > max) {
+            return false;
+        }
+        *out = v;
+        return true;
+    }
     int64_t raw = (int64_t)u;
     if (is_signed && ((u >> (bits - 1u)) & 1u) != 0u) {
         raw -= (int64_t)(UINT64_C(1) << bits);

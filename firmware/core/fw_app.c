@@ -55,17 +55,22 @@ fw_app_status_t fw_app_init(fw_app_t *self, const fw_app_cfg_t *cfg, uint32_t no
     return FW_APP_OK;
 }
 
-static void send(fw_app_t *self, sf_msg_t msg, const void *values, fw_app_tx_t *tx)
+/* Count a frame packed into tx's next slot (status from sf_pack: a saturated
+ * field still makes a valid frame; only a caller bug, SF_ERR_ARG, sends nothing). */
+static void commit(fw_app_t *self, sf_msg_t msg, sf_status_t packed, fw_app_tx_t *tx)
 {
-    if (tx->count >= FW_APP_TX_MAX) {
-        return; /* cannot happen: no call queues more than FW_APP_TX_MAX frames */
-    }
-    /* a saturated field still makes a valid frame; only a caller bug (SF_ERR_ARG) sends nothing */
-    if (sf_pack(msg, values, self->alive[msg], &tx->frame[tx->count]) < 0) {
+    if (packed < 0) {
         return;
     }
     self->alive[msg] = (uint8_t)((self->alive[msg] + 1u) % SF_ALIVE_MODULO);
     tx->count++;
+}
+
+static void send(fw_app_t *self, sf_msg_t msg, const void *values, fw_app_tx_t *tx)
+{
+    if (tx->count < FW_APP_TX_MAX) { /* always: no call queues more than FW_APP_TX_MAX frames */
+        commit(self, msg, sf_pack(msg, values, self->alive[msg], &tx->frame[tx->count]), tx);
+    }
 }
 
 static void send_cmd(fw_app_t *self, int32_t v_uv, fw_app_tx_t *tx)
@@ -76,7 +81,10 @@ static void send_cmd(fw_app_t *self, int32_t v_uv, fw_app_tx_t *tx)
         .clamped = self->ctl.clamped ? 1 : 0,
         .v_uv = v_uv,
     };
-    send(self, SF_MSG_CTRL_CMD, &cmd, tx);
+    if (tx->count < FW_APP_TX_MAX) { /* the control step's one frame: typed, no dispatch */
+        commit(self, SF_MSG_CTRL_CMD, sf_ctrl_cmd_pack(&cmd, self->alive[SF_MSG_CTRL_CMD], &tx->frame[tx->count]),
+               tx);
+    }
     self->last_v_sent_uv = v_uv;
 }
 

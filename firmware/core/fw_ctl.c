@@ -10,6 +10,7 @@
 #define FW_CTL_D_MAX 15u
 #define FW_CTL_K3_MAX 32767
 #define FW_CTL_Q31_SCALE (UINT64_C(1) << 31)
+#define FW_CTL_SLEW_MAX (INT32_C(1) << 27)
 /* theta_fixed below pi/4 rad: wc dt (mrad/s * us) below pi/4 * 1e9 */
 #define FW_CTL_WC_DT_MAX UINT64_C(785398163)
 
@@ -92,7 +93,8 @@ fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg)
     self->v_max_uv = cfg->v_max_uv;
     self->v0_q31 = fw_q31_sat((int64_t)cfg->v0_uv * (INT64_C(1) << 31) / cfg->v_max_uv);
     const int32_t slew_q31 = fw_scale_apply(slew, (int32_t)cfg->wc_rate_mrad_s2);
-    self->slew_q31 = (slew_q31 < 1) ? 1 : slew_q31;
+    /* at least 1 LSB a sample; at most 2^27 (a 6 % jump of theta's range: no limit at all) so d slews fit */
+    self->slew_q31 = (slew_q31 < 1) ? 1 : (slew_q31 > FW_CTL_SLEW_MAX) ? FW_CTL_SLEW_MAX : slew_q31;
     self->fade_us = cfg->fade_us;
     self->q31_per_milli = q31_per_milli;
     self->fade_q31_per_us = fade;
@@ -193,15 +195,19 @@ int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint3
         advance_fade(self, now_us);
         return fw_ctl_v_uv(self);
     }
-    /* slew theta toward its target, at most d slews this sample */
-    const int64_t max_change = (int64_t)self->slew_q31 * (int64_t)d;
-    int64_t change = (int64_t)theta_target(self) - (int64_t)self->theta_q31;
+    /* slew theta toward its target, at most d slews this sample; theta and its
+     * target lie in [0, 2^31), so their difference fits int32_t */
+    const int32_t max_change = self->slew_q31 * (int32_t)d; /* slew_q31 <= 2^27, d <= 15 */
+    int32_t change = theta_target(self) - self->theta_q31;
     change = (change > max_change) ? max_change : (change < -max_change) ? -max_change : change;
-    self->theta_q31 = fw_q31_sat((int64_t)self->theta_q31 + change);
+    self->theta_q31 += change;
 
-    const fw_q31_t g_k3 = fw_scale_apply(self->k3_t, y2dot_urad_s);
-    const fw_q31_t g_q31 = times_d(fw_q31_sub(g_k3, self->mu_t_q31), d);
-    self->v_q31 = fw_osc_step(&self->osc, times_d(self->theta_q31, d), g_q31);
+    const fw_q31_t g_q31 = fw_q31_sub(fw_scale_apply(self->k3_t, y2dot_urad_s), self->mu_t_q31);
+    if (d == 1u) {
+        self->v_q31 = fw_osc_step(&self->osc, self->theta_q31, g_q31);
+    } else {
+        self->v_q31 = fw_osc_step(&self->osc, times_d(self->theta_q31, d), times_d(g_q31, d));
+    }
     self->clamped = self->osc.clamped;
     if (self->clamped && self->clamp_steps < UINT32_MAX) {
         self->clamp_steps++;

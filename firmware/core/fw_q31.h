@@ -23,6 +23,17 @@
 
 typedef int32_t fw_q31_t;
 
+/*
+ * The helpers below are a few instructions each and sit on the control
+ * step's path; under -Os GCC would sometimes call them out of line, which
+ * costs more than their bodies.  FW_INLINE forces them inline.
+ */
+#if defined(__GNUC__)
+#define FW_INLINE static inline __attribute__((always_inline))
+#else
+#define FW_INLINE static inline
+#endif
+
 #define FW_Q31_MAX INT32_MAX
 #define FW_Q31_MIN INT32_MIN
 #define FW_Q31_HALF_LSB (INT64_C(1) << 30)
@@ -31,7 +42,7 @@ _Static_assert((INT64_C(-3) >> 1) == INT64_C(-2), "fw_q31 needs arithmetic right
 _Static_assert((INT32_C(-3) >> 1) == INT32_C(-2), "fw_q31 needs arithmetic right shifts");
 
 /* Saturate a 64-bit value to the Q31 range. */
-static inline fw_q31_t fw_q31_sat(int64_t x)
+FW_INLINE fw_q31_t fw_q31_sat(int64_t x)
 {
     if (x > (int64_t)FW_Q31_MAX) {
         return FW_Q31_MAX;
@@ -42,30 +53,30 @@ static inline fw_q31_t fw_q31_sat(int64_t x)
     return (fw_q31_t)x;
 }
 
-static inline fw_q31_t fw_q31_add(fw_q31_t a, fw_q31_t b)
+FW_INLINE fw_q31_t fw_q31_add(fw_q31_t a, fw_q31_t b)
 {
     return fw_q31_sat((int64_t)a + (int64_t)b);
 }
 
-static inline fw_q31_t fw_q31_sub(fw_q31_t a, fw_q31_t b)
+FW_INLINE fw_q31_t fw_q31_sub(fw_q31_t a, fw_q31_t b)
 {
     return fw_q31_sat((int64_t)a - (int64_t)b);
 }
 
 /* a * b rounded to nearest (ties toward +infinity), saturated. */
-static inline fw_q31_t fw_q31_mul(fw_q31_t a, fw_q31_t b)
+FW_INLINE fw_q31_t fw_q31_mul(fw_q31_t a, fw_q31_t b)
 {
     return fw_q31_sat(((int64_t)a * (int64_t)b + FW_Q31_HALF_LSB) >> 31);
 }
 
 /* The Q62 product, for sums of several products rounded once (fw_q31_from_q62). */
-static inline int64_t fw_q31_mul_q62(fw_q31_t a, fw_q31_t b)
+FW_INLINE int64_t fw_q31_mul_q62(fw_q31_t a, fw_q31_t b)
 {
     return (int64_t)a * (int64_t)b;
 }
 
 /* x as Q62 (x * 2^31: a multiply, so negative values are never shifted left). */
-static inline int64_t fw_q31_to_q62(fw_q31_t x)
+FW_INLINE int64_t fw_q31_to_q62(fw_q31_t x)
 {
     return (int64_t)x * (INT64_C(1) << 31);
 }
@@ -75,7 +86,7 @@ static inline int64_t fw_q31_to_q62(fw_q31_t x)
  * must not have overflowed int64_t: a sum of at most two Q62 products of
  * Q31 values is safe (|each| <= 2^62).
  */
-static inline fw_q31_t fw_q31_from_q62(int64_t acc)
+FW_INLINE fw_q31_t fw_q31_from_q62(int64_t acc)
 {
     const int64_t rounded = (acc > INT64_MAX - FW_Q31_HALF_LSB) ? INT64_MAX : acc + FW_Q31_HALF_LSB;
     return fw_q31_sat(rounded >> 31);
@@ -86,7 +97,7 @@ static inline fw_q31_t fw_q31_from_q62(int64_t acc)
  * instruction on Cortex-M3/M4 through the compiler builtin; a bounded loop
  * elsewhere.  x = 0 gives 32.
  */
-static inline uint32_t fw_clz32(uint32_t x)
+FW_INLINE uint32_t fw_clz32(uint32_t x)
 {
 #if defined(__GNUC__)
     return (x == 0u) ? 32u : (uint32_t)__builtin_clz(x);

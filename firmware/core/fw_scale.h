@@ -41,9 +41,15 @@ typedef struct {
 FW_CHECK_RESULT bool fw_scale_make(uint64_t num, uint64_t den, bool negative, fw_scale_t *out);
 
 /* round(x * c), saturated to int32_t.  Constant time (SMULL, adds, a shift). */
-static inline int32_t fw_scale_apply(fw_scale_t c, int32_t x)
+FW_INLINE int32_t fw_scale_apply(fw_scale_t c, int32_t x)
 {
     const int64_t product = (int64_t)x * (int64_t)c.mult;
+    if (c.shift > 32u) {
+        /* the rounding bit and the shift both fall in the high word: 32-bit work, the
+         * same result (|high| <= 2^30, so adding 2^(shift-33) < 2^29 cannot overflow) */
+        const int32_t high = (int32_t)(product >> 32);
+        return (high + (INT32_C(1) << (c.shift - 33u))) >> (c.shift - 32u);
+    }
     if (c.shift == 0u) {
         return fw_q31_sat(product);
     }

@@ -107,7 +107,8 @@ static uint32_t trimmed_mean(const fw_zc_t *self)
     return (sum - lo - hi + kept / 2u) / kept;
 }
 
-static bool on_period(fw_zc_t *self, uint32_t period_q16)
+/* A measured period into the window, if inside the band; true when an estimate can be formed. */
+static bool accept_period(fw_zc_t *self, uint32_t period_q16)
 {
     if (period_q16 < self->period_min_q16 || period_q16 > self->period_max_q16) {
         self->rejected = add_sat_u32(self->rejected, 1u);
@@ -115,16 +116,11 @@ static bool on_period(fw_zc_t *self, uint32_t period_q16)
     }
     self->accepted = add_sat_u32(self->accepted, 1u);
     self->window_q16[self->window_head] = period_q16;
-    self->window_head = (uint8_t)((self->window_head + 1u) % FW_ZC_WINDOW);
+    self->window_head = (self->window_head + 1u < FW_ZC_WINDOW) ? (uint8_t)(self->window_head + 1u) : 0u;
     if (self->window_count < FW_ZC_WINDOW) {
         self->window_count++;
     }
-    if (self->window_count < FW_ZC_MIN_PERIODS) {
-        return false;
-    }
-    set_period(self, trimmed_mean(self));
-    self->valid = true;
-    return true;
+    return self->window_count >= FW_ZC_MIN_PERIODS;
 }
 
 /* Fraction of the way from prev (< 0) to x (>= 0) where the line crosses 0, Q16. */
@@ -159,6 +155,28 @@ static int32_t level_shift_q16(int32_t delta_q8, int32_t slope_q8)
     return (delta_q8 < 0) ? -shift_q16 : shift_q16;
 }
 
+/*
+ * The rest of an accepted period's work, one stage a sample so no sample
+ * does it all: the estimate (trimmed mean, the mean's time constant), then
+ * pi / P.  Returns true when theta moved.
+ */
+static bool advance_pipeline(fw_zc_t *self)
+{
+    if (self->stage == FW_ZC_STAGE_ESTIMATE) {
+        self->period_q16 = trimmed_mean(self);
+        self->mean_shift = mean_shift_of(self->period_q16);
+        self->stage = FW_ZC_STAGE_THETA;
+        return false;
+    }
+    if (self->stage == FW_ZC_STAGE_THETA) {
+        self->theta_q31 = theta_of(self->period_q16);
+        self->valid = true;
+        self->stage = FW_ZC_STAGE_IDLE;
+        return true;
+    }
+    return false;
+}
+
 bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)
 {
     const int32_t y = (y_urad > FW_ZC_Y_MAX_URAD) ? FW_ZC_Y_MAX_URAD
@@ -172,23 +190,29 @@ bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)
         self->primed = true;
         return false;
     }
+    const bool moved = advance_pipeline(self);
     self->mean1_q8 += (y_q8 - self->mean1_q8) >> self->mean_shift;
     self->mean2_q8 += (self->mean1_q8 - self->mean2_q8) >> self->mean_shift;
     const int32_t x = y_q8 - self->mean2_q8;
     self->elapsed_q16 = add_sat_u32(self->elapsed_q16, d << 16);
 
-    bool moved = false;
     if (self->armed && self->prev_q8 < 0 && x >= 0) {
         const uint32_t after_q16 = d * (FW_ZC_ONE_Q16 - crossing_fraction_q16(self->prev_q8, x));
-        if (self->have_crossing) {
+        if (self->have_crossing && self->stage == FW_ZC_STAGE_IDLE) {
             /* both ends of the period at today's level: the mean moved since the last crossing */
             const int64_t period = (int64_t)self->elapsed_q16 - (int64_t)after_q16 -
                                    (int64_t)level_shift_q16(self->mean2_q8 - self->cross_level_q8,
                                                             self->cross_slope_q8);
-            moved = on_period(self, (period < 0) ? 0u : (period > (int64_t)UINT32_MAX) ? UINT32_MAX
-                                                                                        : (uint32_t)period);
+            const uint32_t clamped =
+                (period < 0) ? 0u : (period > (int64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)period;
+            self->stage = accept_period(self, clamped) ? FW_ZC_STAGE_ESTIMATE : FW_ZC_STAGE_IDLE;
+        } else if (self->have_crossing) {
+            /* the last period's estimate is still under way: < 3 steps apart, i.e. below
+             * the band unless frames were lost; dropped and counted */
+            self->rejected = add_sat_u32(self->rejected, 1u);
         }
-        const int32_t slope_q8 = (int32_t)((uint32_t)(x - self->prev_q8) / d);
+        const uint32_t rise_q8 = (uint32_t)(x - self->prev_q8);
+        const int32_t slope_q8 = (int32_t)((d == 1u) ? rise_q8 : rise_q8 / d);
         self->cross_slope_q8 = (slope_q8 < 1) ? 1 : slope_q8;
         self->cross_level_q8 = self->mean2_q8;
         self->have_crossing = true;

@@ -20,8 +20,8 @@
  *      start-up, the controller's torque) does not bias the period;
  *   4. the period between successive crossings, accepted only inside the
  *      configured flutter band; rejected periods are counted;
- *   5. the last five accepted periods sorted, the middle three averaged
- *      (median-of-5, then smoothing that cannot be pulled by one outlier);
+ *   5. the last five accepted periods without their largest and smallest,
+ *      averaged (median-of-5, then smoothing that one outlier cannot pull);
  *      the estimate is valid from the third accepted period on.  Before
  *      that, and whenever crossings stop, the last good (or the configured
  *      default) period is held.
@@ -44,8 +44,9 @@
  * shifted left by 10; its relative resolution is better than 1e-4 for
  * P <= 512 samples.
  *
- * Work per sample: constant, except a crossing adds one sort of five and
- * three divisions.  No heap, no recursion; all loops bounded by constants.
+ * Work per sample: constant, plus at most one stage of a crossing's work:
+ * the interpolation and level correction (two divisions), the trimmed mean
+ * (one), or pi / P (four).  No heap, no recursion; all loops bounded by constants.
  */
 #ifndef FW_ZC_H
 #define FW_ZC_H
@@ -58,6 +59,8 @@
 
 #define FW_ZC_WINDOW 5u
 #define FW_ZC_MIN_PERIODS 3u  /* accepted periods before the estimate is valid */
+
+enum { FW_ZC_STAGE_IDLE = 0, FW_ZC_STAGE_ESTIMATE = 1, FW_ZC_STAGE_THETA = 2 };
 
 typedef struct {
     uint16_t dt_us;            /* nominal sample period, 100..65535 us */
@@ -95,8 +98,10 @@ typedef struct {
     /* periods */
     uint32_t window_q16[FW_ZC_WINDOW];       /* last accepted periods, ring */
     uint8_t window_count, window_head;
+    /* a crossing's work, one stage a sample (fw_zc_step) */
+    uint8_t stage;                           /* FW_ZC_STAGE_* */
     uint32_t period_q16;                     /* estimate (or default), samples Q16.16 */
-    fw_q31_t theta_q31;                      /* pi / period */
+    fw_q31_t theta_q31;                      /* pi / period (one sample behind a new period) */
     bool valid;
     /* counts (saturating) */
     uint32_t crossings;
@@ -113,11 +118,16 @@ FW_CHECK_RESULT fw_zc_status_t fw_zc_init(fw_zc_t *self, const fw_zc_cfg_t *cfg)
 /*
  * One sample y_urad (|y| <= 1e6), d_samples = nominal periods since the
  * previous sample (1 normally, more after lost frames; 1..4095).  Returns
- * true when this sample completed an accepted period (the estimate moved).
+ * true when theta moved at this sample.  A crossing's work is split over
+ * three samples to keep the worst one short: the crossing and its period
+ * (interpolation, level correction, band), then the estimate (and the
+ * mean's time constant), then pi / P.  A crossing while that is still under
+ * way (< 3 steps after the last, below any band unless frames were lost) is
+ * dropped and counted as rejected.
  */
 bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples);
 
-/* wc T = pi / P for the estimate (or the default), Q31, in (0, pi/4]. */
+/* wc T = pi / P for the estimate (or the default), Q31, in (0, pi/4]; one sample behind the period. */
 static inline fw_q31_t fw_zc_theta_q31(const fw_zc_t *self)
 {
     return self->theta_q31;

@@ -20,36 +20,33 @@ void fw_ref_init(fw_ref_t *r, const fw_ref_cfg_t *cfg)
     r->cfg = *cfg;
     r->threshold = cfg->hyst_min;
     set_period(r, 1.0 / (cfg->f_default_hz * cfg->dt_s));
-    r->theta = M_PI / r->period;
+    r->theta_target = M_PI / r->period;
+    r->theta = r->theta_target;
     r->v = cfg->v0 / cfg->v_max;
 }
 
-static int by_value(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static void on_period(fw_ref_t *r, double period)
+static bool accept_period(fw_ref_t *r, double period)
 {
     const double p_min = 1.0 / (r->cfg.f_max_hz * r->cfg.dt_s), p_max = 1.0 / (r->cfg.f_min_hz * r->cfg.dt_s);
     if (period < p_min || period > p_max) {
-        return;
+        return false;
     }
     r->window[r->head] = period;
     r->head = (r->head + 1) % 5;
     r->count = r->count < 5 ? r->count + 1 : 5;
-    if (r->count < 3) {
-        return;
+    return r->count >= 3;
+}
+
+/* The trimmed mean of the window (as the firmware: drop the largest and the smallest). */
+static void estimate(fw_ref_t *r)
+{
+    double sum = 0.0, lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < r->count; i++) {
+        sum += r->window[i];
+        lo = fmin(lo, r->window[i]);
+        hi = fmax(hi, r->window[i]);
     }
-    double sorted[5];
-    memcpy(sorted, r->window, sizeof sorted);
-    qsort(sorted, (size_t)r->count, sizeof sorted[0], by_value);
-    double sum = 0.0;
-    for (int i = 1; i + 1 < r->count; i++) {
-        sum += sorted[i];
-    }
-    set_period(r, sum / (r->count - 2));
+    set_period(r, (sum - lo - hi) / (r->count - 2));
     r->valid = true;
 }
 
@@ -60,6 +57,12 @@ void fw_ref_track(fw_ref_t *r, double y, int d)
         r->primed = true;
         return;
     }
+    /* the firmware's pipeline: one stage of a crossing's work per sample */
+    switch (r->stage) {
+    case 1: estimate(r); r->stage = 2; break;
+    case 2: r->theta_target = M_PI / r->period; r->stage = 0; break;
+    default: break;
+    }
     const double a = ldexp(1.0, -r->mean_shift);
     r->mean1 += (y - r->mean1) * a;
     r->mean2 += (r->mean1 - r->mean2) * a;
@@ -67,8 +70,8 @@ void fw_ref_track(fw_ref_t *r, double y, int d)
     r->elapsed += d;
     if (r->armed && r->prev < 0.0 && x >= 0.0) {
         const double after = d * (1.0 - (-r->prev) / (x - r->prev));
-        if (r->have_crossing) {
-            on_period(r, r->elapsed - after - (r->mean2 - r->cross_level) / r->cross_slope);
+        if (r->have_crossing && r->stage == 0) {
+            r->stage = accept_period(r, r->elapsed - after - (r->mean2 - r->cross_level) / r->cross_slope) ? 1 : 0;
         }
         r->cross_slope = (x - r->prev) / d;
         r->cross_level = r->mean2;
@@ -94,7 +97,7 @@ double fw_ref_step(fw_ref_t *r, double y, double ydot, int d)
 {
     fw_ref_track(r, y, d);
     const double dt = r->cfg.dt_s;
-    const double target = M_PI / r->period, slew = r->cfg.wc_rate * dt * dt * d;
+    const double target = r->theta_target, slew = r->cfg.wc_rate * dt * dt * d;
     r->theta += fmax(-slew, fmin(slew, target - r->theta));
     const double theta = r->theta * d, g = d * dt * (r->cfg.k3 * ydot - r->cfg.mu_c);
     r->u = r->u - theta * r->v + g * r->u;

@@ -23,12 +23,14 @@ typedef struct {
     fw_ref_cfg_t cfg;
     /* tracker */
     bool primed, armed, have_crossing, valid;
+    int stage;                   /* the firmware's crossing pipeline: 0 idle, 1 estimate, 2 theta */
     double mean1, mean2, prev, elapsed, peak, threshold, cross_level, cross_slope;
     int mean_shift;
     double window[5];
     int count, head;
     double period;               /* samples */
     /* law */
+    double theta_target;         /* pi / period, one sample behind a new period (as the firmware) */
     double theta, v, u;          /* v, u in units of v_max */
     bool clamped;
 } fw_ref_t;

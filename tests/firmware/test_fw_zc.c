@@ -269,12 +269,17 @@ static void test_holds_the_last_estimate_when_the_signal_dies(void **state)
     signal_t s = tone(13.0, 330.0);
     fw_zc_t zc;
     (void)run(&s, 5.0, &zc);
+    for (int n = 0; n < 2; n++) { /* let a crossing's pipeline (fw_zc.h) finish */
+        (void)fw_zc_step(&zc, 2000, 1);
+    }
     const uint32_t held = fw_zc_period_q16(&zc);
+    const fw_q31_t held_theta = fw_zc_theta_q31(&zc);
     for (int n = 0; n < 5000; n++) {
         (void)fw_zc_step(&zc, 2000, 1);
     }
     assert_true(fw_zc_valid(&zc));
     assert_int_equal(fw_zc_period_q16(&zc), held);
+    assert_int_equal(fw_zc_theta_q31(&zc), held_theta);
 }
 
 static void test_out_of_band_periods_are_rejected(void **state)
