@@ -40,9 +40,10 @@ include tests/tests.mk
 # ---- top-level targets ------------------------------------------------------
 all: $(DEPS_STAMP) $(COMMON_ALL) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL)
 
-test: $(DEPS_STAMP) $(FW_ALL) $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS) $(HIL_ALL) $(PLANT_ALL)
+test: $(DEPS_STAMP) $(FW_ALL) firmware-proto-check firmware-elf-check $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS) $(HIL_ALL) $(PLANT_ALL)
 	@tests/run-suites host $(TEST_HOST_BINS) $(TEST_HOST_SAN_BINS) \
 	                  vcan $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS)
+	@$(MAKE) --no-print-directory pil-run
 
 run:
 	@echo "make run: the closed-loop flutter-suppression demo is not built yet (HIL issue); nothing to run"
@@ -54,10 +55,11 @@ pil: $(DEPS_STAMP) pil-run
 hil:
 	@echo "make hil: the hardware-in-the-loop harness does not exist yet (HIL issue)"
 
-bench: $(DEPS_STAMP) $(BENCH_UVLM)
+bench: $(DEPS_STAMP) $(BENCH_UVLM) $(PIL_ELF)
 	@echo "# plant: vortex-lattice step (2 threads where the machine has them)"
 	@$(BENCH_UVLM) plant/configs/hale.ini
-	@echo "# firmware and loop-latency figures come with the firmware and HIL issues"
+	@$(MAKE) --no-print-directory fw-bench
+	@echo "# loop latency comes with the HIL issue"
 
 validate: $(DEPS_STAMP) $(VALIDATE)
 	@$(VALIDATE)

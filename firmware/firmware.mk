@@ -83,7 +83,7 @@ firmware-proto-check: $(ARM_PROTO_LIB)
 # ---- processor-in-the-loop: tests/firmware/pil on QEMU mps2-an386 (Cortex-M4), semihosting
 # The host build prints the golden hashes into a header; the target build
 # compares against it.  picolibc's semihost crt0 makes main's return value
-# QEMU's exit status.
+# QEMU's exit status; the program's output arrives on QEMU's stderr.
 PIL_HOST   := $(BUILD)/pil/pil-host
 PIL_HEADER := $(BUILD)/pil/pil_expected.h
 PIL_ELF    := $(BUILD)/arm/pil.elf
@@ -108,7 +108,17 @@ $(PIL_ELF): $(BUILD)/arm/pil/pil_main.o $(ARM_PROTO_OBJ)
 	$(ARM_CC) $(ARM_ARCH) --specs=picolibc.specs --oslib=semihost --crt0=semihost $(PIL_MEM) -T picolibc.ld \
 	    -o $@ $^
 
-.PHONY: pil-run
+.PHONY: pil-run fw-bench
 pil-run: $(PIL_ELF)
 	@echo "# pil: the firmware core on a Cortex-M4 (QEMU mps2-an386), compared with the host build"
 	@timeout 300 $(QEMU_M4) $(PIL_ELF)
+
+# Instructions per control step: exact, from a single-stepped trace of the PIL
+# run; SysTick's 40-instruction ticks as a cross-check.  Bar: 600.
+FW_STEP_BAR := 600
+fw-bench: $(PIL_ELF) firmware-elf-check
+	@echo "# firmware: the control step on a Cortex-M4 (QEMU mps2-an386, -icount shift=0)"
+	@timeout 300 $(QEMU_M4) $(PIL_ELF) 2>&1 | grep '^fw_systick'
+	@timeout 900 qemu-system-arm -M mps2-an386 -nographic -semihosting-config enable=on,target=native \
+	    -singlestep -d exec,nochain -D /dev/stdout -kernel $(PIL_ELF) 2>/dev/null \
+	    | $(PYTHON) firmware/tools/fw_icount.py $(FW_STEP_BAR)

@@ -91,20 +91,36 @@ static uint32_t add_sat_u32(uint32_t a, uint32_t b)
     return (a > UINT32_MAX - b) ? UINT32_MAX : a + b;
 }
 
-/* The mean of the window without its largest and smallest entries (median-of-5, then smoothing). */
+FW_INLINE uint32_t min_u32(uint32_t a, uint32_t b)
+{
+    return (a < b) ? a : b;
+}
+
+FW_INLINE uint32_t max_u32(uint32_t a, uint32_t b)
+{
+    return (a > b) ? a : b;
+}
+
+/*
+ * The mean of the window without its largest and smallest entries
+ * (median-of-5, then smoothing; the median of 3 while the window fills).
+ * Written out for each fill (3, 4, 5), so every case is straight-line code
+ * on the worst step's path.
+ */
 static uint32_t trimmed_mean(const fw_zc_t *self)
 {
-    const uint8_t n = self->window_count; /* 3..5 */
-    uint32_t sum = 0u;                    /* <= 5 * 2^26: periods are at most 1024 samples */
-    uint32_t lo = UINT32_MAX, hi = 0u;
-    for (uint8_t i = 0u; i < n; i++) {
-        const uint32_t value = self->window_q16[i];
-        sum += value;
-        lo = (value < lo) ? value : lo;
-        hi = (value > hi) ? value : hi;
+    const uint32_t *w = self->window_q16; /* sums <= 5 * 2^26: periods are at most 1024 samples */
+    const uint32_t lo4 = min_u32(min_u32(w[0], w[1]), min_u32(w[2], w[3]));
+    const uint32_t hi4 = max_u32(max_u32(w[0], w[1]), max_u32(w[2], w[3]));
+    const uint32_t sum4 = w[0] + w[1] + w[2] + w[3];
+    if (self->window_count == FW_ZC_WINDOW) {
+        return (sum4 + w[4] - min_u32(lo4, w[4]) - max_u32(hi4, w[4]) + 1u) / 3u;
     }
-    const uint32_t kept = (uint32_t)n - 2u;
-    return (sum - lo - hi + kept / 2u) / kept;
+    if (self->window_count == 4u) {
+        return (sum4 - lo4 - hi4 + 1u) / 2u;
+    }
+    const uint32_t sum3 = w[0] + w[1] + w[2];
+    return sum3 - min_u32(min_u32(w[0], w[1]), w[2]) - max_u32(max_u32(w[0], w[1]), w[2]);
 }
 
 /* A measured period into the window, if inside the band; true when an estimate can be formed. */
@@ -156,19 +172,28 @@ static int32_t level_shift_q16(int32_t delta_q8, int32_t slope_q8)
 }
 
 /*
- * The rest of an accepted period's work, one stage a sample so no sample
- * does it all: the estimate (trimmed mean, the mean's time constant), then
- * pi / P.  Returns true when theta moved.
+ * The rest of a crossing's work, one stage a sample so no sample does it
+ * all: the period's level correction, band check and the estimate (trimmed
+ * mean), then pi / P and the mean's time constant.  Returns true when theta
+ * moved.
  */
 static bool advance_pipeline(fw_zc_t *self)
 {
     if (self->stage == FW_ZC_STAGE_ESTIMATE) {
+        /* both ends of the period at the level of the later crossing: the mean moved in between */
+        const int64_t period = (int64_t)self->raw_period_q16 -
+                               (int64_t)level_shift_q16(self->level_delta_q8, self->slope_then_q8);
+        const uint32_t clamped = (period < 0) ? 0u : (period > (int64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)period;
+        if (!accept_period(self, clamped)) {
+            self->stage = FW_ZC_STAGE_IDLE;
+            return false;
+        }
         self->period_q16 = trimmed_mean(self);
-        self->mean_shift = mean_shift_of(self->period_q16);
         self->stage = FW_ZC_STAGE_THETA;
         return false;
     }
     if (self->stage == FW_ZC_STAGE_THETA) {
+        self->mean_shift = mean_shift_of(self->period_q16);
         self->theta_q31 = theta_of(self->period_q16);
         self->valid = true;
         self->stage = FW_ZC_STAGE_IDLE;
@@ -199,13 +224,11 @@ bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)
     if (self->armed && self->prev_q8 < 0 && x >= 0) {
         const uint32_t after_q16 = d * (FW_ZC_ONE_Q16 - crossing_fraction_q16(self->prev_q8, x));
         if (self->have_crossing && self->stage == FW_ZC_STAGE_IDLE) {
-            /* both ends of the period at today's level: the mean moved since the last crossing */
-            const int64_t period = (int64_t)self->elapsed_q16 - (int64_t)after_q16 -
-                                   (int64_t)level_shift_q16(self->mean2_q8 - self->cross_level_q8,
-                                                            self->cross_slope_q8);
-            const uint32_t clamped =
-                (period < 0) ? 0u : (period > (int64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)period;
-            self->stage = accept_period(self, clamped) ? FW_ZC_STAGE_ESTIMATE : FW_ZC_STAGE_IDLE;
+            /* the period; its level correction and the estimate follow at the next sample */
+            self->raw_period_q16 = self->elapsed_q16 - after_q16; /* elapsed includes this sample's d */
+            self->level_delta_q8 = self->mean2_q8 - self->cross_level_q8;
+            self->slope_then_q8 = self->cross_slope_q8;
+            self->stage = FW_ZC_STAGE_ESTIMATE;
         } else if (self->have_crossing) {
             /* the last period's estimate is still under way: < 3 steps apart, i.e. below
              * the band unless frames were lost; dropped and counted */

@@ -45,8 +45,8 @@
  * P <= 512 samples.
  *
  * Work per sample: constant, plus at most one stage of a crossing's work:
- * the interpolation and level correction (two divisions), the trimmed mean
- * (one), or pi / P (four).  No heap, no recursion; all loops bounded by constants.
+ * the interpolation (one division), the level correction and the trimmed
+ * mean (two), or pi / P (four).  No heap, no recursion; all loops bounded by constants.
  */
 #ifndef FW_ZC_H
 #define FW_ZC_H
@@ -100,6 +100,9 @@ typedef struct {
     uint8_t window_count, window_head;
     /* a crossing's work, one stage a sample (fw_zc_step) */
     uint8_t stage;                           /* FW_ZC_STAGE_* */
+    uint32_t raw_period_q16;                 /* crossing to crossing, samples Q16.16 */
+    int32_t level_delta_q8;                  /* how far the mean moved over it, urad Q8 */
+    int32_t slope_then_q8;                   /* the earlier crossing's slope, urad Q8 per sample */
     uint32_t period_q16;                     /* estimate (or default), samples Q16.16 */
     fw_q31_t theta_q31;                      /* pi / period (one sample behind a new period) */
     bool valid;
@@ -119,9 +122,9 @@ FW_CHECK_RESULT fw_zc_status_t fw_zc_init(fw_zc_t *self, const fw_zc_cfg_t *cfg)
  * One sample y_urad (|y| <= 1e6), d_samples = nominal periods since the
  * previous sample (1 normally, more after lost frames; 1..4095).  Returns
  * true when theta moved at this sample.  A crossing's work is split over
- * three samples to keep the worst one short: the crossing and its period
- * (interpolation, level correction, band), then the estimate (and the
- * mean's time constant), then pi / P.  A crossing while that is still under
+ * three samples to keep the worst one short: the crossing (interpolation),
+ * then the period (level correction, band) and the estimate, then pi / P
+ * (and the mean's time constant).  A crossing while that is still under
  * way (< 3 steps after the last, below any band unless frames were lost) is
  * dropped and counted as rejected.
  */

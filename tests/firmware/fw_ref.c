@@ -4,14 +4,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void set_period(fw_ref_t *r, double period)
+/* The mean's time constant 2^k, 2^k in (P/2, P]. */
+static int mean_shift_of(double period)
 {
-    r->period = period;
     int log2 = 0;
     for (double p = floor(period); p > 1.0; p = floor(p / 2.0)) {
         log2++;
     }
-    r->mean_shift = log2 < 1 ? 1 : log2 > 9 ? 9 : log2;
+    return log2 < 1 ? 1 : log2 > 9 ? 9 : log2;
 }
 
 void fw_ref_init(fw_ref_t *r, const fw_ref_cfg_t *cfg)
@@ -19,7 +19,8 @@ void fw_ref_init(fw_ref_t *r, const fw_ref_cfg_t *cfg)
     memset(r, 0, sizeof *r);
     r->cfg = *cfg;
     r->threshold = cfg->hyst_min;
-    set_period(r, 1.0 / (cfg->f_default_hz * cfg->dt_s));
+    r->period = 1.0 / (cfg->f_default_hz * cfg->dt_s);
+    r->mean_shift = mean_shift_of(r->period);
     r->theta_target = M_PI / r->period;
     r->theta = r->theta_target;
     r->v = cfg->v0 / cfg->v_max;
@@ -46,7 +47,7 @@ static void estimate(fw_ref_t *r)
         lo = fmin(lo, r->window[i]);
         hi = fmax(hi, r->window[i]);
     }
-    set_period(r, (sum - lo - hi) / (r->count - 2));
+    r->period = (sum - lo - hi) / (r->count - 2);
     r->valid = true;
 }
 
@@ -59,8 +60,18 @@ void fw_ref_track(fw_ref_t *r, double y, int d)
     }
     /* the firmware's pipeline: one stage of a crossing's work per sample */
     switch (r->stage) {
-    case 1: estimate(r); r->stage = 2; break;
-    case 2: r->theta_target = M_PI / r->period; r->stage = 0; break;
+    case 1:
+        r->stage = 0;
+        if (accept_period(r, r->raw_period - r->level_delta / r->slope_then)) {
+            estimate(r);
+            r->stage = 2;
+        }
+        break;
+    case 2:
+        r->mean_shift = mean_shift_of(r->period);
+        r->theta_target = M_PI / r->period;
+        r->stage = 0;
+        break;
     default: break;
     }
     const double a = ldexp(1.0, -r->mean_shift);
@@ -71,7 +82,10 @@ void fw_ref_track(fw_ref_t *r, double y, int d)
     if (r->armed && r->prev < 0.0 && x >= 0.0) {
         const double after = d * (1.0 - (-r->prev) / (x - r->prev));
         if (r->have_crossing && r->stage == 0) {
-            r->stage = accept_period(r, r->elapsed - after - (r->mean2 - r->cross_level) / r->cross_slope) ? 1 : 0;
+            r->raw_period = r->elapsed - after;
+            r->level_delta = r->mean2 - r->cross_level;
+            r->slope_then = r->cross_slope;
+            r->stage = 1;
         }
         r->cross_slope = (x - r->prev) / d;
         r->cross_level = r->mean2;

@@ -23,7 +23,8 @@ typedef struct {
     fw_ref_cfg_t cfg;
     /* tracker */
     bool primed, armed, have_crossing, valid;
-    int stage;                   /* the firmware's crossing pipeline: 0 idle, 1 estimate, 2 theta */
+    int stage;                   /* the firmware's crossing pipeline: 0 idle, 1 period + estimate, 2 theta */
+    double raw_period, level_delta, slope_then;
     double mean1, mean2, prev, elapsed, peak, threshold, cross_level, cross_slope;
     int mean_shift;
     double window[5];

@@ -12,7 +12,9 @@
  *
  * On the target the WING_SENSE handling is timed with SysTick under QEMU's
  * -icount shift=0 (one instruction per ns; mps2's SysTick runs at 25 MHz,
- * so one tick is 40 instructions): the figures `make bench` prints.
+ * so one tick is 40 instructions, and the two reads add a few): a coarse
+ * cross-check of the exact count firmware/tools/fw_icount.py takes from a
+ * single-stepped trace of this same program (`make bench`).
  *
  * Output: one line per scenario, then "N passed, N failed"; the exit status
  * is the number failed.
@@ -264,6 +266,7 @@ static bool supervisor(pil_rig_t *r)
 static bool tracker(pil_rig_t *r)
 {
     const uint32_t tones_mhz[] = {2000u, 7770u, 29000u}; /* inside the 2..30 Hz band */
+    memset(r, 0, sizeof *r);
     r->hash = 2166136261u;
     bool ok = true;
     for (unsigned i = 0; i < 3u; i++) {
@@ -351,7 +354,8 @@ int main(int argc, char **argv)
         return (int)failed;
     }
 #if defined(__arm__)
-    printf("fw_instructions_per_step_max=%lu\nfw_instructions_per_step_mean=%lu\nfw_steps_timed=%lu\n",
+    printf("fw_systick_instructions_per_step_max=%lu\nfw_systick_instructions_per_step_mean=%lu\n"
+           "fw_systick_steps_timed=%lu\n",
            (unsigned long)worst, (unsigned long)(timed ? sum / timed : 0u), (unsigned long)timed);
 #endif
     printf("%u passed, %u failed\n", passed, failed);
