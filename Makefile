@@ -28,7 +28,7 @@ DEB_PKGS := build-essential pkg-config libcmocka-dev liblapacke-dev libopenblas-
 DEPS_STAMP := $(BUILD)/.deps-$(shell echo $(DEB_PKGS) | cksum | cut -d' ' -f1)
 
 .DEFAULT_GOAL := all
-.PHONY: all test run firmware pil hil bench validate check deps clean dbc help
+.PHONY: all test run firmware pil hil bench validate check check-misra deps clean dbc help
 
 # ---- modules ----------------------------------------------------------------
 include common/common.mk
@@ -64,7 +64,7 @@ bench: $(DEPS_STAMP) $(BENCH_UVLM) $(PIL_ELF)
 validate: $(DEPS_STAMP) $(VALIDATE)
 	@$(VALIDATE)
 
-check: $(DEPS_STAMP) check-cppcheck check-tidy check-fuzz
+check: $(DEPS_STAMP) check-cppcheck check-misra check-tidy check-fuzz
 
 deps: $(DEPS_STAMP)
 
@@ -98,16 +98,26 @@ help:
 
 # ---- make check ---------------------------------------------------------------
 CHECK_SRC := $(COMMON_SRC) common/sf_dbcgen.c $(HIL_SRC) \
-             $(PLANT_LIB_SRC) $(PLANT_CLI_SRC) $(FW_CORE_SRC)
+             $(PLANT_LIB_SRC) $(PLANT_CLI_SRC) $(FW_CORE_SRC) $(FW_PORT_SRC) firmware/port/linux/fw_port_linux.c
 FUZZ_SECONDS := 30
 
 .PHONY: check-cppcheck check-tidy check-fuzz
+# MISRA C:2012 (cppcheck's addon) on what the microcontroller runs; deviations in firmware/MISRA.md.
+FW_MISRA_SRC := $(FW_CORE_SRC) $(COMMON_CORE_SRC) $(FW_PORT_SRC)
+FW_MISRA_DEVIATED := 10.1 20.7 20.10 20.5 15.5 12.1 12.3 11.5 2.5 8.7 8.9
+check-misra: $(DEPS_STAMP)
+	@mkdir -p $(BUILD)/misra
+	cppcheck --quiet --error-exitcode=1 --std=c11 --addon=misra --inline-suppr --suppress=missingIncludeSystem \
+	    $(FW_MISRA_DEVIATED:%=--suppress=misra-c2012-%) --cppcheck-build-dir=$(BUILD)/misra \
+	    -Icommon -Ifirmware/core -Ifirmware/port $(FW_MISRA_SRC)
+	@echo "check-misra: clean (deviations: firmware/MISRA.md)"
+
 check-cppcheck: $(DEPS_STAMP)
 	cppcheck --quiet --error-exitcode=1 --std=c11 --enable=warning,style,performance,portability \
-	    --inline-suppr --suppress=missingIncludeSystem -Icommon -Ifirmware/core $(CHECK_SRC)
+	    --inline-suppr --suppress=missingIncludeSystem -Icommon -Ifirmware/core -Ifirmware/port $(CHECK_SRC)
 
 check-tidy: $(DEPS_STAMP)
-	clang-tidy --quiet $(CHECK_SRC) -- $(CPPFLAGS) -Ifirmware/core -std=c11 -D_GNU_SOURCE $(PLANT_CFLAGS)
+	clang-tidy --quiet $(CHECK_SRC) -- $(CPPFLAGS) -Ifirmware/core -Ifirmware/port -std=c11 -D_GNU_SOURCE $(PLANT_CFLAGS)
 
 $(BUILD)/fuzz/fuzz_unpack: tests/fuzz/fuzz_unpack.c $(COMMON_CORE_SRC) | $(DEPS_STAMP)
 	@mkdir -p $(@D)

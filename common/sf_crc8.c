@@ -30,10 +30,11 @@ const uint8_t sf_crc8_table[256] = {
 
 uint8_t sf_crc8_update(uint8_t crc, const uint8_t *data, size_t len)
 {
+    uint8_t running = crc;
     for (size_t i = 0; i < len; i++) {
-        crc = sf_crc8_table[crc ^ data[i]];
+        running = sf_crc8_table[running ^ data[i]];
     }
-    return crc;
+    return running;
 }
 
 uint8_t sf_crc8_final(uint8_t crc)

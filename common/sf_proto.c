@@ -26,6 +26,7 @@
 #define SF_X_MSG_CHECK(NAME, name, id, tx, rx, cycle, comment) \
     SF_SIGNALS_##NAME(SF_X_CHECK, sf_##name##_t)               \
     _Static_assert((id) <= 0x7FFu, #NAME ": not an 11-bit ID");
+/* cppcheck-suppress [misra-c2012-10.1, misra-c2012-10.4] ; compile-time checks on constants (MISRA.md) */
 SF_MESSAGES(SF_X_MSG_CHECK)
 #undef SF_X_MSG_CHECK
 #undef SF_X_CHECK
@@ -174,17 +175,21 @@ SF_INLINE int64_t sf_round_div(int32_t v, int32_t scale)
  * shift, mask and scale is a constant: the generic table costs nothing at
  * run time (the firmware's step budget counts these instructions).
  */
-SF_INLINE uint64_t sf_put(int32_t v, int32_t min, int32_t max, int32_t scale, unsigned start, unsigned bits,
+SF_INLINE uint64_t sf_put(int32_t value, int32_t min, int32_t max, int32_t scale, unsigned start, unsigned bits,
                           sf_status_t *status)
 {
+    int32_t v = value;
     if (v < min) {
         v = min;
         *status = SF_SATURATED;
     } else if (v > max) {
         v = max;
         *status = SF_SATURATED;
+    } else {
+        /* inside the range: sent as it is */
     }
-    return ((uint64_t)sf_round_div(v, scale) & SF_MASK(bits)) << start;
+    const uint64_t raw = (uint64_t)sf_round_div(v, scale);
+    return (raw & SF_MASK(bits)) << start;
 }
 
 SF_INLINE bool sf_get(uint64_t word, unsigned start, unsigned bits, bool is_signed, int32_t scale, int32_t min,
@@ -193,10 +198,11 @@ SF_INLINE bool sf_get(uint64_t word, unsigned start, unsigned bits, bool is_sign
     const uint64_t u = (word >> start) & SF_MASK(bits);
     if (bits <= 24u && scale <= 64) {
         /* raw * scale fits 31 bits: 32-bit arithmetic (the constants pick this branch at compile time) */
-        int32_t raw = (int32_t)(uint32_t)u;
-        if (is_signed && ((u >> (bits - 1u)) & 1u) != 0u) {
-            raw -= (int32_t)(UINT32_C(1) << bits);
-        }
+        /* sign extension as (u ^ s) - s, s the sign bit */
+        const uint32_t u32 = (uint32_t)u;
+        const uint32_t sign = is_signed ? (UINT32_C(1) << (bits - 1u)) : 0u;
+        const uint32_t flipped = u32 ^ sign;
+        const int32_t raw = (int32_t)flipped - (int32_t)sign;
         const int32_t v = raw * scale;
         if (v < min || v > max) {
             return false;
@@ -204,10 +210,9 @@ SF_INLINE bool sf_get(uint64_t word, unsigned start, unsigned bits, bool is_sign
         *out = v;
         return true;
     }
-    int64_t raw = (int64_t)u;
-    if (is_signed && ((u >> (bits - 1u)) & 1u) != 0u) {
-        raw -= (int64_t)(UINT64_C(1) << bits);
-    }
+    const uint64_t sign = is_signed ? (UINT64_C(1) << (bits - 1u)) : 0u;
+    const uint64_t flipped = u ^ sign;
+    const int64_t raw = (int64_t)flipped - (int64_t)sign;
     const int64_t v = raw * scale;
     if (v < min || v > max) {
         return false;
@@ -259,7 +264,7 @@ SF_INLINE void sf_finish(uint32_t id, uint64_t word, sf_frame_t *out)
             return SF_ERR_ARG;                                                                          \
         }                                                                                               \
         sf_status_t status = SF_OK;                                                                     \
-        uint64_t word = (uint64_t)(alive & 0x0Fu) << 8;                                                 \
+        uint64_t word = ((uint64_t)alive & 0x0Fu) << 8;                                                 \
         SF_SIGNALS_##NAME(SF_X_PUT, ~) sf_finish((msg_id), word, out);                                      \
         return status;                                                                                  \
     }                                                                                                   \

@@ -35,7 +35,7 @@ typedef enum { SF_MESSAGES(SF_X_ENUM) SF_MSG_COUNT } sf_msg_t;
 #undef SF_X_ENUM
 
 #define SF_X_ID(NAME, name, id, tx, rx, cycle, comment) SF_ID_##NAME = id,
-enum { SF_MESSAGES(SF_X_ID) };
+enum sf_msg_id { SF_MESSAGES(SF_X_ID) };
 #undef SF_X_ID
 
 /* One struct per message, one int32_t field per signal (units in the name). */

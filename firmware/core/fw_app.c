@@ -14,13 +14,6 @@ _Static_assert((int)FW_CTL_OFF == SF_MODE_OFF && (int)FW_CTL_FIXED == SF_MODE_FI
 #define FW_APP_F_MAX_MHZ 65535u
 #define FW_APP_WC_MAX_MRAD_S 131070u
 
-static void count(uint32_t *counter)
-{
-    if (*counter < UINT32_MAX) {
-        (*counter)++;
-    }
-}
-
 /* true once `deadline` is reached on the wrapping microsecond clock */
 static bool due(uint32_t now_us, uint32_t deadline_us)
 {
@@ -59,7 +52,7 @@ fw_app_status_t fw_app_init(fw_app_t *self, const fw_app_cfg_t *cfg, uint32_t no
  * field still makes a valid frame; only a caller bug, SF_ERR_ARG, sends nothing). */
 static void commit(fw_app_t *self, sf_msg_t msg, sf_status_t packed, fw_app_tx_t *tx)
 {
-    if (packed < 0) {
+    if (packed != SF_OK && packed != SF_SATURATED) {
         return;
     }
     self->alive[msg] = (uint8_t)((self->alive[msg] + 1u) % SF_ALIVE_MODULO);
@@ -92,7 +85,7 @@ static void enter_failsafe(fw_app_t *self, uint32_t now_us)
 {
     if (self->ctl.mode == FW_CTL_FIXED || self->ctl.mode == FW_CTL_TRACKING) {
         fw_ctl_failsafe(&self->ctl, now_us);
-        count(&self->counts.failsafe_entries);
+        fw_count_u32(&self->counts.failsafe_entries);
         self->next_idle_cmd_us = now_us;
     }
 }
@@ -100,11 +93,11 @@ static void enter_failsafe(fw_app_t *self, uint32_t now_us)
 static void on_bad_sense(fw_app_t *self, sf_status_t status, uint32_t now_us)
 {
     if (status == SF_ERR_CRC) {
-        count(&self->counts.crc_errors);
+        fw_count_u32(&self->counts.crc_errors);
     } else if (status == SF_ERR_REPEAT || status == SF_ERR_JUMP) {
-        count(&self->counts.seq_errors);
+        fw_count_u32(&self->counts.seq_errors);
     } else {
-        count(&self->counts.format_errors);
+        fw_count_u32(&self->counts.format_errors);
     }
     if (self->error_streak < UINT8_MAX) {
         self->error_streak++;
@@ -127,7 +120,7 @@ static void on_sense(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, f
     const uint32_t step = (uint32_t)sense.step;
     uint32_t d = self->have_step ? (step - self->last_step) % FW_APP_STEP_MODULO : 1u;
     if (d > FW_APP_STEP_MAX_ADVANCE) {
-        count(&self->counts.seq_errors);
+        fw_count_u32(&self->counts.seq_errors);
         d = 1u; /* the plant restarted or many frames were lost: re-synchronise */
     }
     self->have_step = true;
@@ -142,15 +135,15 @@ static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
     sf_ctrl_mode_t request;
     const sf_status_t status = sf_ctrl_mode_unpack(frame, &self->mode_seq, &request);
     if (status == SF_ERR_CRC) {
-        count(&self->counts.crc_errors);
+        fw_count_u32(&self->counts.crc_errors);
         return;
     }
     if (status == SF_ERR_REPEAT || status == SF_ERR_JUMP) {
-        count(&self->counts.seq_errors);
+        fw_count_u32(&self->counts.seq_errors);
         return;
     }
     if (status != SF_OK) {
-        count(&self->counts.rejected_cmds);
+        fw_count_u32(&self->counts.rejected_cmds);
         return;
     }
     const fw_ctl_gains_t gains = {
@@ -159,13 +152,13 @@ static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
         .k3_centi_rad = request.k3_centi_rad,
     };
     if (fw_ctl_set_gains(&self->ctl, &gains) != FW_CTL_OK) {
-        count(&self->counts.rejected_cmds);
+        fw_count_u32(&self->counts.rejected_cmds);
         return;
     }
     const bool was_active = self->ctl.mode == FW_CTL_FIXED || self->ctl.mode == FW_CTL_TRACKING;
     /* the table bounds mode to 0..2, all of which set_mode takes */
     if (fw_ctl_set_mode(&self->ctl, (fw_ctl_mode_t)request.mode, now_us) != FW_CTL_OK) {
-        count(&self->counts.rejected_cmds);
+        fw_count_u32(&self->counts.rejected_cmds);
         return;
     }
     if (!was_active) {
@@ -177,18 +170,26 @@ static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
 void fw_app_on_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, fw_app_tx_t *tx)
 {
     tx->count = 0u;
-    if (frame->id == SF_ID_WING_SENSE) {
+    if (frame->id == (uint32_t)SF_ID_WING_SENSE) {
         on_sense(self, frame, now_us, tx);
-    } else if (frame->id == SF_ID_CTRL_MODE) {
+    } else if (frame->id == (uint32_t)SF_ID_CTRL_MODE) {
         on_mode(self, frame, now_us);
     } else {
-        count(&self->counts.ignored_frames);
+        fw_count_u32(&self->counts.ignored_frames);
     }
 }
 
-static uint32_t at_most(uint32_t value, uint32_t limit)
+static int32_t at_most(uint32_t value, uint32_t limit)
 {
-    return (value > limit) ? limit : value;
+    const uint32_t bounded = (value > limit) ? limit : value;
+    return (int32_t)bounded; /* limit <= INT32_MAX at every call */
+}
+
+/* A free-running counter as the bus carries it: modulo its field's width. */
+static int32_t wrapped(uint32_t value, uint32_t modulo)
+{
+    const uint32_t low = value % modulo;
+    return (int32_t)low;
 }
 
 static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
@@ -196,24 +197,24 @@ static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
     const fw_app_counts_t *c = &self->counts;
     const sf_ctrl_status_t status = {
         .mode = (int32_t)self->ctl.mode,
-        .f_flutter_mhz = (int32_t)at_most(fw_ctl_f_flutter_mhz(&self->ctl), FW_APP_F_MAX_MHZ),
-        .wc_mrad_s = (int32_t)at_most(fw_ctl_wc_mrad_s(&self->ctl), FW_APP_WC_MAX_MRAD_S),
+        .f_flutter_mhz = at_most(fw_ctl_f_flutter_mhz(&self->ctl), FW_APP_F_MAX_MHZ),
+        .wc_mrad_s = at_most(fw_ctl_wc_mrad_s(&self->ctl), FW_APP_WC_MAX_MRAD_S),
         .tracking_valid = fw_zc_valid(&self->ctl.zc) ? 1 : 0,
         .clamped = self->ctl.clamped ? 1 : 0,
-        .failsafe_entries = (int32_t)(c->failsafe_entries % 64u),
-        .band_rejects = (int32_t)(self->ctl.zc.rejected % 256u),
+        .failsafe_entries = wrapped(c->failsafe_entries, 64u),
+        .band_rejects = wrapped(self->ctl.zc.rejected, 256u),
     };
     const sf_ctrl_faults_t faults = {
-        .crc_errors = (int32_t)(c->crc_errors % 256u),
-        .seq_errors = (int32_t)(c->seq_errors % 256u),
-        .stale_events = (int32_t)(c->stale_events % 256u),
-        .rejected_cmds = (int32_t)(c->rejected_cmds % 256u),
-        .format_errors = (int32_t)(c->format_errors % 256u),
-        .clamp_steps = (int32_t)(self->ctl.clamp_steps % 256u),
+        .crc_errors = wrapped(c->crc_errors, 256u),
+        .seq_errors = wrapped(c->seq_errors, 256u),
+        .stale_events = wrapped(c->stale_events, 256u),
+        .rejected_cmds = wrapped(c->rejected_cmds, 256u),
+        .format_errors = wrapped(c->format_errors, 256u),
+        .clamp_steps = wrapped(self->ctl.clamp_steps, 256u),
     };
     const sf_fw_hb_t heartbeat = {
         .state = SF_NODE_RUNNING,
-        .uptime_ms = (int32_t)at_most(self->uptime_ms, (uint32_t)INT32_MAX),
+        .uptime_ms = at_most(self->uptime_ms, (uint32_t)INT32_MAX),
     };
     send(self, SF_MSG_CTRL_STATUS, &status, tx);
     send(self, SF_MSG_CTRL_FAULTS, &faults, tx);
@@ -234,7 +235,7 @@ void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx)
         self->last_sense_us = now_us - self->stale_us - 1u; /* stays stale however long, never wraps back */
     }
     if (stale && (self->ctl.mode == FW_CTL_FIXED || self->ctl.mode == FW_CTL_TRACKING)) {
-        count(&self->counts.stale_events);
+        fw_count_u32(&self->counts.stale_events);
         enter_failsafe(self, now_us);
     }
     /* no sample to answer: keep the actuator informed until V has reached 0 */

@@ -209,8 +209,8 @@ int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint3
         self->v_q31 = fw_osc_step(&self->osc, times_d(self->theta_q31, d), times_d(g_q31, d));
     }
     self->clamped = self->osc.clamped;
-    if (self->clamped && self->clamp_steps < UINT32_MAX) {
-        self->clamp_steps++;
+    if (self->clamped) {
+        fw_count_u32(&self->clamp_steps);
     }
     return fw_ctl_v_uv(self);
 }

@@ -92,6 +92,14 @@ FW_INLINE fw_q31_t fw_q31_from_q62(int64_t acc)
     return fw_q31_sat(rounded >> 31);
 }
 
+/* counter + 1, stopping at UINT32_MAX (event counters never wrap back to 0). */
+FW_INLINE void fw_count_u32(uint32_t *counter)
+{
+    if (*counter < UINT32_MAX) {
+        (*counter)++;
+    }
+}
+
 /*
  * Leading zero bits of a nonzero 32-bit value (31 for 1).  One CLZ
  * instruction on Cortex-M3/M4 through the compiler builtin; a bounded loop

@@ -127,10 +127,10 @@ static uint32_t trimmed_mean(const fw_zc_t *self)
 static bool accept_period(fw_zc_t *self, uint32_t period_q16)
 {
     if (period_q16 < self->period_min_q16 || period_q16 > self->period_max_q16) {
-        self->rejected = add_sat_u32(self->rejected, 1u);
+        fw_count_u32(&self->rejected);
         return false;
     }
-    self->accepted = add_sat_u32(self->accepted, 1u);
+    fw_count_u32(&self->accepted);
     self->window_q16[self->window_head] = period_q16;
     self->window_head = (self->window_head + 1u < FW_ZC_WINDOW) ? (uint8_t)(self->window_head + 1u) : 0u;
     if (self->window_count < FW_ZC_WINDOW) {
@@ -143,12 +143,13 @@ static bool accept_period(fw_zc_t *self, uint32_t period_q16)
 static uint32_t crossing_fraction_q16(int32_t prev_q8, int32_t x_q8)
 {
     const uint32_t num = (uint32_t)(-(int64_t)prev_q8);
-    const uint32_t den = (uint32_t)((int64_t)x_q8 - (int64_t)prev_q8); /* >= num > 0, < 2^31 */
+    const int64_t span = (int64_t)x_q8 - (int64_t)prev_q8; /* >= num > 0, < 2^31 */
+    const uint32_t den = (uint32_t)span;
     /* halve both until den < 2^16, so num << 16 fits (one CLZ, no loop) */
     const uint32_t bits = 32u - fw_clz32(den);
     const uint32_t shift = (bits > 16u) ? bits - 16u : 0u;
     const uint32_t n = num >> shift, d = den >> shift;
-    return ((n << 16) + d / 2u) / d;
+    return (d == 0u) ? 0u : ((n << 16) + d / 2u) / d; /* d >= 2^15 here; the test keeps that provable */
 }
 
 /*
@@ -166,7 +167,8 @@ static int32_t level_shift_q16(int32_t delta_q8, int32_t slope_q8)
     if (den < 1) {
         return (delta_q8 > 0) ? INT32_MAX : -INT32_MAX;
     }
-    const int32_t num = (int32_t)(magnitude >> shift);
+    const uint32_t reduced = magnitude >> shift; /* < 2^15 */
+    const int32_t num = (int32_t)reduced;
     const int32_t shift_q16 = (num * 65536) / den;
     return (delta_q8 < 0) ? -shift_q16 : shift_q16;
 }
@@ -185,18 +187,18 @@ static bool advance_pipeline(fw_zc_t *self)
                                (int64_t)level_shift_q16(self->level_delta_q8, self->slope_then_q8);
         const uint32_t clamped = (period < 0) ? 0u : (period > (int64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)period;
         if (!accept_period(self, clamped)) {
-            self->stage = FW_ZC_STAGE_IDLE;
+            self->stage = (uint8_t)FW_ZC_STAGE_IDLE;
             return false;
         }
         self->period_q16 = trimmed_mean(self);
-        self->stage = FW_ZC_STAGE_THETA;
+        self->stage = (uint8_t)FW_ZC_STAGE_THETA;
         return false;
     }
     if (self->stage == FW_ZC_STAGE_THETA) {
         self->mean_shift = mean_shift_of(self->period_q16);
         self->theta_q31 = theta_of(self->period_q16);
         self->valid = true;
-        self->stage = FW_ZC_STAGE_IDLE;
+        self->stage = (uint8_t)FW_ZC_STAGE_IDLE;
         return true;
     }
     return false;
@@ -228,19 +230,22 @@ bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)
             self->raw_period_q16 = self->elapsed_q16 - after_q16; /* elapsed includes this sample's d */
             self->level_delta_q8 = self->mean2_q8 - self->cross_level_q8;
             self->slope_then_q8 = self->cross_slope_q8;
-            self->stage = FW_ZC_STAGE_ESTIMATE;
+            self->stage = (uint8_t)FW_ZC_STAGE_ESTIMATE;
         } else if (self->have_crossing) {
             /* the last period's estimate is still under way: < 3 steps apart, i.e. below
              * the band unless frames were lost; dropped and counted */
-            self->rejected = add_sat_u32(self->rejected, 1u);
+            fw_count_u32(&self->rejected);
+        } else {
+            /* the first crossing: nothing to measure from yet */
         }
-        const uint32_t rise_q8 = (uint32_t)(x - self->prev_q8);
+        const int32_t rise = x - self->prev_q8; /* > 0, < 2^30 */
+        const uint32_t rise_q8 = (uint32_t)rise;
         const int32_t slope_q8 = (int32_t)((d == 1u) ? rise_q8 : rise_q8 / d);
         self->cross_slope_q8 = (slope_q8 < 1) ? 1 : slope_q8;
         self->cross_level_q8 = self->mean2_q8;
         self->have_crossing = true;
         self->elapsed_q16 = after_q16;
-        self->crossings = add_sat_u32(self->crossings, 1u);
+        fw_count_u32(&self->crossings);
         self->armed = false;
         const int32_t from_peak = self->peak_q8 >> self->hyst_shift;
         self->threshold_q8 = (from_peak > self->hyst_min_q8) ? from_peak : self->hyst_min_q8;

@@ -60,7 +60,10 @@
 #define FW_ZC_WINDOW 5u
 #define FW_ZC_MIN_PERIODS 3u  /* accepted periods before the estimate is valid */
 
-enum { FW_ZC_STAGE_IDLE = 0, FW_ZC_STAGE_ESTIMATE = 1, FW_ZC_STAGE_THETA = 2 };
+/* fw_zc_t.stage: where a crossing's work has got to (fw_zc_step) */
+#define FW_ZC_STAGE_IDLE 0u
+#define FW_ZC_STAGE_ESTIMATE 1u
+#define FW_ZC_STAGE_THETA 2u
 
 typedef struct {
     uint16_t dt_us;            /* nominal sample period, 100..65535 us */

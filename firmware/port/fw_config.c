@@ -6,7 +6,7 @@ fw_app_cfg_t fw_config_reference(uint16_t dt_us, fw_config_k3_sign_t k3_sign)
 {
     /* K3 = 100 1/rad, mu_c = 3 1/s suppress a 20 mrad LCO to ~3 mrad on the
      * mode model of tests/firmware/test_fw_ctl.c; wc_fixed = pi * 11 Hz. */
-    const int32_t k3_default = (k3_sign == FW_CONFIG_K3_NEGATIVE) ? -10000 : 10000;
+    const int32_t k3_default = (k3_sign == FW_CONFIG_K3_NEGATIVE) ? INT32_C(-10000) : INT32_C(10000);
     const fw_app_cfg_t cfg = {
         .ctl = {
             .tracker = {.dt_us = dt_us, .f_min_mhz = 2000, .f_max_mhz = 30000, .f_default_mhz = 11000,

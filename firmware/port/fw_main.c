@@ -2,20 +2,13 @@
 
 #include "fw_port.h"
 
-static void count(uint32_t *counter)
-{
-    if (*counter < UINT32_MAX) {
-        (*counter)++;
-    }
-}
-
 static void send_all(const fw_app_tx_t *tx, fw_main_counts_t *counts)
 {
     for (uint8_t i = 0u; i < tx->count; i++) {
         if (fw_port_can_send(&tx->frame[i]) == FW_PORT_OK) {
-            count(&counts->frames_out);
+            fw_count_u32(&counts->frames_out);
         } else {
-            count(&counts->send_errors);
+            fw_count_u32(&counts->send_errors);
         }
     }
 }
@@ -35,11 +28,13 @@ int fw_main_run(fw_app_t *app, fw_main_counts_t *counts)
         sf_frame_t frame;
         const fw_port_status_t status = fw_port_can_recv(&frame, timeout_us);
         if (status == FW_PORT_OK) {
-            count(&counts->frames_in);
+            fw_count_u32(&counts->frames_in);
             fw_app_on_frame(app, &frame, fw_port_now_us(), &tx);
             send_all(&tx, counts);
         } else if (status == FW_PORT_ERR) {
-            count(&counts->recv_errors);
+            fw_count_u32(&counts->recv_errors);
+        } else {
+            /* FW_PORT_TIMEOUT: nothing arrived before the poll is due */
         }
         const uint32_t after_us = fw_port_now_us();
         if ((after_us - next_poll_us) < (UINT32_C(1) << 31)) { /* the poll is due */
