@@ -341,6 +341,55 @@ static void test_telemetry_every_period(void **state)
     assert_int_equal(hb.state, SF_NODE_RUNNING);
 }
 
+static void test_stale_input_in_off_is_not_a_fault(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    for (int n = 0; n < 500; n++) { /* no plant at all */
+        r.now_us += DT_US;
+        poll(&r);
+        for (uint8_t i = 0; i < r.tx.count; i++) {
+            assert_true(r.tx.frame[i].id != SF_ID_CTRL_CMD); /* nothing to command */
+        }
+    }
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+    assert_int_equal(r.app.counts.stale_events, 0);
+}
+
+static void test_every_commanded_transition(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    /* OFF -> FIXED -> TRACKING -> FIXED -> OFF (fading) -> TRACKING -> FAILSAFE -> OFF -> FIXED */
+    const int32_t sequence[] = {SF_MODE_FIXED, SF_MODE_TRACKING, SF_MODE_FIXED, SF_MODE_OFF, SF_MODE_TRACKING};
+    const fw_ctl_mode_t expect[] = {FW_CTL_FIXED, FW_CTL_TRACKING, FW_CTL_FIXED, FW_CTL_OFF, FW_CTL_TRACKING};
+    for (size_t i = 0; i < sizeof sequence / sizeof sequence[0]; i++) {
+        const sf_frame_t f = mode_frame(&r, sequence[i], 34558, 1000, 3000);
+        deliver(&r, &f);
+        assert_int_equal(r.app.ctl.mode, expect[i]);
+        for (int n = 0; n < 300; n++) {
+            const sf_ctrl_cmd_t cmd = plant_step(&r);
+            assert_int_equal(cmd.mode, (int32_t)expect[i]);
+        }
+    }
+    /* the plant falls silent -> FAILSAFE; then OFF is a valid re-arm too */
+    for (int n = 0; n < 50; n++) {
+        r.now_us += DT_US;
+        poll(&r);
+    }
+    assert_int_equal(r.app.ctl.mode, FW_CTL_FAILSAFE);
+    const sf_frame_t off = mode_frame(&r, SF_MODE_OFF, 34558, 1000, 3000);
+    deliver(&r, &off);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+    const sf_frame_t fixed = mode_frame(&r, SF_MODE_FIXED, 34558, 1000, 3000);
+    deliver(&r, &fixed);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_FIXED);
+    assert_int_equal(plant_step(&r).mode, SF_MODE_FIXED);
+    assert_int_equal(r.app.counts.rejected_cmds, 0);
+}
+
 static void test_init_rejects_bad_configurations(void **state)
 {
     (void)state;
@@ -372,6 +421,8 @@ int main(void)
         cmocka_unit_test(test_error_streak_enters_failsafe_and_ctrl_mode_rearms),
         cmocka_unit_test(test_lost_frames_advance_the_step),
         cmocka_unit_test(test_telemetry_every_period),
+        cmocka_unit_test(test_stale_input_in_off_is_not_a_fault),
+        cmocka_unit_test(test_every_commanded_transition),
         cmocka_unit_test(test_init_rejects_bad_configurations),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
