@@ -1,6 +1,9 @@
 #include "vortex.h"
 
 #include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
@@ -79,31 +82,52 @@ void vortex_segment_velocity(const double a[3], const double b[3], double gamma,
  * Points go in blocks that stay in L1 while every segment sweeps over them;
  * the inner loop runs over points (no reduction), which the compiler
  * vectorises without reassociating anything, so every build gives the same
- * sums in the same order.  Blocks are shared out between threads.
+ * sums in the same order.  Each thread takes an equal share of the points
+ * (in whole vectors of 4): with blocks handed out one at a time, the wake's
+ * 1,326 nodes made 21 blocks for 2 threads and one thread idled for a
+ * twenty-first of the step.
  */
 #define VORTEX_BLOCK 64
 
+/* This thread's share [first, last) of np points. */
+static void vortex_share(size_t np, size_t *first, size_t *last)
+{
+#ifdef _OPENMP
+    const size_t threads = (size_t)omp_get_num_threads(), t = (size_t)omp_get_thread_num();
+#else
+    const size_t threads = 1, t = 0;
+#endif
+    const size_t share = ((np + threads - 1) / threads + 3) & ~(size_t)3;
+    *first = (t * share < np) ? t * share : np;
+    *last = (*first + share < np) ? *first + share : np;
+}
+
 #define VORTEX_INDUCE_BODY                                                                                   \
-    _Pragma("omp parallel for schedule(dynamic, 1)")                                                       \
-    for (size_t start = 0; start < np; start += VORTEX_BLOCK) {                                            \
-        const size_t m = (start + VORTEX_BLOCK < np) ? VORTEX_BLOCK : np - start;                          \
-        double bx_[VORTEX_BLOCK], by_[VORTEX_BLOCK], bz_[VORTEX_BLOCK];                                     \
-        double bu[VORTEX_BLOCK] = {0}, bv[VORTEX_BLOCK] = {0}, bw[VORTEX_BLOCK] = {0};                      \
-        memcpy(bx_, px + start, m * sizeof(double));                                                       \
-        memcpy(by_, py + start, m * sizeof(double));                                                       \
-        memcpy(bz_, pz + start, m * sizeof(double));                                                       \
-        for (size_t k = 0; k < s->n; k++) {                                                                \
-            const double ax = s->ax[k], ay = s->ay[k], az = s->az[k];                                      \
-            const double sbx = s->bx[k], sby = s->by[k], sbz = s->bz[k], g = s->gamma[k];                 \
-            _Pragma("omp simd")                                                                            \
-            for (size_t i = 0; i < m; i++) {                                                               \
-                kernel(ax, ay, az, sbx, sby, sbz, g, bx_[i], by_[i], bz_[i], core2, &bu[i], &bv[i], &bw[i]); \
+    _Pragma("omp parallel")                                                                                \
+    {                                                                                                      \
+        size_t first = 0, last = np;                                                                       \
+        vortex_share(np, &first, &last);                                                                   \
+        for (size_t start = first; start < last; start += VORTEX_BLOCK) {                                  \
+            const size_t m = (start + VORTEX_BLOCK < last) ? VORTEX_BLOCK : last - start;                  \
+            double bx_[VORTEX_BLOCK], by_[VORTEX_BLOCK], bz_[VORTEX_BLOCK];                                 \
+            double bu[VORTEX_BLOCK] = {0}, bv[VORTEX_BLOCK] = {0}, bw[VORTEX_BLOCK] = {0};                  \
+            memcpy(bx_, px + start, m * sizeof(double));                                                   \
+            memcpy(by_, py + start, m * sizeof(double));                                                   \
+            memcpy(bz_, pz + start, m * sizeof(double));                                                   \
+            for (size_t k = 0; k < s->n; k++) {                                                            \
+                const double ax = s->ax[k], ay = s->ay[k], az = s->az[k];                                  \
+                const double sbx = s->bx[k], sby = s->by[k], sbz = s->bz[k], g = s->gamma[k];             \
+                _Pragma("omp simd")                                                                        \
+                for (size_t i = 0; i < m; i++) {                                                           \
+                    kernel(ax, ay, az, sbx, sby, sbz, g, bx_[i], by_[i], bz_[i], core2, &bu[i], &bv[i],    \
+                           &bw[i]);                                                                        \
+                }                                                                                          \
             }                                                                                              \
-        }                                                                                                  \
-        for (size_t i = 0; i < m; i++) {                                                                   \
-            u[start + i] += bu[i];                                                                         \
-            v[start + i] += bv[i];                                                                         \
-            w[start + i] += bw[i];                                                                         \
+            for (size_t i = 0; i < m; i++) {                                                               \
+                u[start + i] += bu[i];                                                                     \
+                v[start + i] += bv[i];                                                                     \
+                w[start + i] += bw[i];                                                                     \
+            }                                                                                              \
         }                                                                                                  \
     }
 
@@ -126,6 +150,96 @@ __attribute__((target("avx2,fma"))) static void induce_avx2(const vortex_segs_t 
 }
 #endif
 
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define VORTEX_HAVE_AVX512 1
+/*
+ * The same sum with the two square roots and the divide off the divider:
+ * AVX-512VL's 14-bit estimates on 256-bit vectors, refined by Newton steps
+ * (two for 1/sqrt, one for the reciprocal: each step squares the relative
+ * error, so 2^-14 becomes ~1e-17 and ~4e-9).  The divider was the limit:
+ * without it the loop ran twice as fast.  Written as
+ *     k = gamma / 4 pi  (d1 / |r1| - d2 / |r2|) / (|r1 x r2|^2 + core2 |r0|^2),
+ * the same expression as kernel() divided through by |r1| |r2|.  A point on
+ * an end point or a degenerate segment gives 0, selected by mask.
+ * test_uvlm holds it to the portable kernel within 1e-6 pointwise.
+ */
+#define VORTEX_AVX512_TARGET __attribute__((target("avx2,fma,avx512f,avx512vl")))
+
+VORTEX_AVX512_TARGET static inline __m256d rsqrt_refined(__m256d x)
+{
+    const __m256d half_x = _mm256_mul_pd(_mm256_set1_pd(0.5), x), three_halves = _mm256_set1_pd(1.5);
+    __m256d y = _mm256_rsqrt14_pd(x);
+    y = _mm256_mul_pd(y, _mm256_fnmadd_pd(half_x, _mm256_mul_pd(y, y), three_halves));
+    y = _mm256_mul_pd(y, _mm256_fnmadd_pd(half_x, _mm256_mul_pd(y, y), three_halves));
+    return y;
+}
+
+VORTEX_AVX512_TARGET static inline __m256d rcp_refined(__m256d d)
+{
+    const __m256d r = _mm256_rcp14_pd(d);
+    return _mm256_mul_pd(r, _mm256_fnmadd_pd(d, r, _mm256_set1_pd(2.0)));
+}
+
+VORTEX_AVX512_TARGET static void induce_avx512(const vortex_segs_t *s, size_t np, const double *restrict px,
+                                               const double *restrict py, const double *restrict pz, double core2,
+                                               double *restrict u, double *restrict v, double *restrict w)
+{
+    _Pragma("omp parallel")
+    {
+        size_t first = 0, last = np;
+        vortex_share(np, &first, &last);
+        for (size_t start = first; start < last; start += VORTEX_BLOCK) {
+            const size_t m = (start + VORTEX_BLOCK < last) ? VORTEX_BLOCK : last - start;
+            const size_t lanes = (m + 3u) & ~(size_t)3u; /* padding points at 0 give 0 or are dropped */
+            double qx[VORTEX_BLOCK] = {0}, qy[VORTEX_BLOCK] = {0}, qz[VORTEX_BLOCK] = {0};
+            double bu[VORTEX_BLOCK] = {0}, bv[VORTEX_BLOCK] = {0}, bw[VORTEX_BLOCK] = {0};
+            memcpy(qx, px + start, m * sizeof(double));
+            memcpy(qy, py + start, m * sizeof(double));
+            memcpy(qz, pz + start, m * sizeof(double));
+            for (size_t k = 0; k < s->n; k++) {
+                const double r0xs = s->bx[k] - s->ax[k], r0ys = s->by[k] - s->ay[k], r0zs = s->bz[k] - s->az[k];
+                const double r0sqs = r0xs * r0xs + r0ys * r0ys + r0zs * r0zs;
+                const __m256d ax = _mm256_set1_pd(s->ax[k]), ay = _mm256_set1_pd(s->ay[k]);
+                const __m256d az = _mm256_set1_pd(s->az[k]);
+                const __m256d r0x = _mm256_set1_pd(r0xs), r0y = _mm256_set1_pd(r0ys), r0z = _mm256_set1_pd(r0zs);
+                const __m256d r0sq = _mm256_set1_pd(r0sqs), eps = _mm256_set1_pd(core2 * r0sqs);
+                const __m256d g = _mm256_set1_pd(INV_4PI * s->gamma[k]), zero = _mm256_setzero_pd();
+                for (size_t i = 0; i < lanes; i += 4) {
+                    const __m256d r1x = _mm256_sub_pd(_mm256_loadu_pd(qx + i), ax);
+                    const __m256d r1y = _mm256_sub_pd(_mm256_loadu_pd(qy + i), ay);
+                    const __m256d r1z = _mm256_sub_pd(_mm256_loadu_pd(qz + i), az);
+                    const __m256d r2x = _mm256_sub_pd(r1x, r0x), r2y = _mm256_sub_pd(r1y, r0y);
+                    const __m256d r2z = _mm256_sub_pd(r1z, r0z);
+                    const __m256d cx = _mm256_fmsub_pd(r1y, r2z, _mm256_mul_pd(r1z, r2y));
+                    const __m256d cy = _mm256_fmsub_pd(r1z, r2x, _mm256_mul_pd(r1x, r2z));
+                    const __m256d cz = _mm256_fmsub_pd(r1x, r2y, _mm256_mul_pd(r1y, r2x));
+                    const __m256d c2 = _mm256_fmadd_pd(cx, cx, _mm256_fmadd_pd(cy, cy, _mm256_mul_pd(cz, cz)));
+                    const __m256d r1s = _mm256_fmadd_pd(r1x, r1x, _mm256_fmadd_pd(r1y, r1y, _mm256_mul_pd(r1z, r1z)));
+                    const __m256d r2s = _mm256_fmadd_pd(r2x, r2x, _mm256_fmadd_pd(r2y, r2y, _mm256_mul_pd(r2z, r2z)));
+                    const __m256d d1 = _mm256_fmadd_pd(r0x, r1x, _mm256_fmadd_pd(r0y, r1y, _mm256_mul_pd(r0z, r1z)));
+                    const __m256d e = _mm256_add_pd(c2, eps);
+                    const __mmask8 ok = _mm256_cmp_pd_mask(r1s, zero, _CMP_GT_OQ) &
+                                        _mm256_cmp_pd_mask(r2s, zero, _CMP_GT_OQ) &
+                                        _mm256_cmp_pd_mask(e, zero, _CMP_GT_OQ);
+                    const __m256d dot = _mm256_fmsub_pd(d1, rsqrt_refined(r1s),
+                                                        _mm256_mul_pd(_mm256_sub_pd(d1, r0sq), rsqrt_refined(r2s)));
+                    const __m256d kk = _mm256_maskz_mul_pd(ok, _mm256_mul_pd(g, dot), rcp_refined(e));
+                    _mm256_storeu_pd(bu + i, _mm256_fmadd_pd(kk, cx, _mm256_loadu_pd(bu + i)));
+                    _mm256_storeu_pd(bv + i, _mm256_fmadd_pd(kk, cy, _mm256_loadu_pd(bv + i)));
+                    _mm256_storeu_pd(bw + i, _mm256_fmadd_pd(kk, cz, _mm256_loadu_pd(bw + i)));
+                }
+            }
+            for (size_t i = 0; i < m; i++) {
+                u[start + i] += bu[i];
+                v[start + i] += bv[i];
+                w[start + i] += bw[i];
+            }
+        }
+    }
+}
+#endif
 
 /*
  * Normal-velocity influence of unit segments, one segment a thread at a
@@ -183,19 +297,38 @@ static induce_fn select_kernel(void)
 {
 #ifdef VORTEX_HAVE_AVX2
     __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && getenv("SF_UML_GUEST") == NULL && getenv("SF_NO_AVX2") == NULL) {
+    const bool vector_ok = getenv("SF_UML_GUEST") == NULL && getenv("SF_NO_AVX2") == NULL;
+#ifdef VORTEX_HAVE_AVX512
+    if (vector_ok && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+        getenv("SF_NO_AVX512") == NULL) {
+        return induce_avx512;
+    }
+#endif
+    if (vector_ok && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
         return induce_avx2;
     }
 #endif
     return induce_portable;
 }
 
+static induce_fn g_chosen; /* the kernel vortex_induce runs, chosen on first use */
+
+static induce_fn chosen_kernel(void)
+{
+    if (g_chosen == NULL) {
+        g_chosen = select_kernel();
+    }
+    return g_chosen;
+}
+
 const char *vortex_kernel_name(void)
 {
-    static induce_fn chosen;
-    if (chosen == NULL) {
-        chosen = select_kernel();
+    const induce_fn chosen = chosen_kernel();
+#ifdef VORTEX_HAVE_AVX512
+    if (chosen == induce_avx512) {
+        return "avx512";
     }
+#endif
 #ifdef VORTEX_HAVE_AVX2
     if (chosen == induce_avx2) {
         return "avx2";
@@ -209,7 +342,7 @@ void vortex_normal_influence(const vortex_segs_t *s, size_t np, const double *px
                              bool mirror, double *out)
 {
 #ifdef VORTEX_HAVE_AVX2
-    if (strcmp(vortex_kernel_name(), "avx2") == 0) {
+    if (strcmp(vortex_kernel_name(), "portable") != 0) {
         normal_avx2(s, np, px, py, pz, nx, ny, nz, core2, mirror, out);
         return;
     }
@@ -230,15 +363,40 @@ int vortex_induce_on(const char *kernel_name, const vortex_segs_t *s, size_t np,
         return 0;
     }
 #endif
+#ifdef VORTEX_HAVE_AVX512
+    if (strcmp(kernel_name, "avx512") == 0 && __builtin_cpu_supports("avx512f") &&
+        __builtin_cpu_supports("avx512vl")) {
+        induce_avx512(s, np, px, py, pz, core2, u, v, w);
+        return 0;
+    }
+#endif
     return -1;
 }
 
 void vortex_induce(const vortex_segs_t *s, size_t np, const double *px, const double *py, const double *pz,
                    double core2, double *u, double *v, double *w)
 {
-    static induce_fn chosen;
-    if (chosen == NULL) {
-        chosen = select_kernel();
+    chosen_kernel()(s, np, px, py, pz, core2, u, v, w);
+}
+
+int vortex_use_kernel(const char *kernel_name)
+{
+    if (strcmp(kernel_name, "portable") == 0) {
+        g_chosen = induce_portable;
+        return 0;
     }
-    chosen(s, np, px, py, pz, core2, u, v, w);
+#ifdef VORTEX_HAVE_AVX2
+    if (strcmp(kernel_name, "avx2") == 0 && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+        g_chosen = induce_avx2;
+        return 0;
+    }
+#endif
+#ifdef VORTEX_HAVE_AVX512
+    if (strcmp(kernel_name, "avx512") == 0 && __builtin_cpu_supports("avx512f") &&
+        __builtin_cpu_supports("avx512vl")) {
+        g_chosen = induce_avx512;
+        return 0;
+    }
+#endif
+    return -1;
 }

@@ -56,14 +56,21 @@ void vortex_normal_influence(const vortex_segs_t *s, size_t np, const double *px
                              bool mirror, double *out);
 
 /*
- * vortex_induce() on a named kernel ("portable", "avx2"), whatever the
+ * vortex_induce() on a named kernel ("portable", "avx2", "avx512"), whatever the
  * automatic choice: for tests that hold the kernels to each other.  -1 when
  * this machine cannot run it.
  */
 int vortex_induce_on(const char *kernel_name, const vortex_segs_t *s, size_t np, const double *px,
                      const double *py, const double *pz, double core2, double *u, double *v, double *w);
 
-/* "avx2" or "portable": the kernel vortex_induce() runs on this machine. */
+/*
+ * "avx512", "avx2" or "portable": the kernel vortex_induce() runs on this
+ * machine (the fastest it has; SF_NO_AVX512 / SF_NO_AVX2 in the environment
+ * or the UML guest, SF_UML_GUEST, step down).
+ */
 const char *vortex_kernel_name(void);
+
+/* Run `kernel_name` from now on ("portable", "avx2", "avx512"); -1 when this CPU lacks it. */
+int vortex_use_kernel(const char *kernel_name);
 
 #endif

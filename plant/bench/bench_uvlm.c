@@ -83,9 +83,55 @@ static int bench(const char *config, int scale_c, int scale_s, const char *label
     return 0;
 }
 
+/* CL after the wake has grown to full length, with the given kernel; NAN when it fails. */
+static double cl_with(const char *config, const char *kernel)
+{
+    wing_config_t cfg;
+    char err[2048];
+    airfoil_t af;
+    uvlm_t *u;
+    if (vortex_use_kernel(kernel) != 0 || wing_config_load(config, &cfg, err, sizeof err) != 0 ||
+        wing_config_airfoil(&cfg, &af, err, sizeof err) != 0) {
+        return NAN;
+    }
+    const size_t rows = (size_t)ceil(cfg.wake_chords * cfg.chordwise_panels);
+    if (uvlm_create(&cfg, &af, rows, &u, err, sizeof err) != 0) {
+        return NAN;
+    }
+    const double a = 2.0 * M_PI / 180.0;
+    const double vinf[3] = {cfg.speed * cos(a), 0.0, cfg.speed * sin(a)};
+    double cl = NAN;
+    for (size_t k = 0; k < rows + 1; k++) {
+        if (uvlm_step(u, vinf, u->panel_chord / cfg.speed) != 0) {
+            uvlm_destroy(u);
+            return NAN;
+        }
+        cl = u->cl;
+    }
+    uvlm_destroy(u);
+    return cl;
+}
+
+/* The bar allows no approximation that moves the answer by more than 1e-6: CL with the
+ * fastest kernel against the AVX2 one (1e-16 from the portable kernel, test_uvlm). */
+static void answer_check(const char *config)
+{
+    const char *fast = vortex_kernel_name();
+    if (strcmp(fast, "avx512") != 0) {
+        return;
+    }
+    const double cl_fast = cl_with(config, "avx512"), cl_exact = cl_with(config, "avx2");
+    const double rel = fabs(cl_fast - cl_exact) / fabs(cl_exact);
+    printf("# CL after a full wake: %.12f (avx512) vs %.12f (avx2)\n", cl_fast, cl_exact);
+    printf("uvlm_kernel_cl_rel_diff=%.2e\n", rel);
+    printf("# bar: the answer moves by <= 1e-6 relative: %s\n", rel <= 1e-6 ? "met" : "MISSED");
+    (void)vortex_use_kernel(fast);
+}
+
 int main(int argc, char **argv)
 {
     const char *config = (argc > 1) ? argv[1] : "plant/configs/hale.ini";
+    answer_check(config);
     int rc = bench(config, 1, 1, "");
     if (rc == 0) {
         rc = bench(config, 1, 2, "_2x");

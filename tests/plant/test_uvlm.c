@@ -100,6 +100,29 @@ static void test_simd_kernel_matches_portable(void **state)
     }
     print_message("avx2 vs portable: max difference %.2e of a field scale %.3g\n", worst / scale, scale);
     assert_true(worst <= 1e-12 * scale);
+
+    /* The AVX-512VL kernel (refined 1/sqrt and reciprocal estimates): within
+     * 1e-6 of the portable kernel at every point, 1e-9 of the field's scale. */
+    double u3[NP] = {0}, v3[NP] = {0}, w3[NP] = {0};
+    if (vortex_induce_on("avx512", &s, NP, px, py, pz, core2, u3, v3, w3) != 0) {
+        print_message("no AVX-512VL here: its kernel is not checked\n");
+        vortex_segs_free(&s);
+        return;
+    }
+    double worst_scale = 0.0, worst_point = 0.0;
+    for (int i = 0; i < NP; i++) {
+        const double diff = fabs(u1[i] - u3[i]) + fabs(v1[i] - v3[i]) + fabs(w1[i] - w3[i]);
+        const double size = fabs(u1[i]) + fabs(v1[i]) + fabs(w1[i]);
+        worst_scale = fmax(worst_scale, diff / scale);
+        if (size > 1e-3 * scale) { /* relative to a value that is not itself a cancellation residue */
+            worst_point = fmax(worst_point, diff / size);
+        }
+        assert_true(isfinite(u3[i]) && isfinite(v3[i]) && isfinite(w3[i]));
+    }
+    print_message("avx512 vs portable: max difference %.2e of the field scale, %.2e pointwise\n", worst_scale,
+                  worst_point);
+    assert_true(worst_scale <= 1e-9);
+    assert_true(worst_point <= 1e-6);
     vortex_segs_free(&s);
 }
 
