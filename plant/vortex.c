@@ -323,18 +323,17 @@ static induce_fn chosen_kernel(void)
 
 const char *vortex_kernel_name(void)
 {
-    const induce_fn chosen = chosen_kernel();
 #ifdef VORTEX_HAVE_AVX512
-    if (chosen == induce_avx512) {
+    if (chosen_kernel() == induce_avx512) {
         return "avx512";
     }
 #endif
 #ifdef VORTEX_HAVE_AVX2
-    if (chosen == induce_avx2) {
+    if (chosen_kernel() == induce_avx2) {
         return "avx2";
     }
 #endif
-    return "portable";
+    return (chosen_kernel() == induce_portable) ? "portable" : "unknown";
 }
 
 void vortex_normal_influence(const vortex_segs_t *s, size_t np, const double *px, const double *py,
