@@ -89,12 +89,15 @@ clean:
 
 help:
 	@echo "make [all]      build everything that exists"
-	@echo "make test       build and run every test suite (plain and sanitized)"
+	@echo "make test       build and run every test suite (plain and sanitized), budgets and PIL"
 	@echo "make run        closed-loop flutter-suppression demo on vcan, with plots"
 	@echo "make deps       install missing Debian packages"
 	@echo "make dbc        regenerate common/satflutter.dbc from the message table"
-	@echo "make check      cppcheck, clang-tidy and the decoder fuzzer"
-	@echo "make firmware | pil | hil | bench | validate | clean"
+	@echo "make check      cppcheck, MISRA (firmware), clang-tidy and the decoder fuzzer"
+	@echo "make firmware   build/arm/satctl.elf (STM32F405) with flash/RAM/stack budgets"
+	@echo "make pil        the firmware core on a Cortex-M4 under QEMU, against the host"
+	@echo "make bench      plant step speed, firmware instructions per step"
+	@echo "make hil | validate | clean"
 
 # ---- make check ---------------------------------------------------------------
 CHECK_SRC := $(COMMON_SRC) common/sf_dbcgen.c $(HIL_SRC) \
