@@ -35,14 +35,22 @@
  * which tanh saturates and V could run away); clamping is normal operation,
  * reported and counted, not a fault.
  *
- * Formats and scaling: V in Q31 of v_max; theta, g in Q31 (fw_osc).  The
- * physical gains arrive as integers (mrad/s, milli 1/s, centi 1/rad, as on
- * the bus) and become fw_scale factors when they are set:
+ * Formats: V in Q31 of v_max; theta, g in Q31 (fw_osc); gains arrive as
+ * integers in the bus's units (mrad/s, 10^-3 1/s, 10^-2 1/rad) and become
+ * fw_scale factors when they are set:
  *   theta_fixed = wc dt 2^31 / 1e9        mu_t = mu_c dt 2^31 / 1e9
  *   g_K3 = y2dot_urad_s * (K3_centi dt_us 2^31 / 1e14)
- * so the step does three multiplies and no division.  The slew limit per
- * sample is rate dt^2 2^31 / 1e15 in Q31 of theta.  d multiplies theta and
- * g with saturation (theta stays below 1 as fw_osc requires).
+ * so the step does three multiplies and no division.
+ *
+ * Scaling and overflow: the factors are formed in uint64_t (K3 dt 2^31 <
+ * 32767 * 65535 * 2^31 < 2^63) and fw_scale_apply saturates its result to
+ * Q31, so an extreme y2dot gives |g| -> 1, not a wrap.  g = g_K3 - mu_t and
+ * the d-fold theta and g are saturating (theta then stays below 1 as fw_osc
+ * requires; theta_fixed <= pi/4 by the configured bounds).  The slew per
+ * sample, rate dt^2 2^31 / 1e15, is clamped to [1, 2^27] so d <= 15 slews
+ * fit int32_t; theta and its target lie in [0, 2^31), so their difference
+ * does too.  V in uV = V_q31 * v_max_uv / 2^31 is exact in int64_t (< 2^58).
+ * The fade factor 1 - elapsed / fade_us is a Q31 product, saturating.
  *
  * Time: now_us is a free-running microsecond clock from the caller
  * (uint32_t, wraps after 71 min; differences are taken modulo 2^32, so fades
