@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "fw_ctl.h"
+#include "fw_golden.h"
 #include "fw_ref.h"
 #include "fw_test_cfg.h"
 
@@ -59,7 +60,8 @@ static void golden(double fs_hz)
     fw_ref_init(&ref, &rcfg);
     assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
     lco_t sig = {0};
-    double err_max = 0.0, sig_power = 0.0, noise_power = 0.0, v_peak = 0.0;
+    fw_golden_t gold = {0};
+    double v_peak = 0.0;
     const long steps = lround(10.0 / dt);
     int clamped = 0;
     for (long n = 0; n < steps; n++) {
@@ -67,20 +69,16 @@ static void golden(double fs_hz)
         lco_sample(&sig, (double)n * dt, dt, &y, &ydot);
         (void)fw_ctl_step(&ctl, y, ydot, 1, (uint32_t)n * cfg.tracker.dt_us);
         const double r = fw_ref_step(&ref, y, ydot, 1);
-        const double e = v_fs(&ctl) - r;
-        err_max = fmax(err_max, fabs(e));
-        sig_power += r * r;
-        noise_power += e * e;
+        fw_golden_add(&gold, v_fs(&ctl), r);
         v_peak = fmax(v_peak, fabs(r));
         clamped += ctl.clamped;
     }
-    const double snr_db = 10.0 * log10(sig_power / fmax(noise_power, 1e-300));
     print_message("ctl golden at %4.0f Hz, 10 s TRACKING: max |V - V_ref| %.2e of full scale, SNR %.1f dB "
                   "(peak |V| %.3f FS, %d clamped steps); wc %u mrad/s, tracked %u mHz\n",
-                  fs_hz, err_max, snr_db, v_peak, clamped, fw_ctl_wc_mrad_s(&ctl), fw_ctl_f_flutter_mhz(&ctl));
+                  fs_hz, gold.err_max, fw_golden_snr_db(&gold), v_peak, clamped, fw_ctl_wc_mrad_s(&ctl),
+                  fw_ctl_f_flutter_mhz(&ctl));
     assert_true(v_peak > 0.05); /* the law did something worth comparing */
-    assert_true(err_max <= 1e-3);
-    assert_true(snr_db >= 60.0);
+    fw_golden_assert(&gold);
 }
 
 static void test_golden_330_hz(void **state)

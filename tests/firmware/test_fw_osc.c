@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fw_golden.h"
 #include "fw_osc.h"
 #include "fw_q31.h"
 
@@ -149,7 +150,7 @@ static void golden(double fs)
     fw_osc_t osc;
     fw_osc_init(&osc, q31(0.05));
     ref_t ref = {osc.v_q31 / Q31_ONE, 0.0};
-    double err_max = 0.0, sig = 0.0, noise = 0.0;
+    fw_golden_t gold = {0};
     const int steps = (int)(10.0 * fs);
     for (int n = 0; n < steps; n++) {
         const double t = n * T;
@@ -159,14 +160,11 @@ static void golden(double fs)
         const fw_q31_t th_q = q31(wc * T), g_q = q31(g);
         const double v = fw_osc_step(&osc, th_q, g_q) / Q31_ONE;
         const double r = ref_step(&ref, th_q / Q31_ONE, g_q / Q31_ONE);
-        err_max = fmax(err_max, fabs(v - r));
-        sig += r * r;
-        noise += (v - r) * (v - r);
+        fw_golden_add(&gold, v, r);
     }
-    const double snr_db = 10.0 * log10(sig / fmax(noise, 1e-300));
-    print_message("osc golden at %.0f Hz: max |V - V_ref| = %.2e full scale, SNR %.1f dB\n", fs, err_max, snr_db);
-    assert_true(err_max <= 1e-3);
-    assert_true(snr_db >= 60.0);
+    print_message("osc golden at %.0f Hz: max |V - V_ref| = %.2e full scale, SNR %.1f dB\n", fs, gold.err_max,
+                  fw_golden_snr_db(&gold));
+    fw_golden_assert(&gold);
 }
 
 static void test_golden_330_hz(void **state)
