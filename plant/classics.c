@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "airfoil.h"
+#include "hamming.h"
 #include "steady.h"
 #include "uvlm.h"
 
@@ -155,4 +156,33 @@ int classics_plunge(double k, double F, double G, double *amplitude_ratio, doubl
     *phase_diff_rad = carg(ours / theory);
     *phase_ref_rad = carg(theory);
     return 0;
+}
+
+/* y' = i w y as a real pair, w = 1: x' = -y, y' = x */
+static int unit_oscillator(double t, const double *y, double *ydot, void *user)
+{
+    (void)t;
+    (void)user;
+    ydot[0] = -y[1];
+    ydot[1] = y[0];
+    return 0;
+}
+
+double classics_hamming_damping(double hw)
+{
+    hm_t *hm = hm_create(2, unit_oscillator, NULL);
+    const double y0[2] = {1.0, 0.0};
+    if (hm == NULL || hm_init(hm, 0.0, y0, hw) != HM_OK) {
+        hm_destroy(hm);
+        return NAN;
+    }
+    for (int k = 0; k < 200000; k++) {
+        if (hm_step(hm, NULL) != HM_OK) {
+            hm_destroy(hm);
+            return NAN;
+        }
+    }
+    const double zeta = -log(hypot(hm_state(hm)[0], hm_state(hm)[1])) / hm_time(hm);
+    hm_destroy(hm);
+    return zeta;
 }

@@ -1,7 +1,7 @@
 /*
- * classics - the vortex-lattice method on the textbook cases of
- * VALIDATION.md, computed the same way by the tests (which assert) and by
- * `make validate` (which prints the table).
+ * classics - the vortex-lattice method and the time integrator on the
+ * textbook cases of VALIDATION.md, computed the same way by the tests
+ * (which assert) and by `make validate` (which prints the table).
  */
 #ifndef CLASSICS_H
 #define CLASSICS_H
@@ -37,5 +37,12 @@ double classics_wagner_worst(double s_max, double *at_s);
  */
 int classics_plunge(double k, double F, double G, double *amplitude_ratio, double *phase_diff_rad,
                     double *phase_ref_rad);
+
+/*
+ * The damping ratio Hamming's method adds to y' = i w y at step h w, with
+ * one corrector pass (plant/hamming), from the amplitude after 200,000
+ * steps; NAN on failure.  Negative: the method pumps energy in.
+ */
+double classics_hamming_damping(double hw);
 
 #endif

@@ -126,12 +126,26 @@ static void long_run(void)
     uvlm_destroy(u);
 }
 
+/* Hamming's predictor-corrector on y' = i w y: the spurious damping VALIDATION.md gives (to two
+ * figures, hence a 10 % bar). */
+static void integrator(void)
+{
+    const double hw[3] = {0.1, 0.3, 0.4}, ref[3] = {1.6e-7, -1.0e-5, -2.5e-4};
+    for (int i = 0; i < 3; i++) {
+        char name[64];
+        snprintf(name, sizeof name, "Hamming spurious damping ratio, h w = %.1f", hw[i]);
+        const double zeta = classics_hamming_damping(hw[i]);
+        row(name, zeta, ref[i], 100.0 * (zeta / ref[i] - 1.0), 10.0, "%");
+    }
+}
+
 int main(void)
 {
     printf("case,ours,reference,error,bar,verdict\n");
     structure();
     aerodynamics();
     long_run();
+    integrator();
     printf("%d case(s) outside their bar\n", failures);
     return failures == 0 ? 0 : 1;
 }
