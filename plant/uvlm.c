@@ -8,33 +8,20 @@
 #define NODE(u, i, j) ((i) * ((u)->ns + 1) + (j))
 #define PANEL(u, i, j) ((i) * (u)->ns + (j))
 
-static double deg2rad(double d)
-{
-    return d * M_PI / 180.0;
-}
-
 /* Camber surface of the planform at rest: chord, sweep (quarter chord),
  * linear twist about the quarter chord, camber line scaled by the chord. */
 static void build_surface(uvlm_t *u, const wing_config_t *cfg, const airfoil_t *af)
 {
-    const double L = cfg->semi_span_m;
-    const double tan_sweep = tan(deg2rad(cfg->sweep_deg));
     const bool cosine = cfg->cosine_spacing;
     for (size_t j = 0; j <= u->ns; j++) {
         /* cosine: the half-wing's share of a full-span cosine spacing, dense at the tip */
         const double eta = cosine ? sin(0.5 * M_PI * (double)j / (double)u->ns) : (double)j / (double)u->ns;
-        const double y = L * eta;
-        const double c = cfg->root_chord_m + (cfg->tip_chord_m - cfg->root_chord_m) * eta;
-        const double x_qc = 0.25 * cfg->root_chord_m + y * tan_sweep;
-        const double th = deg2rad(cfg->twist_deg) * eta;
+        const wing_section_t section = wing_config_section(cfg, eta);
         for (size_t i = 0; i <= u->nc; i++) {
             const double xi = cosine ? 0.5 * (1.0 - cos(M_PI * (double)i / (double)u->nc)) : (double)i / (double)u->nc;
-            const double dx = (xi - 0.25) * c; /* relative to the quarter chord */
-            const double dz = c * airfoil_camber_at(af, xi);
             const size_t k = NODE(u, i, j);
-            u->sx[k] = x_qc + dx * cos(th) + dz * sin(th);
-            u->sy[k] = y;
-            u->sz[k] = -dx * sin(th) + dz * cos(th);
+            wing_section_point(&section, xi, section.chord_m * airfoil_camber_at(af, xi), &u->sx[k], &u->sz[k]);
+            u->sy[k] = cfg->semi_span_m * eta;
         }
     }
 }

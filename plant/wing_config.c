@@ -390,3 +390,20 @@ int wing_config_load(const char *path, wing_config_t *cfg, char *err, size_t err
     }
     return p.failed ? -1 : 0;
 }
+
+wing_section_t wing_config_section(const wing_config_t *cfg, double eta)
+{
+    const wing_section_t s = {
+        .chord_m = cfg->root_chord_m + (cfg->tip_chord_m - cfg->root_chord_m) * eta,
+        .x_qc_m = 0.25 * cfg->root_chord_m + eta * cfg->semi_span_m * tan(cfg->sweep_deg * M_PI / 180.0),
+        .twist_rad = cfg->twist_deg * M_PI / 180.0 * eta,
+    };
+    return s;
+}
+
+void wing_section_point(const wing_section_t *s, double xi, double dz_m, double *x_m, double *z_m)
+{
+    const double dx = (xi - 0.25) * s->chord_m; /* relative to the quarter chord */
+    *x_m = s->x_qc_m + dx * cos(s->twist_rad) + dz_m * sin(s->twist_rad);
+    *z_m = -dx * sin(s->twist_rad) + dz_m * cos(s->twist_rad);
+}

@@ -69,6 +69,27 @@ typedef struct {
 } wing_config_t;
 
 /*
+ * The section at span fraction eta (0 root .. 1 tip), at rest: chord [m],
+ * the quarter-chord point's x [m] (sweep), and the nose-up twist [rad]
+ * about it.  The camber surface (uvlm) and the elastic axis (transfer) are
+ * both built from it.
+ */
+typedef struct {
+    double chord_m;
+    double x_qc_m;
+    double twist_rad;
+} wing_section_t;
+
+wing_section_t wing_config_section(const wing_config_t *cfg, double eta);
+
+/*
+ * A point of the section at chord fraction xi (0 LE .. 1 TE) lifted by dz_m
+ * normal to the chord (camber), rotated by the twist about the quarter
+ * chord: its x and z [m].
+ */
+void wing_section_point(const wing_section_t *s, double xi, double dz_m, double *x_m, double *z_m);
+
+/*
  * Load and check `path`.  Returns 0 on success; -1 with a one-line message
  * "FILE:LINE: key: what is wrong" in err (LINE 0 when the file cannot be
  * read at all).  cfg is fully written on success and unspecified otherwise.
