@@ -444,7 +444,7 @@ static void convect_and_shed(uvlm_t *u, const double vinf[3], double dt)
     u->wake_rows = (rows == 0) ? 1 : keep_rings + 1;
 }
 
-int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
+int uvlm_solve(uvlm_t *u, const double vinf[3], double dt)
 {
     const size_t n = u->n;
     const size_t nodes = (u->nc + 1) * (u->ns + 1);
@@ -475,8 +475,6 @@ int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
         const double vz = vinf[2] - u->mvz[q] + u->vw[q];
         u->rhs[q] = -(vx * u->nx[q] + vy * u->ny[q] + vz * u->nz[q]);
     }
-    memcpy(u->gamma_prev2, u->gamma_prev, n * sizeof *u->gamma);
-    memcpy(u->gamma_prev, u->gamma, n * sizeof *u->gamma);
     memcpy(u->gamma, u->rhs, n * sizeof *u->gamma);
     if (la_lu_solve(u->lu, u->gamma, 1) != LA_OK) {
         return -1;
@@ -485,7 +483,14 @@ int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
         return -2;
     }
     compute_loads(u, vinf, dt);
+    return 0;
+}
+
+int uvlm_advance(uvlm_t *u, const double vinf[3], double dt)
+{
     convect_and_shed(u, vinf, dt);
+    memcpy(u->gamma_prev2, u->gamma_prev, u->n * sizeof *u->gamma);
+    memcpy(u->gamma_prev, u->gamma, u->n * sizeof *u->gamma);
     u->time_s += dt;
     u->steps++;
     const size_t wake_nodes = (u->wake_rows + 1) * (u->ns + 1);
@@ -493,6 +498,12 @@ int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
         return -2;
     }
     return 0;
+}
+
+int uvlm_step(uvlm_t *u, const double vinf[3], double dt)
+{
+    const int rc = uvlm_solve(u, vinf, dt);
+    return (rc != 0) ? rc : uvlm_advance(u, vinf, dt);
 }
 
 double uvlm_strip_lift(const uvlm_t *u, size_t j, const double vinf[3])

@@ -99,12 +99,29 @@ int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_
 void uvlm_destroy(uvlm_t *u);
 
 /*
- * Advance one step of dt seconds in the free stream vinf (m/s, body axes).
- * Returns 0; -1 when the influence matrix is singular; -2 when a surface
- * node or velocity given, a circulation or a wake node is not finite (the
- * state is kept as it is for the caller to report).
+ * Advance one step of dt seconds in the free stream vinf (m/s, body axes):
+ * uvlm_solve, then uvlm_advance.  Returns 0; -1 when the influence matrix
+ * is singular; -2 when a surface node or velocity given, a circulation or a
+ * wake node is not finite (the state is kept as it is for the caller to
+ * report).
  */
 int uvlm_step(uvlm_t *u, const double vinf[3], double dt);
+
+/*
+ * The circulations and loads for the surface as it is now (sx.., mvx..),
+ * the end of a step of dt from the last uvlm_advance: the wake and the
+ * circulation history are left alone, so a coupled solver may call this
+ * again and again on predicted and corrected shapes (the paper's Section
+ * IV: the wake is frozen within a step).  Returns as uvlm_step.
+ */
+int uvlm_solve(uvlm_t *u, const double vinf[3], double dt);
+
+/*
+ * Close the step: convect the wake with the last solution's velocities,
+ * shed the trailing-edge row, keep the circulations as the history of the
+ * next step, advance the time.  0, or -2 when a wake node is not finite.
+ */
+int uvlm_advance(uvlm_t *u, const double vinf[3], double dt);
 
 /* Spanwise section lift per unit span at the centre of spanwise strip j, N/m. */
 double uvlm_strip_lift(const uvlm_t *u, size_t j, const double vinf[3]);

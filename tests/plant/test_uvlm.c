@@ -275,6 +275,35 @@ static void test_free_wake_rolls_up_and_stays_finite(void **state)
     uvlm_destroy(u);
 }
 
+static void test_solve_leaves_the_wake_and_history_alone(void **state)
+{
+    (void)state;
+    /* a coupled solver solves on predicted and corrected shapes before it advances:
+     * solving twice changes nothing, and solve + advance is exactly a step */
+    const wing_config_t cfg = flat_wing(8.0, 3, 8, true);
+    airfoil_t af;
+    airfoil_flat(&af);
+    uvlm_t *a, *b;
+    char err[256];
+    assert_int_equal(uvlm_create(&cfg, &af, 40, &a, err, sizeof err), 0);
+    assert_int_equal(uvlm_create(&cfg, &af, 40, &b, err, sizeof err), 0);
+    const double vinf[3] = {10.0 * cos(0.05), 0.0, 10.0 * sin(0.05)}, dt = 0.1 / 3.0;
+    for (int k = 0; k < 30; k++) {
+        assert_int_equal(uvlm_step(a, vinf, dt), 0);
+        assert_int_equal(uvlm_solve(b, vinf, dt), 0);
+        const double cl_once = b->cl;
+        const double wake_node = b->wz[b->wake_rows * (b->ns + 1)];
+        assert_int_equal(uvlm_solve(b, vinf, dt), 0);
+        assert_true(b->cl == cl_once);
+        assert_true(b->wz[b->wake_rows * (b->ns + 1)] == wake_node);
+        assert_int_equal(uvlm_advance(b, vinf, dt), 0);
+        assert_true(a->cl == b->cl);
+    }
+    assert_memory_equal(a->wz, b->wz, (a->wake_rows + 1) * (a->ns + 1) * sizeof *a->wz);
+    uvlm_destroy(a);
+    uvlm_destroy(b);
+}
+
 static void test_diverging_input_is_reported_not_propagated(void **state)
 {
     (void)state;
@@ -332,6 +361,7 @@ int main(void)
         cmocka_unit_test(test_bertin_cummings_swept_wing),
         cmocka_unit_test(test_impulsive_start_shape),
         cmocka_unit_test(test_free_wake_rolls_up_and_stays_finite),
+        cmocka_unit_test(test_solve_leaves_the_wake_and_history_alone),
         cmocka_unit_test(test_diverging_input_is_reported_not_propagated),
         cmocka_unit_test(test_wagner_indicial_lift_at_midspan),
         cmocka_unit_test(test_fx60126_zero_lift_angle),
