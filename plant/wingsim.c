@@ -13,7 +13,9 @@ static const char usage[] =
     "  modes CONFIG [--shapes FILE [--plot]]   natural modes: mode,frequency_hz,kind\n"
     "  steady CONFIG --speed V [--alpha DEG] --rigid [--history FILE]\n"
     "                                          impulsive start to steady state (rigid wing for now)\n"
-    "  run | flutter                           (come with the aeroelastic coupling)\n";
+    "  run CONFIG --speed V --steps N --out DIR [--alpha DEG]\n"
+    "                                          the flexible wing in time: DIR/history.csv\n"
+    "  flutter                                 (comes with the flutter sweep)\n";
 
 int main(int argc, char **argv)
 {
@@ -27,7 +29,10 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "steady") == 0) {
         return cmd_steady(argc - 2, argv + 2);
     }
-    if (strcmp(argv[1], "run") == 0 || strcmp(argv[1], "flutter") == 0) {
+    if (strcmp(argv[1], "run") == 0) {
+        return cmd_run(argc - 2, argv + 2);
+    }
+    if (strcmp(argv[1], "flutter") == 0) {
         fprintf(stderr, "wingsim: '%s' is not implemented yet in this build\n", argv[1]);
         return CLI_EXIT_USAGE;
     }

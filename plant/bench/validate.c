@@ -139,6 +139,33 @@ static void integrator(void)
     }
 }
 
+/*
+ * The paper's wing (plant/configs/hale.ini) in the time domain: mode 2's
+ * growth rate below and above Fig. 3's flutter onset (50-55 m/s), and the
+ * onset where the linear interpolation between them crosses zero.
+ */
+static void flutter_onset(void)
+{
+    wing_config_t c;
+    char err[2048];
+    if (wing_config_load("plant/configs/hale.ini", &c, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        failures++;
+        return;
+    }
+    const double v_lo = 48.0, v_hi = 56.0;
+    double g_lo = NAN, g_hi = NAN, f_lo = NAN, f_hi = NAN;
+    if (classics_flutter_growth(&c, v_lo, 1300, 1, &g_lo, &f_lo) != 0 ||
+        classics_flutter_growth(&c, v_hi, 1300, 1, &g_hi, &f_hi) != 0) {
+        row("HALE flutter: time-domain runs", NAN, 0, 0, 0, "");
+        return;
+    }
+    printf("# HALE wing, mode 2: growth %+.4f 1/s at %.0f m/s (%.2f Hz), %+.4f 1/s at %.0f m/s (%.2f Hz)\n", g_lo,
+           v_lo, f_lo, g_hi, v_hi, f_hi);
+    const double onset = (g_lo < 0.0 && g_hi > 0.0) ? v_lo + (v_hi - v_lo) * (-g_lo) / (g_hi - g_lo) : (double)NAN;
+    row("HALE flutter onset, mode-2 growth = 0 [m/s]", onset, 52.5, onset - 52.5, 2.5, "m/s");
+}
+
 int main(void)
 {
     printf("case,ours,reference,error,bar,verdict\n");
@@ -146,6 +173,7 @@ int main(void)
     aerodynamics();
     long_run();
     integrator();
+    flutter_onset();
     printf("%d case(s) outside their bar\n", failures);
     return failures == 0 ? 0 : 1;
 }
