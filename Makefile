@@ -109,9 +109,8 @@ FUZZ_SECONDS := 30
 FW_MISRA_SRC := $(FW_CORE_SRC) $(COMMON_CORE_SRC) $(FW_PORT_SRC)
 FW_MISRA_DEVIATED := 10.1 20.7 20.10 20.5 15.5 12.1 12.3 11.5 2.5 8.7 8.9
 check-misra: $(DEPS_STAMP)
-	@mkdir -p $(BUILD)/misra
 	cppcheck --quiet --error-exitcode=1 --std=c11 --addon=misra --inline-suppr --suppress=missingIncludeSystem \
-	    $(FW_MISRA_DEVIATED:%=--suppress=misra-c2012-%) --cppcheck-build-dir=$(BUILD)/misra \
+	    $(FW_MISRA_DEVIATED:%=--suppress=misra-c2012-%) \
 	    -Icommon -Ifirmware/core -Ifirmware/port $(FW_MISRA_SRC)
 	@echo "check-misra: clean (deviations: firmware/MISRA.md)"
 
