@@ -24,7 +24,7 @@ static int rhs(double t, const double *y, double *ydot, void *user)
     if (rc != 0) {
         return rc; /* -1 singular, -2 not finite: fatal for the step */
     }
-    transfer_modal_forces(ae->cps, u->fx, u->fy, u->fz, ae->q_force);
+    transfer_modal_forces(ae->loads, u->fx, u->fy, u->fz, ae->q_force);
     const beam_t *b = ae->beam;
     for (size_t j = 0; j < m; j++) {
         ydot[j] = qdot[j];
@@ -69,29 +69,37 @@ int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **o
     ae->uy = p, p += nodes;
     ae->uz = p, p += nodes;
     ae->q_force = p, p += ae->m;
-    double *cx = p, *cy = p + n, *cz = p + 2 * n;
+    double *lx = p, *ly = p + n, *lz = p + 2 * n;
     memcpy(ae->x0, u->sx, nodes * sizeof *u->sx);
     memcpy(ae->y0, u->sy, nodes * sizeof *u->sy);
     memcpy(ae->z0, u->sz, nodes * sizeof *u->sz);
-    /* control points at rest: the centroid of each panel's four corners */
-    for (size_t i = 0; i < u->nc; i++) {
-        for (size_t j = 0; j < u->ns; j++) {
-            const size_t pnl = i * u->ns + j, a = i * (u->ns + 1) + j, b = a + 1, c = a + u->ns + 2, d = a + u->ns + 1;
-            cx[pnl] = 0.25 * (u->sx[a] + u->sx[b] + u->sx[c] + u->sx[d]);
-            cy[pnl] = 0.25 * (u->sy[a] + u->sy[b] + u->sy[c] + u->sy[d]);
-            cz[pnl] = 0.25 * (u->sz[a] + u->sz[b] + u->sz[c] + u->sz[d]);
-        }
-    }
-    if (transfer_create(ae->beam, cfg, u->sx, u->sy, u->sz, nodes, &ae->nodes, err, err_size) != 0 ||
-        transfer_create(ae->beam, cfg, cx, cy, cz, n, &ae->cps, err, err_size) != 0) {
-        ae_destroy(ae);
-        return -1;
-    }
     const double a = alpha_deg * M_PI / 180.0;
     ae->vinf[0] = speed * cos(a);
     ae->vinf[1] = 0.0;
     ae->vinf[2] = speed * sin(a);
     ae->dt = u->panel_chord / speed;
+    /* one solve at rest lays out the rings and control points (it moves no wake) */
+    if (uvlm_solve(u, ae->vinf, ae->dt) != 0) {
+        snprintf(err, err_size, "aeroelastic: the lattice at rest cannot be solved");
+        ae_destroy(ae);
+        return -1;
+    }
+    /* a ring's force acts on its leading (bound) segment, on the panel's quarter chord:
+     * the Kutta-Joukowski point, where a 2D flat plate puts its centre of pressure */
+    for (size_t i = 0; i < u->nc; i++) {
+        for (size_t j = 0; j < u->ns; j++) {
+            const size_t pnl = i * u->ns + j, left = i * (u->ns + 1) + j, right = left + 1;
+            lx[pnl] = 0.5 * (u->rx[left] + u->rx[right]);
+            ly[pnl] = 0.5 * (u->ry[left] + u->ry[right]);
+            lz[pnl] = 0.5 * (u->rz[left] + u->rz[right]);
+        }
+    }
+    if (transfer_create(ae->beam, cfg, u->sx, u->sy, u->sz, nodes, &ae->nodes, err, err_size) != 0 ||
+        transfer_create(ae->beam, cfg, u->cx, u->cy, u->cz, n, &ae->cps, err, err_size) != 0 ||
+        transfer_create(ae->beam, cfg, lx, ly, lz, n, &ae->loads, err, err_size) != 0) {
+        ae_destroy(ae);
+        return -1;
+    }
     double *y0 = calloc(2 * ae->m, sizeof *y0);
     const int rc = (y0 == NULL) ? -1 : hm_init(ae->hm, 0.0, y0, ae->dt);
     free(y0);
@@ -112,6 +120,7 @@ void ae_destroy(ae_t *ae)
     hm_destroy(ae->hm);
     transfer_destroy(ae->nodes);
     transfer_destroy(ae->cps);
+    transfer_destroy(ae->loads);
     uvlm_destroy(ae->uvlm);
     beam_destroy(ae->beam);
     free(ae->block);

@@ -36,7 +36,8 @@ typedef struct {
     uvlm_t *uvlm;
     hm_t *hm;
     transfer_t *nodes;        /* surface nodes (geometry) */
-    transfer_t *cps;          /* control points (velocities in, loads out) */
+    transfer_t *cps;          /* control points: their velocities enter the no-penetration condition */
+    transfer_t *loads;        /* rings' bound-segment midpoints: where the panel forces act */
     size_t m;                 /* modes */
     double vinf[3], dt;
     double torque_nm_m;       /* the actuator's torque per unit span during the step */

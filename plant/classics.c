@@ -225,19 +225,21 @@ int classics_flutter_growth(const wing_config_t *cfg, double speed, long steps, 
         free(y);
         return -1;
     }
-    const size_t n = (size_t)steps, a0 = 3 * n / 10, a1 = 6 * n / 10, b0 = 3 * n / 4;
-    const double early = amplitude(y, a0, a1), late = amplitude(y, b0, n);
-    const double t_early = 0.5 * (double)(a0 + a1) * dt, t_late = 0.5 * (double)(b0 + n) * dt;
+    /* two windows after the impulsive start's transient and before a growing motion saturates
+     * into a limit cycle (it does within a second or two well above the onset) */
+    const size_t n = (size_t)steps, a0 = n / 5, a1 = 2 * n / 5, b0 = n / 2, b1 = 7 * n / 10;
+    const double early = amplitude(y, a0, a1), late = amplitude(y, b0, b1);
+    const double t_early = 0.5 * (double)(a0 + a1) * dt, t_late = 0.5 * (double)(b0 + b1) * dt;
     *growth_per_s = log(late / early) / (t_late - t_early);
-    /* upward crossings of the mean over the last quarter */
+    /* upward crossings of the mean over the late window */
     double mean = 0.0;
-    for (size_t k = b0; k < n; k++) {
+    for (size_t k = b0; k < b1; k++) {
         mean += y[k];
     }
-    mean /= (double)(n - b0);
+    mean /= (double)(b1 - b0);
     double first = -1.0, last = -1.0;
     int crossings = 0;
-    for (size_t k = b0 + 1; k < n; k++) {
+    for (size_t k = b0 + 1; k < b1; k++) {
         if (y[k - 1] < mean && y[k] >= mean) {
             const double t = ((double)k - 1.0 + (mean - y[k - 1]) / (y[k] - y[k - 1])) * dt;
             first = (first < 0.0) ? t : first;

@@ -140,30 +140,53 @@ static void integrator(void)
 }
 
 /*
- * The paper's wing (plant/configs/hale.ini) in the time domain: mode 2's
- * growth rate below and above Fig. 3's flutter onset (50-55 m/s), and the
- * onset where the linear interpolation between them crosses zero.
+ * Flutter in the time domain (aeroelastic.h, wingsim run).  Goland's wing
+ * (plant/configs/goland.ini) against the 3D UVLM results of VALIDATION.md:
+ * mode-2 growth rates bracketing the onset, the onset where their linear
+ * interpolation crosses zero, the frequency there.  Two modes: the third
+ * (38.9 Hz) would put h w at 0.5 on this mesh, where Hamming's method adds
+ * its own negative damping (VALIDATION.md), and the coupled step does not
+ * sub-step the structure yet.  A 1 deg root angle starts the motion (at 0
+ * the flat plate carries no load).  Then the paper's wing with both readings
+ * of r_x, as evidence for hale.ini's sign (printed, not a bar: the paper
+ * gives neither span nor chord, so the onset speed is not comparable).
  */
-static void flutter_onset(void)
+static void flutter(void)
 {
     wing_config_t c;
     char err[2048];
+    if (wing_config_load("plant/configs/goland.ini", &c, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        failures++;
+        return;
+    }
+    c.modes = 2;
+    c.alpha_deg = 1.0;
+    const double v_lo = 160.0, v_hi = 165.0;
+    double g_lo = NAN, g_hi = NAN, f_lo = NAN, f_hi = NAN;
+    if (classics_flutter_growth(&c, v_lo, 1300, 1, &g_lo, &f_lo) != 0 ||
+        classics_flutter_growth(&c, v_hi, 1300, 1, &g_hi, &f_hi) != 0) {
+        row("Goland flutter: time-domain runs", NAN, 0, 0, 0, "");
+        return;
+    }
+    printf("# Goland, 2 modes: mode-2 growth %+.4f 1/s at %.0f m/s, %+.4f 1/s at %.0f m/s\n", g_lo, v_lo, g_hi, v_hi);
+    const double s = (g_lo < 0.0 && g_hi > 0.0) ? -g_lo / (g_hi - g_lo) : (double)NAN;
+    const double onset = v_lo + (v_hi - v_lo) * s, omega = 2.0 * M_PI * (f_lo + (f_hi - f_lo) * s);
+    row("Goland flutter speed, 3D UVLM [m/s]", onset, 165.0, 100.0 * (onset / 165.0 - 1.0), 3.0, "%");
+    row("Goland flutter frequency [rad/s]", omega, 70.0, 100.0 * (omega / 70.0 - 1.0), 5.0, "%");
+
     if (wing_config_load("plant/configs/hale.ini", &c, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         failures++;
         return;
     }
-    const double v_lo = 48.0, v_hi = 56.0;
-    double g_lo = NAN, g_hi = NAN, f_lo = NAN, f_hi = NAN;
-    if (classics_flutter_growth(&c, v_lo, 1300, 1, &g_lo, &f_lo) != 0 ||
-        classics_flutter_growth(&c, v_hi, 1300, 1, &g_hi, &f_hi) != 0) {
-        row("HALE flutter: time-domain runs", NAN, 0, 0, 0, "");
-        return;
-    }
-    printf("# HALE wing, mode 2: growth %+.4f 1/s at %.0f m/s (%.2f Hz), %+.4f 1/s at %.0f m/s (%.2f Hz)\n", g_lo,
-           v_lo, f_lo, g_hi, v_hi, f_hi);
-    const double onset = (g_lo < 0.0 && g_hi > 0.0) ? v_lo + (v_hi - v_lo) * (-g_lo) / (g_hi - g_lo) : (double)NAN;
-    row("HALE flutter onset, mode-2 growth = 0 [m/s]", onset, 52.5, onset - 52.5, 2.5, "m/s");
+    const double rx = c.rx.root;
+    double g_plus = NAN, g_minus = NAN, f;
+    const int ok_plus = classics_flutter_growth(&c, 55.0, 1300, 1, &g_plus, &f);
+    c.rx.root = c.rx.tip = -rx;
+    const int ok_minus = classics_flutter_growth(&c, 55.0, 1300, 1, &g_minus, &f);
+    printf("# HALE wing at 55 m/s, mode-2 growth: %+.4f 1/s with rx = %+.2f m (hale.ini), %+.4f 1/s with %+.2f m%s\n",
+           g_plus, rx, g_minus, -rx, (ok_plus == 0 && ok_minus == 0) ? "" : " (a run failed)");
 }
 
 int main(void)
@@ -173,7 +196,7 @@ int main(void)
     aerodynamics();
     long_run();
     integrator();
-    flutter_onset();
+    flutter();
     printf("%d case(s) outside their bar\n", failures);
     return failures == 0 ? 0 : 1;
 }
