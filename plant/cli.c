@@ -22,3 +22,12 @@ int cli_gnuplot(const char *script)
     fputs(script, gp);
     return (pclose(gp) == 0) ? 0 : -1;
 }
+
+int cli_load_flight(const char *path, wing_config_t *cfg, int have_alpha, double *alpha_deg)
+{
+    const int rc = cli_load_config(path, cfg);
+    if (rc == CLI_EXIT_OK && !have_alpha) {
+        *alpha_deg = cfg->alpha_deg;
+    }
+    return rc;
+}

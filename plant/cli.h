@@ -16,6 +16,9 @@ enum {
 /* Load CONFIG; on error print "FILE:LINE: key: ..." to stderr and return CLI_EXIT_USAGE. */
 int cli_load_config(const char *path, wing_config_t *cfg);
 
+/* cli_load_config, then the root angle: the command line's when given (have_alpha), else CONFIG's. */
+int cli_load_flight(const char *path, wing_config_t *cfg, int have_alpha, double *alpha_deg);
+
 /* Pipe a gnuplot script; 0 when gnuplot ran and succeeded. */
 int cli_gnuplot(const char *script);
 

@@ -61,12 +61,9 @@ int cmd_run(int argc, char **argv)
         return CLI_EXIT_USAGE;
     }
     wing_config_t cfg;
-    int rc = cli_load_config(config, &cfg);
+    int rc = cli_load_flight(config, &cfg, have_alpha, &alpha);
     if (rc != CLI_EXIT_OK) {
         return rc;
-    }
-    if (!have_alpha) {
-        alpha = cfg.alpha_deg;
     }
     if (mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
         perror(out_dir);

@@ -74,12 +74,9 @@ int cmd_steady(int argc, char **argv)
         return CLI_EXIT_USAGE;
     }
     wing_config_t cfg;
-    int rc = cli_load_config(config, &cfg);
+    int rc = cli_load_flight(config, &cfg, have_alpha, &alpha);
     if (rc != CLI_EXIT_OK) {
         return rc;
-    }
-    if (!have_alpha) {
-        alpha = cfg.alpha_deg;
     }
     if (!rigid) {
         fputs("wingsim steady: the flexible wing needs the aeroelastic coupling, not built yet: use --rigid\n",

@@ -28,13 +28,23 @@ static void rel(const char *name, double ours, double ref, double bar_pct)
     row(name, ours, ref, 100.0 * (ours / ref - 1.0), bar_pct, "%");
 }
 
+/* A reference configuration; false (counted as a failure, reported) when it does not load. */
+static bool load(const char *path, wing_config_t *c)
+{
+    char err[2048];
+    if (wing_config_load(path, c, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        failures++;
+        return false;
+    }
+    return true;
+}
+
 static void structure(void)
 {
     wing_config_t c;
     char err[2048];
-    if (wing_config_load("plant/configs/goland.ini", &c, err, sizeof err) != 0) {
-        fprintf(stderr, "%s\n", err);
-        failures++;
+    if (!load("plant/configs/goland.ini", &c)) {
         return;
     }
     beam_t *b;
@@ -154,10 +164,7 @@ static void integrator(void)
 static void flutter(void)
 {
     wing_config_t c;
-    char err[2048];
-    if (wing_config_load("plant/configs/goland.ini", &c, err, sizeof err) != 0) {
-        fprintf(stderr, "%s\n", err);
-        failures++;
+    if (!load("plant/configs/goland.ini", &c)) {
         return;
     }
     c.modes = 2;
@@ -175,9 +182,7 @@ static void flutter(void)
     row("Goland flutter speed, 3D UVLM [m/s]", onset, 165.0, 100.0 * (onset / 165.0 - 1.0), 3.0, "%");
     row("Goland flutter frequency [rad/s]", omega, 70.0, 100.0 * (omega / 70.0 - 1.0), 5.0, "%");
 
-    if (wing_config_load("plant/configs/hale.ini", &c, err, sizeof err) != 0) {
-        fprintf(stderr, "%s\n", err);
-        failures++;
+    if (!load("plant/configs/hale.ini", &c)) {
         return;
     }
     const double rx = c.rx.root;
