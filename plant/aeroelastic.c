@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define AE_MAX_HW 0.4
+
 /* Hamming's right side: the modal accelerations with the loads solved on the grid moved to y. */
 static int rhs(double t, const double *y, double *ydot, void *user)
 {
@@ -78,6 +80,17 @@ int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **o
     ae->vinf[1] = 0.0;
     ae->vinf[2] = speed * sin(a);
     ae->dt = u->panel_chord / speed;
+    /* Hamming's method adds its own negative damping as h w grows (-1e-5 at 0.3, -2.5e-4 at
+     * 0.4, unstable beyond ~0.6: VALIDATION.md); the step does not sub-step the structure */
+    const double hw = ae->dt * sqrt(ae->beam->omega2[ae->m - 1]);
+    if (hw > AE_MAX_HW) {
+        snprintf(err, err_size,
+                 "aeroelastic: at %.4g m/s the step %.4g s times mode %zu's %.4g rad/s is %.2f, above %.2f, where "
+                 "the integrator's own instability would show: keep fewer modes ([structure] modes) or fly faster",
+                 speed, ae->dt, ae->m, sqrt(ae->beam->omega2[ae->m - 1]), hw, AE_MAX_HW);
+        ae_destroy(ae);
+        return -1;
+    }
     /* one solve at rest lays out the rings and control points (it moves no wake) */
     if (uvlm_solve(u, ae->vinf, ae->dt) != 0) {
         snprintf(err, err_size, "aeroelastic: the lattice at rest cannot be solved");
@@ -151,4 +164,68 @@ const double *ae_qdot(const ae_t *ae)
 double ae_time(const ae_t *ae)
 {
     return hm_time(ae->hm);
+}
+
+/* Half the peak-to-peak of x[from, to). */
+static double amplitude(const double *x, size_t from, size_t to)
+{
+    double lo = x[from], hi = x[from];
+    for (size_t k = from; k < to; k++) {
+        lo = fmin(lo, x[k]);
+        hi = fmax(hi, x[k]);
+    }
+    return 0.5 * (hi - lo);
+}
+
+int ae_growth(const wing_config_t *cfg, double speed, long steps, size_t mode, double *growth_per_s,
+              double *frequency_hz)
+{
+    ae_t *ae;
+    char err[1024];
+    if (steps < 100 || ae_create(cfg, speed, cfg->alpha_deg, &ae, err, sizeof err) != 0) {
+        return -1;
+    }
+    if (mode >= ae->m) {
+        ae_destroy(ae);
+        return -1;
+    }
+    double *y = malloc((size_t)steps * sizeof *y);
+    int rc = (y == NULL) ? -1 : 0;
+    for (long k = 0; rc == 0 && k < steps; k++) {
+        rc = ae_step(ae, 0.0);
+        if (rc == 0) {
+            y[k] = ae_q(ae)[mode];
+        }
+    }
+    const double dt = ae->dt;
+    ae_destroy(ae);
+    if (rc != 0) {
+        free(y);
+        return -1;
+    }
+    /* two windows after the impulsive start's transient and before a growing motion saturates
+     * into a limit cycle (it does within a second or two well above the onset) */
+    const size_t n = (size_t)steps, a0 = n / 5, a1 = 2 * n / 5, b0 = n / 2, b1 = 7 * n / 10;
+    const double early = amplitude(y, a0, a1), late = amplitude(y, b0, b1);
+    const double t_early = 0.5 * (double)(a0 + a1) * dt, t_late = 0.5 * (double)(b0 + b1) * dt;
+    *growth_per_s = log(late / early) / (t_late - t_early);
+    /* upward crossings of the mean over the late window */
+    double mean = 0.0;
+    for (size_t k = b0; k < b1; k++) {
+        mean += y[k];
+    }
+    mean /= (double)(b1 - b0);
+    double first = -1.0, last = -1.0;
+    int crossings = 0;
+    for (size_t k = b0 + 1; k < b1; k++) {
+        if (y[k - 1] < mean && y[k] >= mean) {
+            const double t = ((double)k - 1.0 + (mean - y[k - 1]) / (y[k] - y[k - 1])) * dt;
+            first = (first < 0.0) ? t : first;
+            last = t;
+            crossings++;
+        }
+    }
+    *frequency_hz = (crossings > 1) ? (double)(crossings - 1) / (last - first) : (double)NAN;
+    free(y);
+    return 0;
 }

@@ -16,7 +16,10 @@
  * about it.
  *
  * The time step is the UVLM's: wake panel length = chordwise panel length,
- * dt = panel chord / speed.
+ * dt = panel chord / speed.  The structure is not sub-stepped, so dt times
+ * the highest kept modal frequency must stay at or below 0.4 (where
+ * Hamming's own damping is -2.5e-4, against aerodynamic damping of order
+ * 1e-2); ae_create refuses a speed that breaks that, and says why.
  */
 #ifndef AEROELASTIC_H
 #define AEROELASTIC_H
@@ -66,5 +69,16 @@ int ae_step(ae_t *ae, double torque_nm_m);
 const double *ae_q(const ae_t *ae);
 const double *ae_qdot(const ae_t *ae);
 double ae_time(const ae_t *ae);
+
+/*
+ * The flexible wing of `cfg` from rest at `speed` for `steps` steps
+ * (aeroelastic.h): the growth rate [1/s] of mode `mode`'s oscillation about
+ * its mean, from its amplitude over the run's second to fourth tenths
+ * against the sixth and seventh (after the start's transient, before a
+ * limit cycle caps the growth), and its frequency [Hz] there.  0, or -1 on
+ * failure.
+ */
+int ae_growth(const wing_config_t *cfg, double speed, long steps, size_t mode, double *growth_per_s,
+              double *frequency_hz);
 
 #endif

@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "aeroelastic.h"
 #include "airfoil.h"
 #include "hamming.h"
 #include "steady.h"
@@ -188,66 +187,3 @@ double classics_hamming_damping(double hw)
     return zeta;
 }
 
-/* Half the peak-to-peak of x[from, to) and the mean time there. */
-static double amplitude(const double *x, size_t from, size_t to)
-{
-    double lo = x[from], hi = x[from];
-    for (size_t k = from; k < to; k++) {
-        lo = fmin(lo, x[k]);
-        hi = fmax(hi, x[k]);
-    }
-    return 0.5 * (hi - lo);
-}
-
-int classics_flutter_growth(const wing_config_t *cfg, double speed, long steps, size_t mode, double *growth_per_s,
-                            double *frequency_hz)
-{
-    ae_t *ae;
-    char err[1024];
-    if (steps < 100 || ae_create(cfg, speed, cfg->alpha_deg, &ae, err, sizeof err) != 0) {
-        return -1;
-    }
-    if (mode >= ae->m) {
-        ae_destroy(ae);
-        return -1;
-    }
-    double *y = malloc((size_t)steps * sizeof *y);
-    int rc = (y == NULL) ? -1 : 0;
-    for (long k = 0; rc == 0 && k < steps; k++) {
-        rc = ae_step(ae, 0.0);
-        if (rc == 0) {
-            y[k] = ae_q(ae)[mode];
-        }
-    }
-    const double dt = ae->dt;
-    ae_destroy(ae);
-    if (rc != 0) {
-        free(y);
-        return -1;
-    }
-    /* two windows after the impulsive start's transient and before a growing motion saturates
-     * into a limit cycle (it does within a second or two well above the onset) */
-    const size_t n = (size_t)steps, a0 = n / 5, a1 = 2 * n / 5, b0 = n / 2, b1 = 7 * n / 10;
-    const double early = amplitude(y, a0, a1), late = amplitude(y, b0, b1);
-    const double t_early = 0.5 * (double)(a0 + a1) * dt, t_late = 0.5 * (double)(b0 + b1) * dt;
-    *growth_per_s = log(late / early) / (t_late - t_early);
-    /* upward crossings of the mean over the late window */
-    double mean = 0.0;
-    for (size_t k = b0; k < b1; k++) {
-        mean += y[k];
-    }
-    mean /= (double)(b1 - b0);
-    double first = -1.0, last = -1.0;
-    int crossings = 0;
-    for (size_t k = b0 + 1; k < b1; k++) {
-        if (y[k - 1] < mean && y[k] >= mean) {
-            const double t = ((double)k - 1.0 + (mean - y[k - 1]) / (y[k] - y[k - 1])) * dt;
-            first = (first < 0.0) ? t : first;
-            last = t;
-            crossings++;
-        }
-    }
-    *frequency_hz = (crossings > 1) ? (double)(crossings - 1) / (last - first) : (double)NAN;
-    free(y);
-    return 0;
-}

@@ -25,5 +25,6 @@ int cli_gnuplot(const char *script);
 int cmd_modes(int argc, char **argv);
 int cmd_steady(int argc, char **argv);
 int cmd_run(int argc, char **argv);
+int cmd_flutter(int argc, char **argv);
 
 #endif

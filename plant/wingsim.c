@@ -15,7 +15,8 @@ static const char usage[] =
     "                                          impulsive start to steady state (rigid wing for now)\n"
     "  run CONFIG --speed V --steps N --out DIR [--alpha DEG]\n"
     "                                          the flexible wing in time: DIR/history.csv\n"
-    "  flutter                                 (comes with the flutter sweep)\n";
+    "  flutter CONFIG --vmin A --vmax B [--mode J] [--steps N] [--alpha DEG] [--tol DV]\n"
+    "                                          flutter speed from time-domain growth rates\n";
 
 int main(int argc, char **argv)
 {
@@ -33,8 +34,7 @@ int main(int argc, char **argv)
         return cmd_run(argc - 2, argv + 2);
     }
     if (strcmp(argv[1], "flutter") == 0) {
-        fprintf(stderr, "wingsim: '%s' is not implemented yet in this build\n", argv[1]);
-        return CLI_EXIT_USAGE;
+        return cmd_flutter(argc - 2, argv + 2);
     }
     fprintf(stderr, "wingsim: unknown subcommand '%s'\n%s", argv[1], usage);
     return CLI_EXIT_USAGE;

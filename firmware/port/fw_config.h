@@ -1,6 +1,6 @@
 /*
  * fw_config - the controller configuration for the reference wing
- * (plant/configs/hale.ini: flutter from about 38 m/s, at 4.8-4.9 Hz),
+ * (plant/configs/hale.ini: flutter from 36.5 m/s, at 4.8-4.95 Hz),
  * shared by the ports.  A port may change the sample period and narrow the
  * K3 sign.  For that wing alpha_2 (the torsion mode's torque gain) is
  * positive, so K3 takes the sign of K1 K2 (FW_CONFIG_K3_POSITIVE for

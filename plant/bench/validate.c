@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "aeroelastic.h"
 #include "airfoil.h"
 #include "beam.h"
 #include "classics.h"
@@ -171,8 +172,8 @@ static void flutter(void)
     c.alpha_deg = 1.0;
     const double v_lo = 160.0, v_hi = 165.0;
     double g_lo = NAN, g_hi = NAN, f_lo = NAN, f_hi = NAN;
-    if (classics_flutter_growth(&c, v_lo, 1300, 1, &g_lo, &f_lo) != 0 ||
-        classics_flutter_growth(&c, v_hi, 1300, 1, &g_hi, &f_hi) != 0) {
+    if (ae_growth(&c, v_lo, 1300, 1, &g_lo, &f_lo) != 0 ||
+        ae_growth(&c, v_hi, 1300, 1, &g_hi, &f_hi) != 0) {
         row("Goland flutter: time-domain runs", NAN, 0, 0, 0, "");
         return;
     }
@@ -187,9 +188,9 @@ static void flutter(void)
     }
     const double rx = c.rx.root;
     double g_plus = NAN, g_minus = NAN, f;
-    const int ok_plus = classics_flutter_growth(&c, 55.0, 1300, 1, &g_plus, &f);
+    const int ok_plus = ae_growth(&c, 55.0, 1300, 1, &g_plus, &f);
     c.rx.root = c.rx.tip = -rx;
-    const int ok_minus = classics_flutter_growth(&c, 55.0, 1300, 1, &g_minus, &f);
+    const int ok_minus = ae_growth(&c, 55.0, 1300, 1, &g_minus, &f);
     printf("# HALE wing at 55 m/s, mode-2 growth: %+.4f 1/s with rx = %+.2f m (hale.ini), %+.4f 1/s with %+.2f m%s\n",
            g_plus, rx, g_minus, -rx, (ok_plus == 0 && ok_minus == 0) ? "" : " (a run failed)");
 }

@@ -132,6 +132,35 @@ static void test_steady_bad_input(void **state)
     assert_int_equal(run(cmd, out, sizeof out), 2);
 }
 
+static void test_run_writes_its_history(void **state)
+{
+    (void)state;
+    char out[4096];
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, WINGSIM " run %s/plant/configs/hale.ini --speed 40 --steps 20 --out " OUT "/run",
+             SF_SOURCE_DIR);
+    assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_int_equal(csv_rows(OUT "/run/history.csv", "step,t_s,y1,y2,y3,V,torque\n"), 21);
+    assert_non_null(strstr(out, "step,t_s,y1,y2,y3\n20,"));
+}
+
+static void test_run_and_flutter_bad_input(void **state)
+{
+    (void)state;
+    char out[4096];
+    const char *cfg = SF_SOURCE_DIR "/plant/configs/hale.ini";
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, WINGSIM " run %s --speed 40 --steps 0 --out " OUT "/run", cfg);
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+    snprintf(cmd, sizeof cmd, WINGSIM " run %s --speed 40 --steps 5", cfg); /* no --out */
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+    snprintf(cmd, sizeof cmd, WINGSIM " flutter %s --vmin 50 --vmax 40", cfg);
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+    snprintf(cmd, sizeof cmd, WINGSIM " flutter %s --vmin 40 --vmax 50 --mode 4", cfg); /* 3 modes kept */
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+    assert_non_null(strstr(out, "keeps 3 modes"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -140,6 +169,8 @@ int main(void)
         cmocka_unit_test(test_bad_input_exits_2),
         cmocka_unit_test(test_steady_rigid_with_history_and_vtk),
         cmocka_unit_test(test_steady_bad_input),
+        cmocka_unit_test(test_run_writes_its_history),
+        cmocka_unit_test(test_run_and_flutter_bad_input),
     };
     return cmocka_run_group_tests_name("plant/wingsim", tests, NULL, NULL);
 }
