@@ -137,7 +137,7 @@ static void test_run_writes_its_history(void **state)
     (void)state;
     char out[4096];
     char cmd[1024];
-    snprintf(cmd, sizeof cmd, WINGSIM " run %s/plant/configs/hale.ini --speed 40 --steps 20 --out " OUT "/run",
+    snprintf(cmd, sizeof cmd, WINGSIM " run %s/plant/configs/hale.ini --speed 55 --steps 20 --out " OUT "/run",
              SF_SOURCE_DIR);
     assert_int_equal(run(cmd, out, sizeof out), 0);
     assert_int_equal(csv_rows(OUT "/run/history.csv", "step,t_s,y1,y2,y3,V,torque\n"), 21);
