@@ -1,6 +1,8 @@
 #include "cli.h"
 
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 int cli_load_config(const char *path, wing_config_t *cfg)
 {
@@ -30,4 +32,40 @@ int cli_load_flight(const char *path, wing_config_t *cfg, int have_alpha, double
         *alpha_deg = cfg->alpha_deg;
     }
     return rc;
+}
+
+int cli_parse(const char *command, const char *usage, int argc, char **argv, const cli_opt_t *opts, size_t n_opts,
+              const char **config)
+{
+    for (int i = 0; i < argc; i++) {
+        const cli_opt_t *opt = NULL;
+        for (size_t k = 0; k < n_opts && opt == NULL; k++) {
+            if (strcmp(argv[i], opts[k].name) == 0 && (opts[k].kind == CLI_FLAG || i + 1 < argc)) {
+                opt = &opts[k];
+            }
+        }
+        if (opt == NULL) {
+            if (argv[i][0] != '-' && *config == NULL) {
+                *config = argv[i];
+                continue;
+            }
+            fprintf(stderr, "wingsim %s: unexpected argument '%s'\n%s", command, argv[i], usage);
+            return CLI_EXIT_USAGE;
+        }
+        char *end = NULL;
+        switch (opt->kind) {
+        case CLI_FLAG: *(int *)opt->value = 1; break;
+        case CLI_DOUBLE: *(double *)opt->value = strtod(argv[++i], &end); break;
+        case CLI_LONG: *(long *)opt->value = strtol(argv[++i], &end, 10); break;
+        case CLI_STRING: *(const char **)opt->value = argv[++i]; break;
+        }
+        if (end != NULL && *end != '\0') {
+            fprintf(stderr, "wingsim %s: '%s' is not a number\n", command, argv[i]);
+            return CLI_EXIT_USAGE;
+        }
+        if (opt->given != NULL) {
+            *opt->given = 1;
+        }
+    }
+    return CLI_EXIT_OK;
 }

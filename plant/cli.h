@@ -13,6 +13,24 @@ enum {
     CLI_EXIT_NUMERIC = 3,    /* numerical failure */
 };
 
+/* One command-line option: "--name" alone (a flag) or followed by its value. */
+typedef enum { CLI_FLAG, CLI_DOUBLE, CLI_LONG, CLI_STRING } cli_kind_t;
+typedef struct {
+    const char *name;
+    cli_kind_t kind;
+    void *value;   /* int * (a flag: set to 1), double *, long *, const char ** */
+    int *given;    /* set to 1 when the option appears; may be NULL */
+} cli_opt_t;
+
+/*
+ * argv of `wingsim COMMAND`: one positional CONFIG (into *config) and the
+ * options.  An unknown, repeated positional or incomplete option, or a
+ * value that is not a number, is reported on stderr with the usage and
+ * gives CLI_EXIT_USAGE; otherwise CLI_EXIT_OK.
+ */
+int cli_parse(const char *command, const char *usage, int argc, char **argv, const cli_opt_t *opts, size_t n_opts,
+              const char **config);
+
 /* Load CONFIG; on error print "FILE:LINE: key: ..." to stderr and return CLI_EXIT_USAGE. */
 int cli_load_config(const char *path, wing_config_t *cfg);
 

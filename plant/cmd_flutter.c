@@ -12,8 +12,6 @@
  */
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
 #include "aeroelastic.h"
 #include "cli.h"
@@ -45,31 +43,13 @@ int cmd_flutter(int argc, char **argv)
     double vmin = -1.0, vmax = -1.0, alpha = 0.0, tol = 1.0;
     long steps = 1300, mode = 2;
     int have_alpha = 0;
-    for (int i = 0; i < argc; i++) {
-        char *end = NULL;
-        if (strcmp(argv[i], "--vmin") == 0 && i + 1 < argc) {
-            vmin = strtod(argv[++i], &end);
-        } else if (strcmp(argv[i], "--vmax") == 0 && i + 1 < argc) {
-            vmax = strtod(argv[++i], &end);
-        } else if (strcmp(argv[i], "--mode") == 0 && i + 1 < argc) {
-            mode = strtol(argv[++i], &end, 10);
-        } else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc) {
-            steps = strtol(argv[++i], &end, 10);
-        } else if (strcmp(argv[i], "--alpha") == 0 && i + 1 < argc) {
-            alpha = strtod(argv[++i], &end);
-            have_alpha = 1;
-        } else if (strcmp(argv[i], "--tol") == 0 && i + 1 < argc) {
-            tol = strtod(argv[++i], &end);
-        } else if (argv[i][0] != '-' && config == NULL) {
-            config = argv[i];
-        } else {
-            fprintf(stderr, "wingsim flutter: unexpected argument '%s'\n%s", argv[i], usage);
-            return CLI_EXIT_USAGE;
-        }
-        if (end != NULL && *end != '\0') {
-            fprintf(stderr, "wingsim flutter: '%s' is not a number\n", argv[i]);
-            return CLI_EXIT_USAGE;
-        }
+    const cli_opt_t opts[] = {
+        {"--vmin", CLI_DOUBLE, &vmin, NULL},   {"--vmax", CLI_DOUBLE, &vmax, NULL},
+        {"--mode", CLI_LONG, &mode, NULL},     {"--steps", CLI_LONG, &steps, NULL},
+        {"--alpha", CLI_DOUBLE, &alpha, &have_alpha}, {"--tol", CLI_DOUBLE, &tol, NULL},
+    };
+    if (cli_parse("flutter", usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
+        return CLI_EXIT_USAGE;
     }
     if (config == NULL || !(vmin > 0.0 && vmin < vmax && vmax <= 1000.0) || mode < 1 || steps < 100 ||
         !(tol > 0.0) || !(alpha >= -45.0 && alpha <= 45.0)) {

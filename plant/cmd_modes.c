@@ -75,21 +75,13 @@ int cmd_modes(int argc, char **argv)
 {
     const char *config = NULL, *shapes = NULL;
     int plot = 0;
-    for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--shapes") == 0 && i + 1 < argc) {
-            shapes = argv[++i];
-        } else if (strcmp(argv[i], "--plot") == 0) {
-            plot = 1;
-        } else if (argv[i][0] != '-' && config == NULL) {
-            config = argv[i];
-        } else {
-            fprintf(stderr, "wingsim modes: unexpected argument '%s'\n"
-                            "usage: wingsim modes CONFIG [--shapes FILE [--plot]]\n", argv[i]);
-            return CLI_EXIT_USAGE;
-        }
+    static const char usage[] = "usage: wingsim modes CONFIG [--shapes FILE [--plot]]\n";
+    const cli_opt_t opts[] = {{"--shapes", CLI_STRING, &shapes, NULL}, {"--plot", CLI_FLAG, &plot, NULL}};
+    if (cli_parse("modes", usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
+        return CLI_EXIT_USAGE;
     }
     if (config == NULL || (plot && shapes == NULL)) {
-        fputs("usage: wingsim modes CONFIG [--shapes FILE [--plot]]\n", stderr);
+        fputs(usage, stderr);
         return CLI_EXIT_USAGE;
     }
     wing_config_t cfg;

@@ -9,8 +9,6 @@
  */
 #include <errno.h>
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 #include <sys/stat.h>
 
 #include "aeroelastic.h"
@@ -33,27 +31,14 @@ int cmd_run(int argc, char **argv)
     double speed = -1.0, alpha = 0.0;
     long steps = -1;
     int have_alpha = 0;
-    for (int i = 0; i < argc; i++) {
-        char *end = NULL;
-        if (strcmp(argv[i], "--speed") == 0 && i + 1 < argc) {
-            speed = strtod(argv[++i], &end);
-        } else if (strcmp(argv[i], "--alpha") == 0 && i + 1 < argc) {
-            alpha = strtod(argv[++i], &end);
-            have_alpha = 1;
-        } else if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc) {
-            steps = strtol(argv[++i], &end, 10);
-        } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
-            out_dir = argv[++i];
-        } else if (argv[i][0] != '-' && config == NULL) {
-            config = argv[i];
-        } else {
-            fprintf(stderr, "wingsim run: unexpected argument '%s'\n%s", argv[i], usage);
-            return CLI_EXIT_USAGE;
-        }
-        if (end != NULL && *end != '\0') {
-            fprintf(stderr, "wingsim run: '%s' is not a number\n", argv[i]);
-            return CLI_EXIT_USAGE;
-        }
+    const cli_opt_t opts[] = {
+        {"--speed", CLI_DOUBLE, &speed, NULL},
+        {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
+        {"--steps", CLI_LONG, &steps, NULL},
+        {"--out", CLI_STRING, &out_dir, NULL},
+    };
+    if (cli_parse("run", usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
+        return CLI_EXIT_USAGE;
     }
     if (config == NULL || out_dir == NULL || !(speed > 0.0 && speed <= 1000.0) || steps < 1 ||
         !(alpha >= -45.0 && alpha <= 45.0)) {

@@ -5,8 +5,6 @@
  * speed_m_s,alpha_deg,CL,CDi,lift_N,tip_deflection_m,tip_twist_deg.
  */
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
 #include "cli.h"
 #include "steady.h"
@@ -42,31 +40,13 @@ int cmd_steady(int argc, char **argv)
     long vtk_every = 10;
     double speed = -1.0, alpha = 0.0;
     int have_alpha = 0, rigid = 0;
-    for (int i = 0; i < argc; i++) {
-        char *end = NULL;
-        if (strcmp(argv[i], "--speed") == 0 && i + 1 < argc) {
-            speed = strtod(argv[++i], &end);
-        } else if (strcmp(argv[i], "--alpha") == 0 && i + 1 < argc) {
-            alpha = strtod(argv[++i], &end);
-            have_alpha = 1;
-        } else if (strcmp(argv[i], "--rigid") == 0) {
-            rigid = 1;
-        } else if (strcmp(argv[i], "--history") == 0 && i + 1 < argc) {
-            history_path = argv[++i];
-        } else if (strcmp(argv[i], "--vtk") == 0 && i + 1 < argc) {
-            vtk_dir = argv[++i];
-        } else if (strcmp(argv[i], "--vtk-every") == 0 && i + 1 < argc) {
-            vtk_every = strtol(argv[++i], &end, 10);
-        } else if (argv[i][0] != '-' && config == NULL) {
-            config = argv[i];
-        } else {
-            fprintf(stderr, "wingsim steady: unexpected argument '%s'\n%s", argv[i], usage);
-            return CLI_EXIT_USAGE;
-        }
-        if (end != NULL && *end != '\0') {
-            fprintf(stderr, "wingsim steady: '%s' is not a number\n", argv[i]);
-            return CLI_EXIT_USAGE;
-        }
+    const cli_opt_t opts[] = {
+        {"--speed", CLI_DOUBLE, &speed, NULL},       {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
+        {"--rigid", CLI_FLAG, &rigid, NULL},         {"--history", CLI_STRING, &history_path, NULL},
+        {"--vtk", CLI_STRING, &vtk_dir, NULL},       {"--vtk-every", CLI_LONG, &vtk_every, NULL},
+    };
+    if (cli_parse("steady", usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
+        return CLI_EXIT_USAGE;
     }
     if (config == NULL || !(speed > 0.0 && speed <= 1000.0) || !(alpha >= -45.0 && alpha <= 45.0) ||
         vtk_every < 1) {
