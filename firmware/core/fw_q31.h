@@ -92,12 +92,16 @@ FW_INLINE fw_q31_t fw_q31_from_q62(int64_t acc)
     return fw_q31_sat(rounded >> 31);
 }
 
+/* a + b, stopping at UINT32_MAX. */
+FW_INLINE uint32_t fw_u32_add_sat(uint32_t a, uint32_t b)
+{
+    return (a > UINT32_MAX - b) ? UINT32_MAX : a + b;
+}
+
 /* counter + 1, stopping at UINT32_MAX (event counters never wrap back to 0). */
 FW_INLINE void fw_count_u32(uint32_t *counter)
 {
-    if (*counter < UINT32_MAX) {
-        (*counter)++;
-    }
+    *counter = fw_u32_add_sat(*counter, 1u);
 }
 
 /*

@@ -86,11 +86,6 @@ fw_zc_status_t fw_zc_init(fw_zc_t *self, const fw_zc_cfg_t *cfg)
     return FW_ZC_OK;
 }
 
-static uint32_t add_sat_u32(uint32_t a, uint32_t b)
-{
-    return (a > UINT32_MAX - b) ? UINT32_MAX : a + b;
-}
-
 FW_INLINE uint32_t min_u32(uint32_t a, uint32_t b)
 {
     return (a < b) ? a : b;
@@ -221,7 +216,7 @@ bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)
     self->mean1_q8 += (y_q8 - self->mean1_q8) >> self->mean_shift;
     self->mean2_q8 += (self->mean1_q8 - self->mean2_q8) >> self->mean_shift;
     const int32_t x = y_q8 - self->mean2_q8;
-    self->elapsed_q16 = add_sat_u32(self->elapsed_q16, d << 16);
+    self->elapsed_q16 = fw_u32_add_sat(self->elapsed_q16, d << 16);
 
     if (self->armed && self->prev_q8 < 0 && x >= 0) {
         const uint32_t after_q16 = d * (FW_ZC_ONE_Q16 - crossing_fraction_q16(self->prev_q8, x));
