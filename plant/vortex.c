@@ -102,54 +102,64 @@ static void vortex_share(size_t np, size_t *first, size_t *last)
     *last = (*first + share < np) ? *first + share : np;
 }
 
-#define VORTEX_INDUCE_BODY                                                                                   \
-    _Pragma("omp parallel")                                                                                \
-    {                                                                                                      \
-        size_t first = 0, last = np;                                                                       \
-        vortex_share(np, &first, &last);                                                                   \
-        for (size_t start = first; start < last; start += VORTEX_BLOCK) {                                  \
-            const size_t m = (start + VORTEX_BLOCK < last) ? VORTEX_BLOCK : last - start;                  \
-            double bx_[VORTEX_BLOCK], by_[VORTEX_BLOCK], bz_[VORTEX_BLOCK];                                 \
-            double bu[VORTEX_BLOCK] = {0}, bv[VORTEX_BLOCK] = {0}, bw[VORTEX_BLOCK] = {0};                  \
-            memcpy(bx_, px + start, m * sizeof(double));                                                   \
-            memcpy(by_, py + start, m * sizeof(double));                                                   \
-            memcpy(bz_, pz + start, m * sizeof(double));                                                   \
-            for (size_t k = 0; k < s->n; k++) {                                                            \
-                const double ax = s->ax[k], ay = s->ay[k], az = s->az[k];                                  \
-                const double sbx = s->bx[k], sby = s->by[k], sbz = s->bz[k], g = s->gamma[k];             \
-                _Pragma("omp simd")                                                                        \
-                for (size_t i = 0; i < m; i++) {                                                           \
-                    kernel(ax, ay, az, sbx, sby, sbz, g, bx_[i], by_[i], bz_[i], core2, &bu[i], &bv[i],    \
-                           &bw[i]);                                                                        \
-                }                                                                                          \
-            }                                                                                              \
-            for (size_t i = 0; i < m; i++) {                                                               \
-                u[start + i] += bu[i];                                                                     \
-                v[start + i] += bv[i];                                                                     \
-                w[start + i] += bw[i];                                                                     \
-            }                                                                                              \
+/* One block's points (qx.., zero-padded to a whole vector) swept by every segment into bu.. */
+typedef void (*sweep_fn)(const vortex_segs_t *s, size_t m, const double *restrict qx, const double *restrict qy,
+                         const double *restrict qz, double core2, double *restrict bu, double *restrict bv,
+                         double *restrict bw);
+
+static void induce_blocks(sweep_fn sweep, const vortex_segs_t *s, size_t np, const double *restrict px,
+                          const double *restrict py, const double *restrict pz, double core2, double *restrict u,
+                          double *restrict v, double *restrict w)
+{
+    _Pragma("omp parallel")
+    {
+        size_t first = 0, last = np;
+        vortex_share(np, &first, &last);
+        for (size_t start = first; start < last; start += VORTEX_BLOCK) {
+            const size_t m = (start + VORTEX_BLOCK < last) ? VORTEX_BLOCK : last - start;
+            double qx[VORTEX_BLOCK] = {0}, qy[VORTEX_BLOCK] = {0}, qz[VORTEX_BLOCK] = {0};
+            double bu[VORTEX_BLOCK] = {0}, bv[VORTEX_BLOCK] = {0}, bw[VORTEX_BLOCK] = {0};
+            memcpy(qx, px + start, m * sizeof(double));
+            memcpy(qy, py + start, m * sizeof(double));
+            memcpy(qz, pz + start, m * sizeof(double));
+            sweep(s, m, qx, qy, qz, core2, bu, bv, bw);
+            for (size_t i = 0; i < m; i++) {
+                u[start + i] += bu[i];
+                v[start + i] += bv[i];
+                w[start + i] += bw[i];
+            }
+        }
+    }
+}
+
+#define VORTEX_SWEEP_BODY                                                                                    \
+    for (size_t k = 0; k < s->n; k++) {                                                                    \
+        const double ax = s->ax[k], ay = s->ay[k], az = s->az[k];                                          \
+        const double sbx = s->bx[k], sby = s->by[k], sbz = s->bz[k], g = s->gamma[k];                     \
+        _Pragma("omp simd")                                                                                \
+        for (size_t i = 0; i < m; i++) {                                                                   \
+            kernel(ax, ay, az, sbx, sby, sbz, g, qx[i], qy[i], qz[i], core2, &bu[i], &bv[i], &bw[i]);      \
         }                                                                                                  \
     }
 
-static void induce_portable(const vortex_segs_t *s, size_t np, const double *restrict px,
-                            const double *restrict py, const double *restrict pz, double core2,
-                            double *restrict u, double *restrict v, double *restrict w)
+static void sweep_portable(const vortex_segs_t *s, size_t m, const double *restrict qx, const double *restrict qy,
+                           const double *restrict qz, double core2, double *restrict bu, double *restrict bv,
+                           double *restrict bw)
 {
-    VORTEX_INDUCE_BODY
+    VORTEX_SWEEP_BODY
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define VORTEX_HAVE_AVX2 1
-__attribute__((target("avx2,fma"))) static void induce_avx2(const vortex_segs_t *s, size_t np,
-                                                         const double *restrict px, const double *restrict py,
-                                                         const double *restrict pz, double core2,
-                                                         double *restrict u, double *restrict v,
-                                                         double *restrict w)
+__attribute__((target("avx2,fma"))) static void sweep_avx2(const vortex_segs_t *s, size_t m,
+                                                        const double *restrict qx, const double *restrict qy,
+                                                        const double *restrict qz, double core2,
+                                                        double *restrict bu, double *restrict bv,
+                                                        double *restrict bw)
 {
-    VORTEX_INDUCE_BODY
+    VORTEX_SWEEP_BODY
 }
 #endif
-
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -182,60 +192,42 @@ VORTEX_AVX512_TARGET static inline __m256d rcp_refined(__m256d d)
     return _mm256_mul_pd(r, _mm256_fnmadd_pd(d, r, _mm256_set1_pd(2.0)));
 }
 
-VORTEX_AVX512_TARGET static void induce_avx512(const vortex_segs_t *s, size_t np, const double *restrict px,
-                                               const double *restrict py, const double *restrict pz, double core2,
-                                               double *restrict u, double *restrict v, double *restrict w)
+VORTEX_AVX512_TARGET static void sweep_avx512(const vortex_segs_t *s, size_t m, const double *restrict qx,
+                                              const double *restrict qy, const double *restrict qz, double core2,
+                                              double *restrict bu, double *restrict bv, double *restrict bw)
 {
-    _Pragma("omp parallel")
-    {
-        size_t first = 0, last = np;
-        vortex_share(np, &first, &last);
-        for (size_t start = first; start < last; start += VORTEX_BLOCK) {
-            const size_t m = (start + VORTEX_BLOCK < last) ? VORTEX_BLOCK : last - start;
-            const size_t lanes = (m + 3u) & ~(size_t)3u; /* padding points at 0 give 0 or are dropped */
-            double qx[VORTEX_BLOCK] = {0}, qy[VORTEX_BLOCK] = {0}, qz[VORTEX_BLOCK] = {0};
-            double bu[VORTEX_BLOCK] = {0}, bv[VORTEX_BLOCK] = {0}, bw[VORTEX_BLOCK] = {0};
-            memcpy(qx, px + start, m * sizeof(double));
-            memcpy(qy, py + start, m * sizeof(double));
-            memcpy(qz, pz + start, m * sizeof(double));
-            for (size_t k = 0; k < s->n; k++) {
-                const double r0xs = s->bx[k] - s->ax[k], r0ys = s->by[k] - s->ay[k], r0zs = s->bz[k] - s->az[k];
-                const double r0sqs = r0xs * r0xs + r0ys * r0ys + r0zs * r0zs;
-                const __m256d ax = _mm256_set1_pd(s->ax[k]), ay = _mm256_set1_pd(s->ay[k]);
-                const __m256d az = _mm256_set1_pd(s->az[k]);
-                const __m256d r0x = _mm256_set1_pd(r0xs), r0y = _mm256_set1_pd(r0ys), r0z = _mm256_set1_pd(r0zs);
-                const __m256d r0sq = _mm256_set1_pd(r0sqs), eps = _mm256_set1_pd(core2 * r0sqs);
-                const __m256d g = _mm256_set1_pd(INV_4PI * s->gamma[k]), zero = _mm256_setzero_pd();
-                for (size_t i = 0; i < lanes; i += 4) {
-                    const __m256d r1x = _mm256_sub_pd(_mm256_loadu_pd(qx + i), ax);
-                    const __m256d r1y = _mm256_sub_pd(_mm256_loadu_pd(qy + i), ay);
-                    const __m256d r1z = _mm256_sub_pd(_mm256_loadu_pd(qz + i), az);
-                    const __m256d r2x = _mm256_sub_pd(r1x, r0x), r2y = _mm256_sub_pd(r1y, r0y);
-                    const __m256d r2z = _mm256_sub_pd(r1z, r0z);
-                    const __m256d cx = _mm256_fmsub_pd(r1y, r2z, _mm256_mul_pd(r1z, r2y));
-                    const __m256d cy = _mm256_fmsub_pd(r1z, r2x, _mm256_mul_pd(r1x, r2z));
-                    const __m256d cz = _mm256_fmsub_pd(r1x, r2y, _mm256_mul_pd(r1y, r2x));
-                    const __m256d c2 = _mm256_fmadd_pd(cx, cx, _mm256_fmadd_pd(cy, cy, _mm256_mul_pd(cz, cz)));
-                    const __m256d r1s = _mm256_fmadd_pd(r1x, r1x, _mm256_fmadd_pd(r1y, r1y, _mm256_mul_pd(r1z, r1z)));
-                    const __m256d r2s = _mm256_fmadd_pd(r2x, r2x, _mm256_fmadd_pd(r2y, r2y, _mm256_mul_pd(r2z, r2z)));
-                    const __m256d d1 = _mm256_fmadd_pd(r0x, r1x, _mm256_fmadd_pd(r0y, r1y, _mm256_mul_pd(r0z, r1z)));
-                    const __m256d e = _mm256_add_pd(c2, eps);
-                    const __mmask8 ok = _mm256_cmp_pd_mask(r1s, zero, _CMP_GT_OQ) &
-                                        _mm256_cmp_pd_mask(r2s, zero, _CMP_GT_OQ) &
-                                        _mm256_cmp_pd_mask(e, zero, _CMP_GT_OQ);
-                    const __m256d dot = _mm256_fmsub_pd(d1, rsqrt_refined(r1s),
-                                                        _mm256_mul_pd(_mm256_sub_pd(d1, r0sq), rsqrt_refined(r2s)));
-                    const __m256d kk = _mm256_maskz_mul_pd(ok, _mm256_mul_pd(g, dot), rcp_refined(e));
-                    _mm256_storeu_pd(bu + i, _mm256_fmadd_pd(kk, cx, _mm256_loadu_pd(bu + i)));
-                    _mm256_storeu_pd(bv + i, _mm256_fmadd_pd(kk, cy, _mm256_loadu_pd(bv + i)));
-                    _mm256_storeu_pd(bw + i, _mm256_fmadd_pd(kk, cz, _mm256_loadu_pd(bw + i)));
-                }
-            }
-            for (size_t i = 0; i < m; i++) {
-                u[start + i] += bu[i];
-                v[start + i] += bv[i];
-                w[start + i] += bw[i];
-            }
+    const size_t lanes = (m + 3u) & ~(size_t)3u; /* padding points at 0 give 0 or are dropped */
+    for (size_t k = 0; k < s->n; k++) {
+        const double r0xs = s->bx[k] - s->ax[k], r0ys = s->by[k] - s->ay[k], r0zs = s->bz[k] - s->az[k];
+        const double r0sqs = r0xs * r0xs + r0ys * r0ys + r0zs * r0zs;
+        const __m256d ax = _mm256_set1_pd(s->ax[k]), ay = _mm256_set1_pd(s->ay[k]);
+        const __m256d az = _mm256_set1_pd(s->az[k]);
+        const __m256d r0x = _mm256_set1_pd(r0xs), r0y = _mm256_set1_pd(r0ys), r0z = _mm256_set1_pd(r0zs);
+        const __m256d r0sq = _mm256_set1_pd(r0sqs), eps = _mm256_set1_pd(core2 * r0sqs);
+        const __m256d g = _mm256_set1_pd(INV_4PI * s->gamma[k]), zero = _mm256_setzero_pd();
+        for (size_t i = 0; i < lanes; i += 4) {
+            const __m256d r1x = _mm256_sub_pd(_mm256_loadu_pd(qx + i), ax);
+            const __m256d r1y = _mm256_sub_pd(_mm256_loadu_pd(qy + i), ay);
+            const __m256d r1z = _mm256_sub_pd(_mm256_loadu_pd(qz + i), az);
+            const __m256d r2x = _mm256_sub_pd(r1x, r0x), r2y = _mm256_sub_pd(r1y, r0y);
+            const __m256d r2z = _mm256_sub_pd(r1z, r0z);
+            const __m256d cx = _mm256_fmsub_pd(r1y, r2z, _mm256_mul_pd(r1z, r2y));
+            const __m256d cy = _mm256_fmsub_pd(r1z, r2x, _mm256_mul_pd(r1x, r2z));
+            const __m256d cz = _mm256_fmsub_pd(r1x, r2y, _mm256_mul_pd(r1y, r2x));
+            const __m256d c2 = _mm256_fmadd_pd(cx, cx, _mm256_fmadd_pd(cy, cy, _mm256_mul_pd(cz, cz)));
+            const __m256d r1s = _mm256_fmadd_pd(r1x, r1x, _mm256_fmadd_pd(r1y, r1y, _mm256_mul_pd(r1z, r1z)));
+            const __m256d r2s = _mm256_fmadd_pd(r2x, r2x, _mm256_fmadd_pd(r2y, r2y, _mm256_mul_pd(r2z, r2z)));
+            const __m256d d1 = _mm256_fmadd_pd(r0x, r1x, _mm256_fmadd_pd(r0y, r1y, _mm256_mul_pd(r0z, r1z)));
+            const __m256d e = _mm256_add_pd(c2, eps);
+            const __mmask8 ok = _mm256_cmp_pd_mask(r1s, zero, _CMP_GT_OQ) &
+                                _mm256_cmp_pd_mask(r2s, zero, _CMP_GT_OQ) &
+                                _mm256_cmp_pd_mask(e, zero, _CMP_GT_OQ);
+            const __m256d dot = _mm256_fmsub_pd(d1, rsqrt_refined(r1s),
+                                                _mm256_mul_pd(_mm256_sub_pd(d1, r0sq), rsqrt_refined(r2s)));
+            const __m256d kk = _mm256_maskz_mul_pd(ok, _mm256_mul_pd(g, dot), rcp_refined(e));
+            _mm256_storeu_pd(bu + i, _mm256_fmadd_pd(kk, cx, _mm256_loadu_pd(bu + i)));
+            _mm256_storeu_pd(bv + i, _mm256_fmadd_pd(kk, cy, _mm256_loadu_pd(bv + i)));
+            _mm256_storeu_pd(bw + i, _mm256_fmadd_pd(kk, cz, _mm256_loadu_pd(bw + i)));
         }
     }
 }
@@ -287,33 +279,73 @@ __attribute__((target("avx2,fma"))) static void normal_avx2(const vortex_segs_t 
 }
 #endif
 
-typedef void (*induce_fn)(const vortex_segs_t *, size_t, const double *, const double *, const double *, double,
-                          double *, double *, double *);
+/* The kernels this build has, the fastest first; `usable` says whether this CPU runs one. */
+typedef struct {
+    const char *name;
+    sweep_fn sweep;
+    bool (*usable)(void);
+} vortex_kernel_t;
 
-/* AVX2 where the CPU has it, except inside the UML guest (only SSE state
- * survives its context switches, see hil/uml_launch.c) or when
- * SF_NO_AVX2 is set; the choice is made once. */
-static induce_fn select_kernel(void)
+static bool always(void)
 {
-#ifdef VORTEX_HAVE_AVX2
-    __builtin_cpu_init();
-    const bool vector_ok = getenv("SF_UML_GUEST") == NULL && getenv("SF_NO_AVX2") == NULL;
-#ifdef VORTEX_HAVE_AVX512
-    if (vector_ok && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-        getenv("SF_NO_AVX512") == NULL) {
-        return induce_avx512;
-    }
-#endif
-    if (vector_ok && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-        return induce_avx2;
-    }
-#endif
-    return induce_portable;
+    return true;
 }
 
-static induce_fn g_chosen; /* the kernel vortex_induce runs, chosen on first use */
+#ifdef VORTEX_HAVE_AVX2
+static bool cpu_avx2(void)
+{
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+}
 
-static induce_fn chosen_kernel(void)
+static bool cpu_avx512(void)
+{
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+}
+#endif
+
+static const vortex_kernel_t kernels[] = {
+#ifdef VORTEX_HAVE_AVX512
+    {"avx512", sweep_avx512, cpu_avx512},
+#endif
+#ifdef VORTEX_HAVE_AVX2
+    {"avx2", sweep_avx2, cpu_avx2},
+#endif
+    {"portable", sweep_portable, always},
+};
+#define VORTEX_KERNELS (sizeof kernels / sizeof kernels[0])
+
+/* The named kernel, or NULL when this build or CPU has none by that name. */
+static const vortex_kernel_t *kernel_named(const char *name)
+{
+    for (size_t k = 0; k < VORTEX_KERNELS; k++) {
+        if (strcmp(kernels[k].name, name) == 0) {
+            return kernels[k].usable() ? &kernels[k] : NULL;
+        }
+    }
+    return NULL;
+}
+
+/* The fastest the CPU runs, except inside the UML guest (only SSE state
+ * survives its context switches, see hil/uml_launch.c) or where
+ * SF_NO_AVX512 / SF_NO_AVX2 say otherwise; the choice is made once. */
+static const vortex_kernel_t *select_kernel(void)
+{
+    const bool vector_ok = getenv("SF_UML_GUEST") == NULL && getenv("SF_NO_AVX2") == NULL;
+    const char *preferred[] = {"avx512", "avx2"};
+    for (size_t k = 0; vector_ok && k < 2; k++) {
+        const vortex_kernel_t *found = kernel_named(preferred[k]);
+        if (found != NULL && (k > 0 || getenv("SF_NO_AVX512") == NULL)) {
+            return found;
+        }
+    }
+    return kernel_named("portable");
+}
+
+static const vortex_kernel_t *g_chosen; /* the kernel vortex_induce runs, chosen on first use */
+
+static const vortex_kernel_t *chosen_kernel(void)
 {
     if (g_chosen == NULL) {
         g_chosen = select_kernel();
@@ -323,17 +355,7 @@ static induce_fn chosen_kernel(void)
 
 const char *vortex_kernel_name(void)
 {
-#ifdef VORTEX_HAVE_AVX512
-    if (chosen_kernel() == induce_avx512) {
-        return "avx512";
-    }
-#endif
-#ifdef VORTEX_HAVE_AVX2
-    if (chosen_kernel() == induce_avx2) {
-        return "avx2";
-    }
-#endif
-    return (chosen_kernel() == induce_portable) ? "portable" : "unknown";
+    return chosen_kernel()->name;
 }
 
 void vortex_normal_influence(const vortex_segs_t *s, size_t np, const double *px, const double *py,
@@ -352,50 +374,26 @@ void vortex_normal_influence(const vortex_segs_t *s, size_t np, const double *px
 int vortex_induce_on(const char *kernel_name, const vortex_segs_t *s, size_t np, const double *px,
                      const double *py, const double *pz, double core2, double *u, double *v, double *w)
 {
-    if (strcmp(kernel_name, "portable") == 0) {
-        induce_portable(s, np, px, py, pz, core2, u, v, w);
-        return 0;
+    const vortex_kernel_t *found = kernel_named(kernel_name);
+    if (found == NULL) {
+        return -1;
     }
-#ifdef VORTEX_HAVE_AVX2
-    if (strcmp(kernel_name, "avx2") == 0 && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-        induce_avx2(s, np, px, py, pz, core2, u, v, w);
-        return 0;
-    }
-#endif
-#ifdef VORTEX_HAVE_AVX512
-    if (strcmp(kernel_name, "avx512") == 0 && __builtin_cpu_supports("avx512f") &&
-        __builtin_cpu_supports("avx512vl")) {
-        induce_avx512(s, np, px, py, pz, core2, u, v, w);
-        return 0;
-    }
-#endif
-    return -1;
+    induce_blocks(found->sweep, s, np, px, py, pz, core2, u, v, w);
+    return 0;
 }
 
 void vortex_induce(const vortex_segs_t *s, size_t np, const double *px, const double *py, const double *pz,
                    double core2, double *u, double *v, double *w)
 {
-    chosen_kernel()(s, np, px, py, pz, core2, u, v, w);
+    induce_blocks(chosen_kernel()->sweep, s, np, px, py, pz, core2, u, v, w);
 }
 
 int vortex_use_kernel(const char *kernel_name)
 {
-    if (strcmp(kernel_name, "portable") == 0) {
-        g_chosen = induce_portable;
-        return 0;
+    const vortex_kernel_t *found = kernel_named(kernel_name);
+    if (found == NULL) {
+        return -1;
     }
-#ifdef VORTEX_HAVE_AVX2
-    if (strcmp(kernel_name, "avx2") == 0 && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-        g_chosen = induce_avx2;
-        return 0;
-    }
-#endif
-#ifdef VORTEX_HAVE_AVX512
-    if (strcmp(kernel_name, "avx512") == 0 && __builtin_cpu_supports("avx512f") &&
-        __builtin_cpu_supports("avx512vl")) {
-        g_chosen = induce_avx512;
-        return 0;
-    }
-#endif
-    return -1;
+    g_chosen = found;
+    return 0;
 }
