@@ -151,7 +151,9 @@ static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
         .mu_c_milli_s = (uint32_t)request.mu_c_milli_s,
         .k3_centi_rad = request.k3_centi_rad,
     };
-    if (fw_ctl_set_gains(&self->ctl, &gains) != FW_CTL_OK) {
+    /* turning the controller off is accepted from any state, whatever gains come with it */
+    const bool off = request.mode == SF_MODE_OFF;
+    if (!off && fw_ctl_set_gains(&self->ctl, &gains) != FW_CTL_OK) {
         fw_count_u32(&self->counts.rejected_cmds);
         return;
     }

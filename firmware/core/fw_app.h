@@ -16,7 +16,9 @@
  *   CTRL_MODE   mode and gains; applied only when the frame is valid and
  *               the gains lie inside the configured bounds, else counted
  *               (rejected_cmds) and nothing changes.  Any valid CTRL_MODE
- *               re-arms from FAILSAFE.
+ *               re-arms from FAILSAFE.  A valid frame asking for OFF is
+ *               always applied, from any state, and its gains are ignored:
+ *               turning the controller off must never be refused.
  *   other IDs   ignored and counted.
  * Sent: CTRL_CMD (per WING_SENSE; while the inputs are stale, every dt
  * until the failsafe fade reaches 0), and every telemetry period

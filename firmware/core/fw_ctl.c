@@ -11,6 +11,8 @@
 #define FW_CTL_K3_MAX 32767
 #define FW_CTL_Q31_SCALE (UINT64_C(1) << 31)
 #define FW_CTL_SLEW_MAX (INT32_C(1) << 27)
+/* the oscillator takes at most d theta = 1/4 rad in one step after lost frames (fw_ctl.h) */
+#define FW_CTL_D_THETA_MAX_Q31 (INT64_C(1) << 29)
 /* theta_fixed below pi/4 rad: wc dt (mrad/s * us) below pi/4 * 1e9 */
 #define FW_CTL_WC_DT_MAX UINT64_C(785398163)
 
@@ -41,8 +43,10 @@ static void apply_gains(fw_ctl_t *self, const fw_ctl_gains_t *g, fw_scale_t k3_t
 {
     self->gains = *g;
     self->k3_t = k3_t;
-    self->theta_fixed_q31 = fw_scale_apply(self->q31_per_milli, (int32_t)g->wc_fixed_mrad_s);
     self->mu_t_q31 = fw_scale_apply(self->q31_per_milli, (int32_t)g->mu_c_milli_s);
+    self->theta_fixed_q31 =
+        fw_osc_theta_q31(fw_scale_apply(self->q31_per_milli, (int32_t)g->wc_fixed_mrad_s), self->mu_t_q31);
+    self->theta_track_q31 = fw_osc_theta_q31(fw_zc_theta_q31(&self->zc), self->mu_t_q31);
 }
 
 static bool bounds_valid(const fw_ctl_cfg_t *cfg)
@@ -122,7 +126,7 @@ fw_ctl_status_t fw_ctl_set_gains(fw_ctl_t *self, const fw_ctl_gains_t *gains)
 
 static fw_q31_t theta_target(const fw_ctl_t *self)
 {
-    return (self->mode == FW_CTL_FIXED) ? self->theta_fixed_q31 : fw_zc_theta_q31(&self->zc);
+    return (self->mode == FW_CTL_FIXED) ? self->theta_fixed_q31 : self->theta_track_q31;
 }
 
 static void start_fade(fw_ctl_t *self, uint32_t now_us)
@@ -189,7 +193,12 @@ int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint3
                     uint32_t now_us)
 {
     const uint32_t d = (d_samples < 1u) ? 1u : (d_samples > FW_CTL_D_MAX) ? FW_CTL_D_MAX : d_samples;
-    (void)fw_zc_step(&self->zc, y2_urad, d);
+    /* a new period's coefficient one sample after the tracker's pi / P: the last stage of a
+     * crossing's work, kept off the sample that divides (fw_zc.h) */
+    if (self->retune) {
+        self->theta_track_q31 = fw_osc_theta_q31(fw_zc_theta_q31(&self->zc), self->mu_t_q31);
+    }
+    self->retune = fw_zc_step(&self->zc, y2_urad, d);
     if (!active(self->mode)) {
         self->clamped = false;
         advance_fade(self, now_us);
@@ -206,7 +215,12 @@ int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint3
     if (d == 1u) {
         self->v_q31 = fw_osc_step(&self->osc, self->theta_q31, g_q31);
     } else {
-        self->v_q31 = fw_osc_step(&self->osc, times_d(self->theta_q31, d), times_d(g_q31, d));
+        /* one step of d theta for d lost samples, d theta <= 1/4 (the rest of the gap is skipped) */
+        uint32_t d_osc = d;
+        while (d_osc > 1u && (int64_t)self->theta_q31 * (int64_t)d_osc > FW_CTL_D_THETA_MAX_Q31) {
+            d_osc--; /* at most FW_CTL_D_MAX - 1 passes */
+        }
+        self->v_q31 = fw_osc_step(&self->osc, times_d(self->theta_q31, d_osc), times_d(g_q31, d_osc));
     }
     self->clamped = self->osc.clamped;
     if (self->clamped) {
@@ -231,7 +245,8 @@ int32_t fw_ctl_v_uv(const fw_ctl_t *self)
 
 uint32_t fw_ctl_wc_mrad_s(const fw_ctl_t *self)
 {
-    return active(self->mode) ? (uint32_t)fw_scale_apply(self->wc_mrad_s_per_q31, self->theta_q31) : 0u;
+    return active(self->mode) ? (uint32_t)fw_scale_apply(self->wc_mrad_s_per_q31, fw_osc_wt_q31(self->theta_q31, self->mu_t_q31))
+                              : 0u;
 }
 
 uint32_t fw_ctl_f_flutter_mhz(const fw_ctl_t *self)

@@ -7,7 +7,18 @@
  * One fw_ctl_step() per sensor sample.  The sample period is d * dt: dt the
  * configured nominal period, d the number of plant steps the sample
  * advanced (1, or more after lost frames).  The oscillator (fw_osc) takes
- * theta = wc d dt and g = d dt (K3 y2dot - mu_c).
+ * theta = 2 sin(wc dt / 2) (1 - mu_c dt / 4) (at which its scheme runs at
+ * the continuous law's frequency, fw_osc.h) and g = dt (K3 y2dot - mu_c).
+ *
+ * Lost frames: after d - 1 lost frames the oscillator takes one step of
+ * d theta and d g instead of d steps of theta and g.  Against the d true
+ * steps that is off by about (d^2 - d) theta^2 / 2 of the state (and
+ * (d^2 - d) g^2 / 2 from the damping; measured: 0.34 % for d = 2 and 2.1 %
+ * for d = 4 at the reference wing's theta = 0.057), and it stops being
+ * stable as d theta nears 2.  So one step takes at most d theta = 1/4 rad
+ * (an error below 3.1 %); the rest of a longer gap is skipped, a phase slip
+ * of the controller, while the tracker still counts the whole gap.  d itself
+ * is at most 15 (fw_app re-synchronises beyond that).
  *
  * Modes:
  *   OFF       V = 0; the tracker still runs, so it is warm when control starts.
@@ -38,7 +49,8 @@
  * Formats: V in Q31 of v_max; theta, g in Q31 (fw_osc); gains arrive as
  * integers in the bus's units (mrad/s, 10^-3 1/s, 10^-2 1/rad) and become
  * fw_scale factors when they are set:
- *   theta_fixed = wc dt 2^31 / 1e9        mu_t = mu_c dt 2^31 / 1e9
+ *   theta_fixed = 2 sin(wc dt / 2) (1 - mu_c dt / 4) 2^31, from wc dt 2^31 / 1e9
+ *   mu_t = mu_c dt 2^31 / 1e9
  *   g_K3 = y2dot_urad_s * (K3_centi dt_us 2^31 / 1e14)
  * so the step does three multiplies and no division.
  *
@@ -116,11 +128,13 @@ typedef struct {
     fw_ctl_gains_t gains_min, gains_max;
     /* the gains in force, with their factors */
     fw_ctl_gains_t gains;
-    fw_q31_t theta_fixed_q31;      /* wc_fixed dt */
+    fw_q31_t theta_fixed_q31;      /* the oscillator's coefficient for wc_fixed (fw_osc_theta_q31) */
     fw_q31_t mu_t_q31;             /* mu_c dt */
     fw_scale_t k3_t;               /* Q31 of g per urad/s of y2dot: K3 dt 2^31 / 1e14 */
     /* running state */
-    fw_q31_t theta_q31;            /* wc dt in use (slewed toward the target) */
+    fw_q31_t theta_track_q31;      /* the coefficient for wc = pi / (P dt), P the tracked period */
+    bool retune;                   /* the tracker moved: theta_track follows at the next sample */
+    fw_q31_t theta_q31;            /* the coefficient in use (slewed toward the target) */
     fw_q31_t v_q31;                /* the output V, Q31 of v_max */
     bool clamped;                  /* the last step clamped V to v_max */
     bool fading;

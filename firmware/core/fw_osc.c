@@ -7,6 +7,32 @@ void fw_osc_init(fw_osc_t *self, fw_q31_t v0_q31)
     self->clamped = false;
 }
 
+#define FW_OSC_INV_24_Q31 INT32_C(89478485)      /* 2^31 / 24, rounded */
+#define FW_OSC_INV_1920_Q31 INT32_C(1118481)     /* 2^31 / 1920 */
+#define FW_OSC_3_OVER_640_Q31 INT32_C(10066330)  /* 3 2^31 / 640 */
+
+/* x + c3 x^3 + c5 x^5 in Q31 (|x| < 1, so every power and term stays in range) */
+static fw_q31_t odd_series(fw_q31_t x, fw_q31_t c3, fw_q31_t c5)
+{
+    const fw_q31_t x2 = fw_q31_mul(x, x);
+    const fw_q31_t x3 = fw_q31_mul(x2, x);
+    const fw_q31_t x5 = fw_q31_mul(x3, x2);
+    return fw_q31_add(fw_q31_add(x, fw_q31_mul(x3, c3)), fw_q31_mul(x5, c5));
+}
+
+fw_q31_t fw_osc_theta_q31(fw_q31_t wt_q31, fw_q31_t mu_t_q31)
+{
+    const fw_q31_t detune = fw_q31_sub(FW_Q31_MAX, mu_t_q31 / 4); /* 1 - mu T / 4 */
+    return fw_q31_mul(odd_series(wt_q31, -FW_OSC_INV_24_Q31, FW_OSC_INV_1920_Q31), detune);
+}
+
+fw_q31_t fw_osc_wt_q31(fw_q31_t theta_q31, fw_q31_t mu_t_q31)
+{
+    /* theta / (1 - x) = theta (1 + x) to x^2 (1 + x itself does not fit Q31) */
+    const fw_q31_t undone = fw_q31_add(theta_q31, fw_q31_mul(theta_q31, mu_t_q31 / 4));
+    return odd_series(undone, FW_OSC_INV_24_Q31, FW_OSC_3_OVER_640_Q31);
+}
+
 /* x / 2^shift rounded to nearest (ties toward +infinity); arithmetic shift, no overflow for |x| < 2^62. */
 static int64_t round_shift(int64_t x, unsigned shift)
 {

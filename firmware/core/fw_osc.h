@@ -12,8 +12,15 @@
  * with theta = wc T and g = T (K3 y2dot - mu_c) for the sample period T.
  * Retuning wc is a change of the single coefficient theta; the state stays
  * continuous.  With g = 0 the scheme keeps the amplitude (no numerical
- * damping) and its frequency is 2 asin(theta/2) / T, i.e. wc (1 + theta^2/24
- * + ...).
+ * damping) and its frequency is 2 asin(theta/2) / T, i.e. theta/T (1 +
+ * theta^2/24 + ...): up to 2.6 % fast at the band's top (theta = pi/4).  The
+ * damping moves it too: with g = -mu T the step's eigenvalues turn by phi,
+ * phi^2 ~ theta^2 (1 + mu T / 2) - (mu T)^2 / 4, about mu T / 4 fast of the
+ * continuous w_d = sqrt(wc^2 - mu^2 / 4).  So the caller does not pass
+ * wc T but fw_osc_theta_q31(wc T, mu T) = 2 sin(wc T / 2) (1 - mu T / 4),
+ * for which the scheme runs at the continuous Eq. (18)'s frequency (to
+ * 6e-5 for mu T <= 0.02, wc T <= pi/4; the test measures it).  The K3 term
+ * is left out: it is the coupling, not a property of the oscillator.
  *
  * Formats: V in Q31 of the configured V_max (full scale = V_max, so
  * |V| <= V_max is the Q31 range itself and clamping is saturation, which is
@@ -46,6 +53,17 @@ typedef struct {
     int32_t u_q30;    /* (dV/dt) / (wc V_max), Q30: range +-2 */
     bool clamped;     /* the last step saturated V */
 } fw_osc_t;
+
+/*
+ * theta = 2 sin(wt / 2) (1 - mu_t / 4) for wt = wc T in [0, pi/4] and
+ * mu_t = mu_c T in [0, 1), Q31: the coefficient at which the scheme
+ * oscillates at the continuous frequency.  Series wt - wt^3/24 + wt^5/1920
+ * (truncation below 4e-6 relative at pi/4); five multiplies.
+ */
+fw_q31_t fw_osc_theta_q31(fw_q31_t wt_q31, fw_q31_t mu_t_q31);
+
+/* Its inverse, wc T, to (mu T)^2 (telemetry: the wc in force), Q31; five multiplies. */
+fw_q31_t fw_osc_wt_q31(fw_q31_t theta_q31, fw_q31_t mu_t_q31);
 
 /* Start at V = v0_q31 (the seed that lets control start: V = 0 is an equilibrium), u = 0. */
 void fw_osc_init(fw_osc_t *self, fw_q31_t v0_q31);

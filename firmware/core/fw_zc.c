@@ -253,8 +253,13 @@ bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)
             self->threshold_q8 = magnitude >> self->hyst_shift; /* no cycle seen yet: running peak */
         }
     }
-    if (!self->armed && x < -self->threshold_q8) {
-        self->armed = true;
+    if (!self->armed) {
+        /* the threshold follows a shrinking envelope down to the floor (time constant
+         * 2^(mean_shift+1) samples, P..2P): set from one cycle's peak only, a drop of more
+         * than 2^hyst_shift, or one spike, would never re-arm, and suppression is such a drop */
+        const int32_t decayed = self->threshold_q8 - (self->threshold_q8 >> (self->mean_shift + 1u));
+        self->threshold_q8 = (decayed > self->hyst_min_q8) ? decayed : self->hyst_min_q8;
+        self->armed = x < -self->threshold_q8;
     }
     self->prev_q8 = x;
     return moved;

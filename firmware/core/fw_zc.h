@@ -13,7 +13,10 @@
  *   2. upward crossings only, re-armed by hysteresis: after a crossing the
  *      signal must go below -h before the next one counts, h being a
  *      fraction (2^-hyst_shift) of the last cycle's peak, never below
- *      hyst_min_urad, so noise near zero cannot make false crossings;
+ *      hyst_min_urad, so noise near zero cannot make false crossings; while
+ *      it waits to re-arm, h decays toward hyst_min_urad with a time
+ *      constant of one to two periods, so a flutter that shrinks (what
+ *      suppression does) or a single spike cannot freeze the tracker;
  *   3. the crossing instant by linear interpolation between the two samples
  *      around it (one 32/32 division); the previous crossing is moved to the
  *      level the mean has now, along its own slope, so a drifting mean (the

@@ -22,6 +22,10 @@ typedef enum {
     FW_CONFIG_K3_NEGATIVE = 2,
 } fw_config_k3_sign_t;
 
+/* The reference wing's sign (alpha_2 K1 K2 > 0): every port's default.  K3_ANY only on request:
+ * a K3 of the wrong sign pumps the flutter (firmware/README.md). */
+#define FW_CONFIG_K3_REFERENCE FW_CONFIG_K3_POSITIVE
+
 /* The reference configuration at sample period dt_us (100..65535) with the given K3 sign. */
 fw_app_cfg_t fw_config_reference(uint16_t dt_us, fw_config_k3_sign_t k3_sign);
 

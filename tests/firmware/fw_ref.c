@@ -22,7 +22,7 @@ void fw_ref_init(fw_ref_t *r, const fw_ref_cfg_t *cfg)
     r->period = 1.0 / (cfg->f_default_hz * cfg->dt_s);
     r->mean_shift = mean_shift_of(r->period);
     r->theta_target = M_PI / r->period;
-    r->theta = r->theta_target;
+    r->theta = 2.0 * sin(0.5 * r->theta_target) * (1.0 - 0.25 * cfg->mu_c * cfg->dt_s);
     r->v = cfg->v0 / cfg->v_max;
 }
 
@@ -69,7 +69,8 @@ void fw_ref_track(fw_ref_t *r, double y, int d)
         break;
     case 2:
         r->mean_shift = mean_shift_of(r->period);
-        r->theta_target = M_PI / r->period;
+        r->tracked_wt = M_PI / r->period;
+        r->retune = true;
         r->stage = 0;
         break;
     default: break;
@@ -101,19 +102,31 @@ void fw_ref_track(fw_ref_t *r, double y, int d)
             r->threshold = fmax(r->threshold, ldexp(r->peak, -r->cfg.hyst_shift));
         }
     }
-    if (!r->armed && x < -r->threshold) {
-        r->armed = true;
+    if (!r->armed) {
+        r->threshold = fmax(r->cfg.hyst_min, r->threshold - ldexp(r->threshold, -(r->mean_shift + 1)));
+        r->armed = x < -r->threshold;
     }
     r->prev = x;
 }
 
 double fw_ref_step(fw_ref_t *r, double y, double ydot, int d)
 {
+    if (r->retune) { /* the controller takes a new period one sample after the tracker (fw_ctl.c) */
+        r->theta_target = r->tracked_wt;
+        r->retune = false;
+    }
     fw_ref_track(r, y, d);
     const double dt = r->cfg.dt_s;
-    const double target = r->theta_target, slew = r->cfg.wc_rate * dt * dt * d;
+    /* slewed as the firmware does, on the coefficient at which the scheme runs at the continuous
+     * frequency (fw_osc.h): sin exact here, a series there */
+    const double target = 2.0 * sin(0.5 * r->theta_target) * (1.0 - 0.25 * r->cfg.mu_c * dt);
+    const double slew = r->cfg.wc_rate * dt * dt * d;
     r->theta += fmax(-slew, fmin(slew, target - r->theta));
-    const double theta = r->theta * d, g = d * dt * (r->cfg.k3 * ydot - r->cfg.mu_c);
+    int d_osc = d; /* one step spans at most d theta = 1/4 (fw_ctl.h) */
+    while (d_osc > 1 && r->theta * d_osc > 0.25) {
+        d_osc--;
+    }
+    const double theta = r->theta * d_osc, g = d_osc * dt * (r->cfg.k3 * ydot - r->cfg.mu_c);
     r->u = r->u - theta * r->v + g * r->u;
     r->v = r->v + theta * r->u;
     r->clamped = fabs(r->v) > 1.0;

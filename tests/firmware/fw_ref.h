@@ -31,8 +31,11 @@ typedef struct {
     int count, head;
     double period;               /* samples */
     /* law */
-    double theta_target;         /* pi / period, one sample behind a new period (as the firmware) */
-    double theta, v, u;          /* v, u in units of v_max */
+    double tracked_wt;           /* pi / period, one sample behind a new period (as the tracker) */
+    bool retune;                 /* tracked_wt moved: theta_target follows at the next sample */
+    double theta_target;         /* wc T the law heads for: tracked_wt one sample later (as fw_ctl) */
+    double theta;                /* the oscillator's coefficient in use, slewed (fw_osc_theta_q31) */
+    double v, u;                 /* in units of v_max */
     bool clamped;
 } fw_ref_t;
 

@@ -255,6 +255,8 @@ static void test_error_streak_enters_failsafe_and_ctrl_mode_rearms(void **state)
     assert_int_equal(r.app.ctl.mode, FW_CTL_TRACKING);
     assert_int_equal(r.app.sense_seq.lost, 2);
     for (int n = 0; n < 5; n++) {
+        /* 2 + 4 bad frames would be a streak of 6 had the good one not reset it */
+        assert_int_equal(r.app.ctl.mode, FW_CTL_TRACKING);
         sf_frame_t bad = sense_frame(&r, 1000, 0);
         bad.data[2] ^= 0x01u;
         deliver(&r, &bad);
@@ -289,14 +291,56 @@ static void test_lost_frames_advance_the_step(void **state)
     rig_init(&r);
     arm_and_fly(&r, 100);
     (void)sense_frame(&r, 0, 0); /* lost on the bus: alive and step advance by 2 */
-    const sf_ctrl_cmd_t cmd = plant_step(&r);
+    /* the controller takes that sample as two periods: the same as a controller handed d = 2 */
+    fw_ctl_t twin = r.app.ctl;
+    const sf_frame_t frame = sense_frame(&r, 1234, -56789);
+    sf_wing_sense_t sent;
+    sf_seq_t any;
+    assert_int_equal(sf_seq_init(&any, 15), SF_OK);
+    assert_int_equal(sf_wing_sense_unpack(&frame, &any, &sent), SF_OK);
+    (void)fw_ctl_step(&twin, sent.y2_urad, sent.y2dot_urad_s, 2, r.now_us);
+    deliver(&r, &frame);
+    assert_int_equal(r.tx.count, 1);
     assert_int_equal(r.app.sense_seq.lost, 1);
     assert_int_equal(r.app.counts.seq_errors, 0);
-    (void)cmd;
+    assert_memory_equal(&twin, &r.app.ctl, sizeof twin);
+    r.now_us += DT_US;
     /* a plant restart (step jumps) re-synchronises, counted */
     r.step += 1000;
     (void)plant_step(&r); /* alive advanced by 1, step by 1001 */
     assert_int_equal(r.app.counts.seq_errors, 1);
+}
+
+/* OFF is never refused: from any state, whatever gains come with it (the review found gains 0 rejected) */
+static void test_off_is_always_accepted(void **state)
+{
+    (void)state;
+    const int32_t modes[] = {SF_MODE_FIXED, SF_MODE_TRACKING};
+    for (size_t i = 0; i < 2; i++) {
+        rig_t r;
+        rig_init(&r);
+        const sf_frame_t arm = mode_frame(&r, modes[i], 34558, 1000, 3000);
+        deliver(&r, &arm);
+        for (int n = 0; n < 100; n++) {
+            (void)plant_step(&r);
+        }
+        assert_int_equal(r.app.ctl.mode, (fw_ctl_mode_t)modes[i]);
+        const sf_frame_t off = mode_frame(&r, SF_MODE_OFF, 0, 0, 0); /* every gain outside its bounds */
+        deliver(&r, &off);
+        assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+        assert_int_equal(r.app.counts.rejected_cmds, 0);
+        assert_true(r.app.ctl.fading);
+    }
+    /* and from FAILSAFE: OFF leaves it for rest */
+    rig_t r;
+    rig_init(&r);
+    const sf_frame_t arm = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver(&r, &arm);
+    fw_ctl_failsafe(&r.app.ctl, r.now_us);
+    const sf_frame_t off = mode_frame(&r, SF_MODE_OFF, 0, 0, -30000);
+    deliver(&r, &off);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+    assert_int_equal(r.app.counts.rejected_cmds, 0);
 }
 
 static void test_telemetry_every_period(void **state)
@@ -420,6 +464,7 @@ int main(void)
         cmocka_unit_test(test_stale_input_enters_failsafe_and_fades_to_zero),
         cmocka_unit_test(test_error_streak_enters_failsafe_and_ctrl_mode_rearms),
         cmocka_unit_test(test_lost_frames_advance_the_step),
+        cmocka_unit_test(test_off_is_always_accepted),
         cmocka_unit_test(test_telemetry_every_period),
         cmocka_unit_test(test_stale_input_in_off_is_not_a_fault),
         cmocka_unit_test(test_every_commanded_transition),

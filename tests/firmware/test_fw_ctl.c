@@ -219,29 +219,62 @@ static void test_activation_seeds_v0(void **state)
     assert_int_equal(fw_ctl_wc_mrad_s(&ctl), 34558);
 }
 
-static void test_fixed_mode_runs_at_wc_fixed(void **state)
+/*
+ * FIXED mode against the continuous Eq. (18) with K3 = 0, Vddot + mu Vdot +
+ * wc^2 V = 0: V oscillates at w_d = sqrt(wc^2 - mu^2/4) and its envelope
+ * decays as e^(-mu t / 2).  At wc T = 0.36 (120 rad/s at 330 Hz) the
+ * uncompensated scheme ran theta^2/24 = 0.55 % fast, and mu T / 4 more with
+ * damping; with theta = 2 sin(wc T / 2) (1 - mu T / 4) the frequency is
+ * right to the series' truncation and the Q31 rounding.  The decay is
+ * first-order in T (the step's damping factor is 1 - mu T): within mu T of
+ * the continuous rate.  Frequency from interpolated upward zero crossings,
+ * decay from the RMS over the first and the last ten periods.
+ */
+static void test_fixed_mode_matches_the_continuous_law(void **state)
 {
     (void)state;
-    fw_ctl_t ctl = make_ctl(1000.0);
-    const fw_ctl_gains_t gains = {.wc_fixed_mrad_s = 31416, .mu_c_milli_s = 0, .k3_centi_rad = 0};
-    assert_int_equal(fw_ctl_set_gains(&ctl, &gains), FW_CTL_OK);
-    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_FIXED, 0), FW_CTL_OK);
-    double prev = v_fs(&ctl), first = -1, last = -1;
-    int crossings = 0;
-    for (int n = 1; n <= 20000; n++) {
-        (void)fw_ctl_step(&ctl, 0, 0, 1, (uint32_t)n * 1000u);
-        const double v = v_fs(&ctl);
-        if (prev < 0 && v >= 0) {
-            const double t = (n - 1 + (-prev) / (v - prev)) * 1e-3;
-            first = first < 0 ? t : first;
-            last = t;
-            crossings++;
+    const double fs = 330.0;
+    const double wcs[] = {31.416, 120.0, 120.0}, mus[] = {0.0, 2.0, 6.0}; /* mu T up to 0.018 */
+    enum { STEPS = 990 };
+    for (size_t i = 0; i < 3; i++) {
+        const fw_ctl_gains_t gains = {.wc_fixed_mrad_s = (uint32_t)lround(wcs[i] * 1e3),
+                                      .mu_c_milli_s = (uint32_t)lround(mus[i] * 1e3), .k3_centi_rad = 0};
+        fw_ctl_t ctl = make_ctl(fs);
+        const double dt = ctl.dt_us * 1e-6;
+        assert_int_equal(fw_ctl_set_gains(&ctl, &gains), FW_CTL_OK);
+        assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_FIXED, 0), FW_CTL_OK);
+        static double v[STEPS + 1];
+        v[0] = v_fs(&ctl);
+        double first = -1.0, last = -1.0;
+        int crossings = 0;
+        /* a run of at most e^-6 of decay: further, V nears its Q31 resolution */
+        const int steps = (mus[i] > 0.0) ? (int)fmin(STEPS, 12.0 / mus[i] / dt) : STEPS;
+        for (int n = 1; n <= steps; n++) {
+            (void)fw_ctl_step(&ctl, 0, 0, 1, (uint32_t)n * ctl.dt_us);
+            v[n] = v_fs(&ctl);
+            if (v[n - 1] < 0 && v[n] >= 0) {
+                const double t = (n - 1 + (-v[n - 1]) / (v[n] - v[n - 1])) * dt;
+                first = (first < 0) ? t : first;
+                last = t;
+                crossings++;
+            }
         }
-        prev = v;
+        const double w_d = sqrt(wcs[i] * wcs[i] - 0.25 * mus[i] * mus[i]);
+        const double w = 2 * M_PI * (crossings - 1) / (last - first);
+        const int window = (int)lround(10.0 * 2.0 * M_PI / w_d / dt);
+        double early = 0.0, late = 0.0;
+        for (int n = 0; n < window; n++) {
+            early += v[n] * v[n];
+            late += v[steps - window + n] * v[steps - window + n];
+        }
+        const double decay = -log(sqrt(late / early)) / ((steps - window) * dt);
+        print_message("ctl: FIXED wc %.3f rad/s (wc T %.3f), mu %4.1f: w %.6f against the continuous %.6f (%+.1e); "
+                      "envelope decays at %.4f 1/s against %.4f\n",
+                      wcs[i], wcs[i] * dt, mus[i], w, w_d, w / w_d - 1.0, decay, 0.5 * mus[i]);
+        assert_true(crossings > 10);
+        assert_double_near(w / w_d, 1.0, 6e-5); /* fw_osc.h's claim */
+        assert_double_near(decay, 0.5 * mus[i], 0.5 * mus[i] * mus[i] * dt + 2e-3);
     }
-    const double f = (crossings - 1) / (last - first), theta = 31.416e-3;
-    /* the scheme's frequency sits theta^2/24 above wc */
-    assert_double_near(2 * M_PI * f / 31.416, 1.0 + theta * theta / 24.0, 1e-5);
 }
 
 static void test_tracking_wc_is_half_the_flutter_frequency(void **state)
@@ -307,8 +340,10 @@ static void fade_check(fw_ctl_t *ctl, uint32_t start_us, bool failsafe)
         now += 1000u;
         (void)fw_ctl_step(ctl, 0, 0, 1, now);
         const double elapsed = (now - start_us) * 1e-6;
-        /* linear in time from where V was: no step, no overshoot */
-        assert_true(fabs(v_fs(ctl)) <= from * fmax(0.0, 1.0 - elapsed / (fade_us * 1e-6)) + 1e-9);
+        /* linear in time from where V was: no step, no overshoot, and not faster */
+        const double line = from * fmax(0.0, 1.0 - elapsed / (fade_us * 1e-6));
+        assert_true(fabs(v_fs(ctl)) <= line + 1e-9);
+        assert_true(fabs(v_fs(ctl)) >= line - 1e-6);
         if (now - start_us >= fade_us) {
             assert_int_equal(fw_ctl_v_uv(ctl), 0);
         }
@@ -349,9 +384,10 @@ static void test_rearm_during_a_fade_is_bumpless(void **state)
     uint32_t now = 0;
     assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, now), FW_CTL_OK);
     run_tone(&ctl, 1000.0, 11.0, 3.0, &now);
-    while (fabs(v_fs(&ctl)) < 0.05) { /* wait for a sizeable V */
+    for (int n = 0; n < 5000 && fabs(v_fs(&ctl)) < 0.05; n++) { /* wait for a sizeable V (bounded) */
         run_tone(&ctl, 1000.0, 11.0, 1e-3, &now);
     }
+    assert_true(fabs(v_fs(&ctl)) >= 0.05);
     fw_ctl_failsafe(&ctl, now);
     run_tone(&ctl, 1000.0, 11.0, 0.02, &now);
     const int32_t fading = fw_ctl_v_uv(&ctl);
@@ -390,9 +426,84 @@ static void test_clamping_is_counted_and_bounded(void **state)
     assert_int_equal(fw_ctl_set_gains(&ctl, &hard), FW_CTL_OK);
     assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
     uint32_t now = 0;
-    run_tone(&ctl, 1000.0, 11.0, 5.0, &now);
-    assert_true(ctl.clamp_steps > 0);
-    assert_true(abs(fw_ctl_v_uv(&ctl)) <= FW_TEST_V_MAX_UV);
+    uint32_t flagged = 0;
+    for (int n = 0; n < 5000; n++) {
+        run_tone(&ctl, 1000.0, 11.0, 1e-3, &now);
+        if (ctl.clamped) {
+            flagged++;
+            /* a clamped step holds V at the clamp itself, not somewhere below it */
+            assert_int_equal(abs(fw_ctl_v_uv(&ctl)), FW_TEST_V_MAX_UV);
+        }
+    }
+    print_message("ctl: K3 300 1/rad: %u of 5000 steps clamped\n", (unsigned)flagged);
+    assert_true(flagged > 100u);
+    assert_int_equal(ctl.clamp_steps, flagged);
+}
+
+/*
+ * After d - 1 lost frames one step of d theta stands for d steps (fw_ctl.h):
+ * against the d true steps its state is off by about (d^2 - d) theta^2 / 2.
+ * Measured here on FIXED (K3 = 0, mu = 0) at the reference wing's wc T =
+ * 0.057: every fourth sample only (d = 4) against every sample, the state
+ * after each gap compared with the one that saw all samples, restarted from
+ * it each time.  And past the bound (d theta > 1/4, where one step is no
+ * longer stable near d theta = 2): at wc T = 0.36 a run of d = 15 gaps keeps
+ * V bounded and never clamps; one unbounded step of 15 theta = 5.4 rad would
+ * have amplified V at every gap.
+ */
+static void test_lost_frames_one_step_error_and_bound(void **state)
+{
+    (void)state;
+    const double fs = 1e6 / 3692.0;
+    const int ds[] = {2, 3, 4};
+    for (size_t i = 0; i < 3; i++) {
+        fw_ctl_t every = make_ctl(fs);
+        const double theta = 0.057, dt = every.dt_us * 1e-6;
+        const fw_ctl_gains_t gains = {.wc_fixed_mrad_s = (uint32_t)lround(theta / dt * 1e3), .mu_c_milli_s = 0,
+                                      .k3_centi_rad = 0};
+        assert_int_equal(fw_ctl_set_gains(&every, &gains), FW_CTL_OK);
+        assert_int_equal(fw_ctl_set_mode(&every, FW_CTL_FIXED, 0), FW_CTL_OK);
+        double worst = 0.0;
+        uint32_t now = 0;
+        for (int gap = 0; gap < 200; gap++) {
+            fw_ctl_t gapped = every;
+            for (int k = 0; k < ds[i]; k++) {
+                now += every.dt_us;
+                (void)fw_ctl_step(&every, 0, 0, 1, now);
+            }
+            (void)fw_ctl_step(&gapped, 0, 0, (uint32_t)ds[i], now);
+            const double dv = (gapped.osc.v_q31 - every.osc.v_q31) / Q31_ONE;
+            const double du = 2.0 * (gapped.osc.u_q30 - every.osc.u_q30) / Q31_ONE;
+            const double size = hypot(every.osc.v_q31 / Q31_ONE, 2.0 * every.osc.u_q30 / Q31_ONE);
+            worst = fmax(worst, hypot(dv, du) / size);
+        }
+        const double d = ds[i], predicted = (d * d - d) * theta * theta / 2.0;
+        print_message("ctl: d = %d at wc T %.3f: one step off d true steps by %.2e of the state (predicted %.2e)\n",
+                      ds[i], theta, worst, predicted);
+        assert_true(worst <= 1.25 * predicted);
+        assert_true(worst >= 0.5 * predicted); /* it is one step of d theta, not d steps */
+    }
+    /* past the bound: at wc T = 0.36, gaps of d = 15 (15 theta = 5.4 rad; unbounded, the
+     * saturating product makes that a step of theta ~ 1, whose map stretches the state: 41 %
+     * measured) keep the state's size within 16 % of the seed (the scheme's own tilted ellipse
+     * at this theta, with the 1/4 rad steps: +-10 % measured) */
+    fw_ctl_t ctl = make_ctl(330.0);
+    const fw_ctl_gains_t fast = {.wc_fixed_mrad_s = 120000, .mu_c_milli_s = 0, .k3_centi_rad = 0};
+    assert_int_equal(fw_ctl_set_gains(&ctl, &fast), FW_CTL_OK);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_FIXED, 0), FW_CTL_OK);
+    const double seed = v_fs(&ctl);
+    double lo = 1.0, hi = 1.0;
+    for (int gap = 0; gap < 300; gap++) {
+        (void)fw_ctl_step(&ctl, 0, 0, 15, (uint32_t)gap * 15u * ctl.dt_us);
+        const double size = hypot(v_fs(&ctl), 2.0 * ctl.osc.u_q30 / Q31_ONE) / seed;
+        lo = fmin(lo, size);
+        hi = fmax(hi, size);
+    }
+    print_message("ctl: 300 gaps of d = 15 at wc T 0.36: the state's size between %.4f and %.4f of the seed, "
+                  "%u clamped steps\n",
+                  lo, hi, (unsigned)ctl.clamp_steps);
+    assert_true(lo >= 1.0 - 0.16 && hi <= 1.0 + 0.16);
+    assert_int_equal(ctl.clamp_steps, 0);
 }
 
 static void test_two_half_runs_equal_one_run(void **state)
@@ -442,7 +553,7 @@ int main(void)
         cmocka_unit_test(test_k3_with_the_sign_of_alpha2_k1_k2_suppresses_flutter),
         cmocka_unit_test(test_off_outputs_zero_while_the_tracker_runs),
         cmocka_unit_test(test_activation_seeds_v0),
-        cmocka_unit_test(test_fixed_mode_runs_at_wc_fixed),
+        cmocka_unit_test(test_fixed_mode_matches_the_continuous_law),
         cmocka_unit_test(test_tracking_wc_is_half_the_flutter_frequency),
         cmocka_unit_test(test_fixed_to_tracking_is_bumpless_and_slewed),
         cmocka_unit_test(test_failsafe_fades_to_zero_in_bounded_time_and_stays),
@@ -450,6 +561,7 @@ int main(void)
         cmocka_unit_test(test_rearm_during_a_fade_is_bumpless),
         cmocka_unit_test(test_gains_outside_the_bounds_change_nothing),
         cmocka_unit_test(test_clamping_is_counted_and_bounded),
+        cmocka_unit_test(test_lost_frames_one_step_error_and_bound),
         cmocka_unit_test(test_two_half_runs_equal_one_run),
         cmocka_unit_test(test_init_rejects_bad_configurations),
     };

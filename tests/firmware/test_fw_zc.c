@@ -34,11 +34,14 @@ typedef struct {
     double ramp_per_s;        /* relative frequency change per second (ramp) */
     double dc_urad;
     double noise;             /* Gaussian sigma, fraction of the amplitude */
-    double growth_per_s;      /* amplitude e^(growth t) */
+    double growth_per_s;      /* amplitude e^(growth t), from t_change on when there is one */
     double harmonic2, harmonic3;
     double fs_hz;
     double seconds;
     int lose_every;           /* drop every Nth sample (d = 2 for the next); 0: none */
+    double amp_urad;          /* amplitude; 0: AMP_URAD */
+    double amp_after;         /* amplitude ratio from t_change on (a step down); 0: none */
+    double spike;             /* at t_change, 3 samples of this many amplitudes added; 0: none */
 } signal_t;
 
 static double frequency_at(const signal_t *s, double t)
@@ -74,10 +77,9 @@ typedef struct {
  * Run the tracker over the signal; the error is checked from `settle`
  * periods after the start and after a step.
  */
-static outcome_t run(const signal_t *s, double settle_periods, fw_zc_t *zc_out)
+static outcome_t run_with(const signal_t *s, const fw_zc_cfg_t cfg, double settle_periods, fw_zc_t *zc_out)
 {
     rng_state = 12345u;
-    const fw_zc_cfg_t cfg = cfg_for(s->fs_hz, s->noise * AMP_URAD);
     const double dt = cfg.dt_us * 1e-6; /* the signal's true sample period is the nominal one */
     fw_zc_t zc;
     assert_int_equal(fw_zc_init(&zc, &cfg), FW_ZC_OK);
@@ -85,6 +87,7 @@ static outcome_t run(const signal_t *s, double settle_periods, fw_zc_t *zc_out)
     double phase = 0.3, clean_prev = 0.0;
     const long steps = lround(s->seconds / dt);
     uint32_t d = 1;
+    long spike_samples = 0;
     for (long n = 0; n < steps; n++) {
         const double t = (double)n * dt;
         const double f = frequency_at(s, t);
@@ -98,10 +101,17 @@ static outcome_t run(const signal_t *s, double settle_periods, fw_zc_t *zc_out)
             d++;
             continue;
         }
-        const double y = s->dc_urad + AMP_URAD * exp(s->growth_per_s * t) * (clean + s->noise * gaussian());
+        const bool changed = s->t_change_s >= 0.0 && t >= s->t_change_s;
+        const double since_change = (s->t_change_s >= 0.0) ? fmax(0.0, t - s->t_change_s) : t;
+        const double amp = ((s->amp_urad > 0.0) ? s->amp_urad : AMP_URAD) * exp(s->growth_per_s * since_change) * ((changed && s->amp_after > 0.0) ? s->amp_after : 1.0);
+        const double spike = (changed && spike_samples < 3) ? s->spike * amp : 0.0;
+        spike_samples += changed ? 1 : 0;
+        const double y = s->dc_urad + amp * (clean + s->noise * gaussian()) + spike;
         (void)fw_zc_step(&zc, (int32_t)lround(y), d);
         d = 1;
-        const double since = (s->t_change_s >= 0.0 && t >= s->t_change_s) ? t - s->t_change_s : t;
+        /* settling counts from the start, and again from a step in frequency */
+        const bool retuned = s->t_change_s >= 0.0 && t >= s->t_change_s && s->f1_hz != s->f0_hz;
+        const double since = retuned ? t - s->t_change_s : t;
         if (since * f >= settle_periods) {
             const double f_est = 1e6 * 65536.0 / ((double)fw_zc_period_q16(&zc) * cfg.dt_us);
             out.worst_error = fmax(out.worst_error, fabs(f_est / f - 1.0));
@@ -114,6 +124,11 @@ static outcome_t run(const signal_t *s, double settle_periods, fw_zc_t *zc_out)
         *zc_out = zc;
     }
     return out;
+}
+
+static outcome_t run(const signal_t *s, double settle_periods, fw_zc_t *zc_out)
+{
+    return run_with(s, cfg_for(s->fs_hz, s->noise * AMP_URAD), settle_periods, zc_out);
 }
 
 static signal_t tone(double f_hz, double fs_hz)
@@ -231,6 +246,96 @@ static void test_no_false_crossings_at_five_percent_noise(void **state)
     }
 }
 
+/*
+ * The firmware review's case (fw_zc.c re-arm threshold): the reference
+ * configuration (dt 3692 us, band 2-30 Hz, default 4.9 Hz, floor 100 urad,
+ * shift 2), a 5 Hz tone about 1000 urad that becomes 4.5 Hz at 10 s while
+ * its amplitude drops or a spike passes.  With the threshold set only from
+ * the last cycle's peak, a drop of 5x left one crossing in 10 s and the
+ * estimate stuck at 5 Hz.  Bar: the usual 0.1 % from 8 periods after the
+ * change (the threshold decays within ~3 periods, then the 5-period bar).
+ */
+static const fw_zc_cfg_t reference_cfg = {.dt_us = 3692, .f_min_mhz = 2000, .f_max_mhz = 30000,
+                                           .f_default_mhz = 4900, .hyst_min_urad = 100, .hyst_shift = 2};
+
+static outcome_t shrinking(double amp_urad, double amp_after, double spike)
+{
+    const signal_t s = {.f0_hz = 5.0, .f1_hz = 4.5, .t_change_s = 10.0, .dc_urad = 1000.0, .fs_hz = 1e6 / 3692.0,
+                        .seconds = 20.0, .amp_urad = amp_urad, .amp_after = amp_after, .spike = spike};
+    return run_with(&s, reference_cfg, 8.0, NULL);
+}
+
+static void test_follows_a_flutter_that_shrinks(void **state)
+{
+    (void)state;
+    const double ratios[] = {0.2, 0.1, 1.0 / 30.0}; /* 5000 -> 1000, 500, 167 urad: above the 100 urad floor */
+    for (size_t i = 0; i < 3; i++) {
+        const outcome_t o = shrinking(5000.0, ratios[i], 0.0);
+        print_message("zc: 5 Hz at 5000 urad -> 4.5 Hz at %.0f urad: %u crossings for %u cycles, worst error %.4f %% "
+                      "from 8 periods after\n",
+                      5000.0 * ratios[i], o.crossings, o.cycles, 100.0 * o.worst_error);
+        assert_true(o.worst_error <= 1e-3);
+        assert_true(o.crossings + 3u >= o.cycles);
+    }
+}
+
+static void test_follows_after_a_spike(void **state)
+{
+    (void)state;
+    /* 1000 urad with one 10x spike (3 samples) at the change: the next threshold is 2.5x the amplitude */
+    const outcome_t o = shrinking(1000.0, 0.0, 10.0);
+    print_message("zc: 1000 urad, one 10x spike at the step to 4.5 Hz: %u crossings for %u cycles, worst %.4f %%\n",
+                  o.crossings, o.cycles, 100.0 * o.worst_error);
+    assert_true(o.worst_error <= 1e-3);
+    assert_true(o.crossings + 3u >= o.cycles);
+}
+
+static void test_follows_a_decaying_lco(void **state)
+{
+    (void)state;
+    /* a steady 5 Hz LCO of 5000 urad for 5 s, then decaying as a suppressed one does, at up to
+     * mu_c / 2 (../shared/notes/saturation-law.md), until 400 urad (4x the floor).  The moving
+     * mean keeps a ripple r <= 1/(1 + (w tau)^2) ~ 0.09 of the amplitude at the fundamental, and
+     * the level correction reads its decay as a drift of the mean: the period comes out short by
+     * at most about r sigma / w (0.43 % at 1.5 1/s; measured 0.17 %).  The bar is the usual
+     * 0.1 % plus that term. */
+    const double rates[] = {0.15, 0.5, 1.5, 4.0};
+    for (size_t i = 0; i < sizeof rates / sizeof rates[0]; i++) {
+        const double decay_s = log(5000.0 / 400.0) / rates[i];
+        const signal_t s = {.f0_hz = 5.0, .f1_hz = 5.0, .t_change_s = 5.0, .dc_urad = 1000.0, .fs_hz = 1e6 / 3692.0,
+                            .seconds = 5.0 + decay_s, .growth_per_s = -rates[i]};
+        const outcome_t o = run_with(&s, reference_cfg, 5.0, NULL);
+        print_message("zc: 5 Hz LCO decaying at %.2f 1/s for %.1f s: %u crossings for %u cycles, worst %.4f %%\n",
+                      rates[i], decay_s, o.crossings, o.cycles, 100.0 * o.worst_error);
+        assert_true(o.worst_error <= 1e-3 + 0.09 * rates[i] / (2.0 * M_PI * 5.0));
+        assert_int_between(o.crossings, o.cycles - 1, o.cycles);
+    }
+}
+
+static void test_noise_below_the_floor_after_the_flutter_dies(void **state)
+{
+    (void)state;
+    /* 5000 urad, then only sensor noise (sigma 20 urad, the floor 100 = 5 sigma): the threshold
+     * decays to the floor and no crossing follows the last real one */
+    fw_zc_t zc;
+    assert_int_equal(fw_zc_init(&zc, &reference_cfg), FW_ZC_OK);
+    rng_state = 777u;
+    const double dt = 3692e-6;
+    uint32_t at_death = 0;
+    for (long n = 0; n < 10000; n++) {
+        const double t = (double)n * dt;
+        const double y = 1000.0 + ((t < 5.0) ? 5000.0 * sin(2.0 * M_PI * 5.0 * t) : 0.0) + 20.0 * gaussian();
+        (void)fw_zc_step(&zc, (int32_t)lround(y), 1);
+        if (t < 5.0 + 0.2) {
+            at_death = zc.crossings; /* the last real crossing is within a period of the end */
+        }
+    }
+    print_message("zc: flutter gone at 5 s, 20 urad noise after: %u crossings by 5.2 s, %u at 36.9 s\n", at_death,
+                  (unsigned)zc.crossings);
+    assert_true(at_death >= 24u);
+    assert_int_equal(zc.crossings, at_death);
+}
+
 static void test_lost_frames(void **state)
 {
     (void)state;
@@ -293,25 +398,45 @@ static void test_out_of_band_periods_are_rejected(void **state)
     assert_int_equal(zc.accepted, 0);
 }
 
-static void test_two_half_runs_equal_one_run(void **state)
+/*
+ * All the tracker's state is in its struct: two trackers stepped in
+ * alternation on different signals end as each does alone, and a run moved
+ * half-way to another copy of its state (the old one scribbled over) ends
+ * as the run that stayed put.  A static variable in fw_zc.c, or a pointer
+ * into the struct, fails one of the two.
+ */
+static void test_state_lives_in_the_struct(void **state)
 {
     (void)state;
     const fw_zc_cfg_t cfg = cfg_for(330.0, 0.0);
-    fw_zc_t whole, half;
-    assert_int_equal(fw_zc_init(&whole, &cfg), FW_ZC_OK);
-    assert_int_equal(fw_zc_init(&half, &cfg), FW_ZC_OK);
-    const int steps = 3000;
-    for (int n = 0; n < steps; n++) {
-        const int32_t y = (int32_t)lround(1000.0 + 4000.0 * sin(0.2 * n));
-        (void)fw_zc_step(&whole, y, 1);
-        if (n == steps / 2) {
-            fw_zc_t resumed;
-            memcpy(&resumed, &half, sizeof resumed);
-            half = resumed;
-        }
-        (void)fw_zc_step(&half, y, 1);
+    fw_zc_t alone[2], together[2], moved[2];
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(fw_zc_init(&alone[i], &cfg), FW_ZC_OK);
+        assert_int_equal(fw_zc_init(&together[i], &cfg), FW_ZC_OK);
     }
-    assert_memory_equal(&whole, &half, sizeof whole);
+    assert_int_equal(fw_zc_init(&moved[0], &cfg), FW_ZC_OK);
+    const int steps = 3000;
+    for (int i = 0; i < 2; i++) {
+        for (int n = 0; n < steps; n++) {
+            (void)fw_zc_step(&alone[i], (int32_t)lround(1000.0 + 4000.0 * sin((0.2 + 0.05 * i) * n)), 1);
+        }
+    }
+    fw_zc_t *live = &moved[0];
+    for (int n = 0; n < steps; n++) {
+        for (int i = 0; i < 2; i++) {
+            (void)fw_zc_step(&together[i], (int32_t)lround(1000.0 + 4000.0 * sin((0.2 + 0.05 * i) * n)), 1);
+        }
+        if (n == steps / 2) {
+            memcpy(&moved[1], &moved[0], sizeof moved[0]);
+            memset(&moved[0], 0xa5, sizeof moved[0]);
+            live = &moved[1];
+        }
+        (void)fw_zc_step(live, (int32_t)lround(1000.0 + 4000.0 * sin(0.2 * n)), 1);
+    }
+    assert_true(alone[0].crossings > 50u && alone[1].crossings > alone[0].crossings);
+    assert_memory_equal(&alone[0], &together[0], sizeof alone[0]);
+    assert_memory_equal(&alone[1], &together[1], sizeof alone[1]);
+    assert_memory_equal(&alone[0], &moved[1], sizeof alone[0]);
 }
 
 static void test_init_rejects_bad_configurations(void **state)
@@ -352,11 +477,15 @@ int main(void)
         cmocka_unit_test(test_frequency_steps),
         cmocka_unit_test(test_frequency_ramps),
         cmocka_unit_test(test_no_false_crossings_at_five_percent_noise),
+        cmocka_unit_test(test_follows_a_flutter_that_shrinks),
+        cmocka_unit_test(test_follows_after_a_spike),
+        cmocka_unit_test(test_follows_a_decaying_lco),
+        cmocka_unit_test(test_noise_below_the_floor_after_the_flutter_dies),
         cmocka_unit_test(test_lost_frames),
         cmocka_unit_test(test_holds_the_default_without_crossings),
         cmocka_unit_test(test_holds_the_last_estimate_when_the_signal_dies),
         cmocka_unit_test(test_out_of_band_periods_are_rejected),
-        cmocka_unit_test(test_two_half_runs_equal_one_run),
+        cmocka_unit_test(test_state_lives_in_the_struct),
         cmocka_unit_test(test_init_rejects_bad_configurations),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -17,13 +17,18 @@
 #define IFACE "vcan0"
 #define DT_US 1000
 
-static pid_t start_satctl(void)
+/* satctl on the bus with dt 1 ms, and the K3 sign option when k3_sign is not NULL */
+static pid_t start_satctl(const char *k3_sign)
 {
     const pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
-        execl(SF_BUILD_DIR "/satctl", "satctl", "--can", IFACE, "--dt-us", "1000", "--k3-sign", "positive",
-              (char *)NULL);
+        if (k3_sign != NULL) {
+            execl(SF_BUILD_DIR "/satctl", "satctl", "--can", IFACE, "--dt-us", "1000", "--k3-sign", k3_sign,
+                  (char *)NULL);
+        } else {
+            execl(SF_BUILD_DIR "/satctl", "satctl", "--can", IFACE, "--dt-us", "1000", (char *)NULL);
+        }
         _exit(127);
     }
     usleep(200000); /* let it open its socket */
@@ -87,7 +92,7 @@ static void test_lockstep_telemetry_failsafe_and_clean_stop(void **state)
 {
     (void)state;
     sf_sock_t bus = open_bus();
-    const pid_t pid = start_satctl();
+    const pid_t pid = start_satctl("positive");
     uint8_t sense_alive = 0, mode_alive = 0;
     const sf_ctrl_mode_t arm = {.mode = SF_MODE_TRACKING, .wc_fixed_mrad_s = 34558, .mu_c_milli_s = 3000,
                                 .k3_centi_rad = 10000};
@@ -153,10 +158,41 @@ static void test_lockstep_telemetry_failsafe_and_clean_stop(void **state)
     sf_sock_close(&bus);
 }
 
+/* With no --k3-sign, satctl takes only the reference wing's sign: a CTRL_MODE with K3 < 0 is refused */
+static void test_the_default_k3_sign_is_the_reference_wings(void **state)
+{
+    (void)state;
+    sf_sock_t bus = open_bus();
+    const pid_t pid = start_satctl(NULL);
+    uint8_t sense_alive = 0, mode_alive = 0;
+    sf_seq_t seq;
+    assert_int_equal(sf_seq_init(&seq, 15), SF_OK);
+    const int32_t k3s[] = {-10000, 10000};
+    const int32_t expected[] = {SF_MODE_OFF, SF_MODE_TRACKING};
+    for (int i = 0; i < 2; i++) {
+        const sf_ctrl_mode_t arm = {.mode = SF_MODE_TRACKING, .wc_fixed_mrad_s = 34558, .mu_c_milli_s = 3000,
+                                    .k3_centi_rad = k3s[i]};
+        send_msg(&bus, SF_MSG_CTRL_MODE, &arm, &mode_alive);
+        const sf_wing_sense_t sense = {.step = i, .y2_urad = 1000, .y2dot_urad_s = 0};
+        send_msg(&bus, SF_MSG_WING_SENSE, &sense, &sense_alive);
+        sf_ctrl_cmd_t cmd = {0};
+        sf_ctrl_status_t status = {0};
+        int status_frames = 0;
+        assert_int_equal(await_cmd(&bus, &seq, i, &cmd, &status, &status_frames), 0);
+        print_message("satctl (default K3 sign): CTRL_MODE TRACKING with K3 %+d/100 1/rad -> mode %d\n", k3s[i],
+                      cmd.mode);
+        assert_int_equal(cmd.mode, expected[i]);
+    }
+    double stop_s = 0.0;
+    assert_int_equal(stop_satctl(pid, &stop_s), 0);
+    sf_sock_close(&bus);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lockstep_telemetry_failsafe_and_clean_stop),
+        cmocka_unit_test(test_the_default_k3_sign_is_the_reference_wings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

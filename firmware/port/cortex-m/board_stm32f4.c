@@ -81,7 +81,7 @@ static void board_init(void)
 int main(void)
 {
     board_init();
-    g_cfg = fw_config_reference(FW_CONFIG_DT_US, FW_CONFIG_K3_ANY);
+    g_cfg = fw_config_reference(FW_CONFIG_DT_US, FW_CONFIG_K3_REFERENCE);
     if (!bxcan_init(CAN_BTR_500K, CAN_INIT_SPINS)) {
         for (;;) { /* no bus: stay silent, V is never commanded */
         }

@@ -84,7 +84,7 @@ int main(int argc, char **argv)
 {
     const char *iface = NULL;
     uint16_t dt_us = FW_CONFIG_DT_US;
-    fw_config_k3_sign_t k3_sign = FW_CONFIG_K3_ANY;
+    fw_config_k3_sign_t k3_sign = FW_CONFIG_K3_REFERENCE;
     for (int i = 1; i < argc; i++) {
         const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
         if (strcmp(argv[i], "--help") == 0) {
@@ -113,6 +113,10 @@ int main(int argc, char **argv)
     }
     if (iface == NULL) {
         return usage("--can IFACE is required");
+    }
+    if (k3_sign == FW_CONFIG_K3_ANY) {
+        fprintf(stderr, "satctl: warning: --k3-sign any accepts a K3 of either sign; with the wrong one (not the sign "
+                        "of alpha_2 K1 K2) the coupling pumps the flutter instead of absorbing it\n");
     }
     g_cfg = fw_config_reference(dt_us, k3_sign);
 
