@@ -5,16 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define AE_MAX_HW 0.4
-
-/* Hamming's right side: the modal accelerations with the loads solved on the grid moved to y. */
-static int rhs(double t, const double *y, double *ydot, void *user)
+/* Put the grid where the modal state (q, qdot) says, solve the loads with the wake frozen, and
+ * bring them back to modal forces (Eqs. 19, 20). */
+static int solve_loads(ae_t *ae, const double *q, const double *qdot, double *force)
 {
-    (void)t;
-    ae_t *ae = user;
     uvlm_t *u = ae->uvlm;
-    const size_t m = ae->m, nodes = (u->nc + 1) * (u->ns + 1);
-    const double *q = y, *qdot = y + m;
+    const size_t nodes = (u->nc + 1) * (u->ns + 1);
     transfer_displacements(ae->nodes, q, ae->ux, ae->uy, ae->uz);
     for (size_t k = 0; k < nodes; k++) {
         u->sx[k] = ae->x0[k] + ae->ux[k];
@@ -24,9 +20,50 @@ static int rhs(double t, const double *y, double *ydot, void *user)
     transfer_displacements(ae->cps, qdot, u->mvx, u->mvy, u->mvz);
     const int rc = uvlm_solve(u, ae->vinf, ae->dt);
     if (rc != 0) {
-        return rc; /* -1 singular, -2 not finite: fatal for the step */
+        return rc; /* -1 singular, -2 not finite */
     }
-    transfer_modal_forces(ae->loads, u->fx, u->fy, u->fz, ae->q_force);
+    transfer_modal_forces(ae->loads, u->fx, u->fy, u->fz, force);
+    return 0;
+}
+
+/*
+ * The modal forces at time t inside the step: the Lagrange polynomial
+ * through the last (up to three) solved nodes and the step's end node.
+ * tau = (t - t_k) / dt; the nodes sit at tau = 1 (the end), 0, -1, -2.
+ */
+static void force_at(const ae_t *ae, double t, double *force)
+{
+    const double tau = (t - ae->t_node) / ae->dt;
+    double w[AE_NODES] = {0};
+    if (ae->nodes_known >= 3) { /* cubic through tau = 1, 0, -1, -2 */
+        w[0] = (tau + 2.0) * (tau + 1.0) * tau / 6.0;
+        w[1] = -(tau + 2.0) * (tau + 1.0) * (tau - 1.0) / 2.0;
+        w[2] = (tau + 2.0) * tau * (tau - 1.0) / 2.0;
+        w[3] = -(tau + 1.0) * tau * (tau - 1.0) / 6.0;
+    } else if (ae->nodes_known == 2) { /* quadratic through 1, 0, -1 */
+        w[0] = tau * (tau + 1.0) / 2.0;
+        w[1] = 1.0 - tau * tau;
+        w[2] = tau * (tau - 1.0) / 2.0;
+    } else { /* linear through 1, 0 */
+        w[0] = tau;
+        w[1] = 1.0 - tau;
+    }
+    for (size_t j = 0; j < ae->m; j++) {
+        double f = 0.0;
+        for (size_t k = 0; k < AE_NODES; k++) {
+            f += w[k] * ae->f_node[k][j];
+        }
+        force[j] = f;
+    }
+}
+
+/* The structure's right side: Eq. (9) with the loads a known function of time over the step. */
+static int structure_rhs(double t, const double *y, double *ydot, void *user)
+{
+    ae_t *ae = user;
+    const size_t m = ae->m;
+    const double *q = y, *qdot = y + m;
+    force_at(ae, t, ae->q_force);
     const beam_t *b = ae->beam;
     for (size_t j = 0; j < m; j++) {
         ydot[j] = qdot[j];
@@ -57,8 +94,10 @@ int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **o
     ae->m = ae->beam->n_modes;
     const size_t nodes = (u->nc + 1) * (u->ns + 1), n = u->n;
     ae->block = calloc(6 * nodes + ae->m + 3 * n, sizeof *ae->block);
-    ae->hm = hm_create(2 * ae->m, rhs, ae);
-    if (ae->block == NULL || ae->hm == NULL) {
+    ae->hm = hm_create(2 * ae->m, structure_rhs, ae);
+    ae->hm_saved = hm_create(2 * ae->m, structure_rhs, ae);
+    ae->f_block = calloc((AE_NODES + 1) * ae->m + 4 * ae->m, sizeof *ae->f_block);
+    if (ae->block == NULL || ae->hm == NULL || ae->hm_saved == NULL || ae->f_block == NULL) {
         snprintf(err, err_size, "aeroelastic: out of memory");
         ae_destroy(ae);
         return -1;
@@ -71,6 +110,11 @@ int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **o
     ae->uy = p, p += nodes;
     ae->uz = p, p += nodes;
     ae->q_force = p, p += ae->m;
+    for (size_t k = 0; k < AE_NODES; k++) {
+        ae->f_node[k] = ae->f_block + k * ae->m;
+    }
+    ae->y_iter = ae->f_block + AE_NODES * ae->m;   /* 2m */
+    ae->f_solved = ae->y_iter + 2 * ae->m;         /* m */
     double *lx = p, *ly = p + n, *lz = p + 2 * n;
     memcpy(ae->x0, u->sx, nodes * sizeof *u->sx);
     memcpy(ae->y0, u->sy, nodes * sizeof *u->sy);
@@ -80,14 +124,15 @@ int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **o
     ae->vinf[1] = 0.0;
     ae->vinf[2] = speed * sin(a);
     ae->dt = u->panel_chord / speed;
-    /* Hamming's method adds its own negative damping as h w grows (-1e-5 at 0.3, -2.5e-4 at
-     * 0.4, unstable beyond ~0.6: VALIDATION.md); the step does not sub-step the structure */
-    const double hw = ae->dt * sqrt(ae->beam->omega2[ae->m - 1]);
-    if (hw > AE_MAX_HW) {
-        snprintf(err, err_size,
-                 "aeroelastic: at %.4g m/s the step %.4g s times mode %zu's %.4g rad/s is %.2f, above %.2f, where "
-                 "the integrator's own instability would show: keep fewer modes ([structure] modes) or fly faster",
-                 speed, ae->dt, ae->m, sqrt(ae->beam->omega2[ae->m - 1]), hw, AE_MAX_HW);
+    /* Hamming's method adds its own damping as h w grows (+1.6e-7 at 0.1, -1e-5 at 0.3, -2.5e-4
+     * at 0.4: VALIDATION.md): the structure takes as many sub-steps of the aerodynamic step as keep
+     * h w <= max_hw for the highest kept mode, whatever the speed */
+    const double w_top = sqrt(ae->beam->omega2[ae->m - 1]);
+    ae->substeps = (size_t)ceil(ae->dt * w_top / cfg->max_hw - 1e-9);
+    ae->substeps = (ae->substeps < 1) ? 1 : ae->substeps;
+    ae->hw = ae->dt * w_top / (double)ae->substeps;
+    if (hm_set_corrections(ae->hm, 1, 0.0) != HM_OK) {
+        snprintf(err, err_size, "aeroelastic: the integrator refused its settings");
         ae_destroy(ae);
         return -1;
     }
@@ -113,8 +158,15 @@ int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **o
         ae_destroy(ae);
         return -1;
     }
+    /* the loads on the wing at rest: the first node of the load history */
     double *y0 = calloc(2 * ae->m, sizeof *y0);
-    const int rc = (y0 == NULL) ? -1 : hm_init(ae->hm, 0.0, y0, ae->dt);
+    int rc = (y0 == NULL) ? -1 : solve_loads(ae, y0, y0 + ae->m, ae->f_node[1]);
+    if (rc == 0) {
+        memcpy(ae->f_node[0], ae->f_node[1], ae->m * sizeof(double));
+        ae->nodes_known = 1;
+        ae->t_node = 0.0;
+        rc = hm_init(ae->hm, 0.0, y0, ae->dt / (double)ae->substeps);
+    }
     free(y0);
     if (rc != 0) {
         snprintf(err, err_size, "aeroelastic: the first load evaluation failed (%d)", rc);
@@ -131,6 +183,8 @@ void ae_destroy(ae_t *ae)
         return;
     }
     hm_destroy(ae->hm);
+    hm_destroy(ae->hm_saved);
+    free(ae->f_block);
     transfer_destroy(ae->nodes);
     transfer_destroy(ae->cps);
     transfer_destroy(ae->loads);
@@ -140,15 +194,101 @@ void ae_destroy(ae_t *ae)
     free(ae);
 }
 
-int ae_step(ae_t *ae, double torque_nm_m)
+/* The end node's first guess: the polynomial through the known nodes, one step on. */
+static void extrapolate_end_node(ae_t *ae)
 {
-    ae->torque_nm_m = torque_nm_m;
-    const int rc = hm_step(ae->hm, NULL);
-    if (rc != 0) {
-        return (rc == -1) ? -1 : -2;
+    for (size_t j = 0; j < ae->m; j++) {
+        const double f0 = ae->f_node[1][j], f1 = ae->f_node[2][j], f2 = ae->f_node[3][j];
+        ae->f_node[0][j] = (ae->nodes_known >= 3)   ? 3.0 * f0 - 3.0 * f1 + f2
+                           : (ae->nodes_known == 2) ? 2.0 * f0 - f1
+                                                    : f0;
     }
-    /* the step's last evaluation was at the new state: the wake convects from there */
+}
+
+/* The structure over one aerodynamic step from the saved start, with the current end node. */
+static int advance_structure(ae_t *ae)
+{
+    if (hm_copy(ae->hm, ae->hm_saved) != HM_OK) {
+        return -2;
+    }
+    for (size_t s = 0; s < ae->substeps; s++) {
+        if (hm_step(ae->hm, NULL) != HM_OK) {
+            return -2;
+        }
+    }
+    return 0;
+}
+
+double ae_actuator_torque(const wing_config_t *cfg, double v)
+{
+    return cfg->K1 * tanh(cfg->K2 * v * v);
+}
+
+int ae_step(ae_t *ae, double v)
+{
+    const size_t m = ae->m, n = 2 * m;
+    ae->torque_nm_m = ae_actuator_torque(&ae->cfg, v);
+    extrapolate_end_node(ae);
+    if (hm_copy(ae->hm_saved, ae->hm) != HM_OK) {
+        return -2;
+    }
+    /* the paper's Section IV: move the structure with the loads, solve the loads on where it got
+     * to, and again, until the modal state stops moving; the wake stays frozen meanwhile */
+    int pass = 0;
+    double change = (double)INFINITY;
+    while (pass < ae->cfg.coupling_max_passes) {
+        int rc = advance_structure(ae);
+        const double *y = hm_state(ae->hm);
+        if (rc == 0) {
+            rc = solve_loads(ae, y, y + m, ae->f_solved);
+        }
+        if (rc != 0) {
+            hm_copy(ae->hm, ae->hm_saved); /* the state of the last good step */
+            return (rc == -1) ? -1 : -2;
+        }
+        pass++;
+        double size = 0.0;
+        change = 0.0;
+        for (size_t i = 0; i < n; i++) {
+            change = fmax(change, fabs(y[i] - ae->y_iter[i]));
+            size = fmax(size, fabs(y[i]));
+        }
+        change = (pass > 1) ? change / (1.0 + size) : (double)INFINITY;
+        memcpy(ae->y_iter, y, n * sizeof(double));
+        memcpy(ae->f_node[0], ae->f_solved, m * sizeof(double));
+        if (change <= ae->cfg.coupling_tol) {
+            break;
+        }
+    }
+    ae->stats.steps++;
+    ae->stats.passes += (unsigned long)pass;
+    ae->stats.worst_passes = (pass > ae->stats.worst_passes) ? pass : ae->stats.worst_passes;
+    if (!(change <= ae->cfg.coupling_tol)) {
+        ae->stats.unconverged++;
+    }
+    /* the end node becomes the newest known one */
+    double *oldest = ae->f_node[AE_NODES - 1];
+    for (size_t k = AE_NODES - 1; k > 0; k--) {
+        ae->f_node[k] = ae->f_node[k - 1];
+    }
+    ae->f_node[0] = oldest;
+    memcpy(ae->f_node[0], ae->f_node[1], m * sizeof(double));
+    ae->nodes_known = (ae->nodes_known < AE_NODES - 1) ? ae->nodes_known + 1 : AE_NODES - 1;
+    ae->t_node += ae->dt;
+    /* the last solution was at the final state: the wake convects from there */
     return uvlm_advance(ae->uvlm, ae->vinf, ae->dt);
+}
+
+int ae_disturb(ae_t *ae, size_t mode, double dq)
+{
+    if (mode >= ae->m || !isfinite(dq)) {
+        return -1;
+    }
+    double *y = ae->y_iter; /* free between steps */
+    memcpy(y, hm_state(ae->hm), 2 * ae->m * sizeof(double));
+    y[mode] += dq;
+    /* a jump in the state breaks the multistep history: restart it (Runge-Kutta) from here */
+    return (hm_init(ae->hm, hm_time(ae->hm), y, ae->dt / (double)ae->substeps) == HM_OK) ? 0 : -1;
 }
 
 const double *ae_q(const ae_t *ae)

@@ -7,19 +7,27 @@
  * with F_A the vortex-lattice loads on the deformed grid brought back by
  * Eq. (20) and F_C the actuator's uniform torque (Eqs. 10, 14: its modal
  * acceleration is torque_gain_j times the torque).  The modal state is
- * advanced by Hamming's predictor-corrector; every evaluation of the right
- * side moves the grid to the state it is asked about (Eq. 19: positions
- * from q, control-point velocities from qdot) and solves the loads there
- * with the wake frozen (uvlm_solve); after the step the wake convects and
+ * advanced by Hamming's predictor-corrector on sub-steps of the aerodynamic
+ * step (below); each load solution moves the grid to the modal state (Eq.
+ * 19: positions from q, control-point velocities from qdot) and solves the
+ * loads there with the wake frozen (uvlm_solve); after the step the wake convects and
  * sheds (uvlm_advance).  The run starts from the undeformed wing and an
  * impulsive start: the wing finds its deflected equilibrium, or flutters
  * about it.
  *
  * The time step is the UVLM's: wake panel length = chordwise panel length,
- * dt = panel chord / speed.  The structure is not sub-stepped, so dt times
- * the highest kept modal frequency must stay at or below 0.4 (where
- * Hamming's own damping is -2.5e-4, against aerodynamic damping of order
- * 1e-2); ae_create refuses a speed that breaks that, and says why.
+ * dt = panel chord / speed.  Within it the structure takes as many
+ * Hamming sub-steps as keep h w <= [coupling] max_hw (0.2) for the highest
+ * kept mode, whatever the speed (VALIDATION.md: Hamming's own damping is
+ * +1.6e-7 at 0.1, -1e-5 at 0.3, -2.5e-4 at 0.4).  Over the step the modal
+ * loads are the cubic through the last three solutions and the one at the
+ * step's end (interpolated, not held: a held load lags the motion by half a
+ * step, a phase error of the order of the aerodynamic damping near onset).
+ * The step iterates (Section IV): structure over the step, loads solved on
+ * where it got to (wake frozen), the end node replaced, again, until the
+ * modal state moves by less than [coupling] tol relative (or max_passes
+ * solutions); ae->stats says how many it took.  Then the wake convects and
+ * sheds from the final shape.
  */
 #ifndef AEROELASTIC_H
 #define AEROELASTIC_H
@@ -33,6 +41,15 @@
 #include "uvlm.h"
 #include "wing_config.h"
 
+#define AE_NODES 4
+
+/* The iteration's record since ae_create. */
+typedef struct {
+    unsigned long steps, passes;   /* mean passes = passes / steps */
+    int worst_passes;
+    unsigned long unconverged;     /* steps that ended on max_passes above tol */
+} ae_stats_t;
+
 typedef struct {
     wing_config_t cfg;
     beam_t *beam;
@@ -42,6 +59,16 @@ typedef struct {
     transfer_t *cps;          /* control points: their velocities enter the no-penetration condition */
     transfer_t *loads;        /* rings' bound-segment midpoints: where the panel forces act */
     size_t m;                 /* modes */
+    hm_t *hm_saved;           /* the structure at the step's start, for each pass */
+    size_t substeps;          /* structural steps per aerodynamic step */
+    double hw;                /* their h times the highest kept modal frequency */
+    double *f_node[AE_NODES]; /* modal loads at t_k + dt (the end node, iterated), t_k, t_k - dt, t_k - 2 dt */
+    size_t nodes_known;       /* solved nodes at t_k and before, 1..3 */
+    double t_node;            /* t_k */
+    double *f_solved;         /* scratch: the latest load solution */
+    double *y_iter;           /* the modal state after the previous pass */
+    double *f_block;
+    ae_stats_t stats;
     double vinf[3], dt;
     double torque_nm_m;       /* the actuator's torque per unit span during the step */
     double *x0, *y0, *z0;     /* surface nodes at rest */
@@ -57,13 +84,24 @@ typedef struct {
 int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **out, char *err, size_t err_size);
 void ae_destroy(ae_t *ae);
 
+/* The actuator, Eq. (10): T = K1 tanh(K2 V^2) [N m/m, nose-up], for cfg's [actuator] K1, K2. */
+double ae_actuator_torque(const wing_config_t *cfg, double v);
+
 /*
- * One step of dt with the actuator's torque held at torque_nm_m [N m/m,
- * nose-up].  0; -1 when the influence matrix is singular; -2 when the
- * state is no longer finite (diverged); the state is then that of the
- * last good step.
+ * One step of dt with the actuator's voltage v held over it (the seam to a
+ * controller: V in, the modal state out, once a step); its torque, Eq. (10),
+ * acts uniformly along the elastic axis (Eq. 14).  0; -1 when the influence
+ * matrix is singular; -2 when the state is no longer finite (diverged); the
+ * state is then that of the last good step.
  */
-int ae_step(ae_t *ae, double torque_nm_m);
+int ae_step(ae_t *ae, double v);
+
+/*
+ * Add dq to modal coordinate `mode` (a kick: metres of tip deflection or
+ * radians of tip twist, the modes' scaling) and restart the multistep
+ * history there.  0, or -1 for a mode out of range or a non-finite dq.
+ */
+int ae_disturb(ae_t *ae, size_t mode, double dq);
 
 /* Modal coordinates q (m values) and their rates, after the last step. */
 const double *ae_q(const ae_t *ae);

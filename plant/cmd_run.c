@@ -77,7 +77,7 @@ int cmd_run(int argc, char **argv)
     rc = CLI_EXIT_OK;
     long done = 0;
     for (long k = 1; k <= steps; k++) {
-        const int st = ae_step(ae, 0.0);
+        const int st = ae_step(ae, 0.0); /* no controller yet: V = 0 */
         if (st != 0) {
             fprintf(stderr, "wingsim run: step %ld (t = %.4f s): %s\n", k, ae_time(ae),
                     st == -1 ? "the influence matrix is singular" : "the modal state or the wake is no longer finite");
@@ -90,6 +90,11 @@ int cmd_run(int argc, char **argv)
     }
     fclose(history);
     fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s: %s\n", done, ae->dt, speed, path);
+    fprintf(stderr,
+            "wingsim run: structure %zu sub-steps a step (h w %.3f); load solutions a step: mean %.2f, worst %d, "
+            "%lu steps ended unconverged at tol %.1e\n",
+            ae->substeps, ae->hw, ae->stats.steps ? (double)ae->stats.passes / (double)ae->stats.steps : 0.0,
+            ae->stats.worst_passes, ae->stats.unconverged, ae->cfg.coupling_tol);
     printf("step,t_s");
     for (size_t j = 0; j < ae->m; j++) {
         printf(",y%zu", j + 1);

@@ -219,6 +219,29 @@ int hm_step(hm_t *hm, double *y_out)
     return HM_OK;
 }
 
+int hm_copy(hm_t *dst, const hm_t *src)
+{
+    if (dst == NULL || src == NULL || dst->n != src->n || dst->f != src->f || dst->user != src->user) {
+        return HM_ERR_ARG;
+    }
+    memcpy(dst->block, src->block, (size_t)HM_ARRAYS * src->n * sizeof(double));
+    /* the history's rotating pointers land on the same slots of dst's own block */
+    for (size_t k = 0; k < HM_HISTORY; k++) {
+        dst->y[k] = dst->block + (src->y[k] - src->block);
+    }
+    for (size_t k = 0; k < HM_HISTORY - 1; k++) {
+        dst->fy[k] = dst->block + (src->fy[k] - src->block);
+    }
+    dst->t = src->t;
+    dst->h = src->h;
+    dst->started = src->started;
+    dst->steps = src->steps;
+    dst->max_passes = src->max_passes;
+    dst->passes = src->passes;
+    dst->tol = src->tol;
+    return HM_OK;
+}
+
 double hm_time(const hm_t *hm)
 {
     return hm->t;

@@ -60,6 +60,14 @@ int hm_set_corrections(hm_t *hm, int max_passes, double tol);
  */
 int hm_step(hm_t *hm, double *y_out);
 
+/*
+ * Make dst what src is (state, history, step, settings), for a step that is
+ * re-run from a saved point (the coupled wing's iteration).  Both must have
+ * been created for the same n and system; HM_ERR_ARG otherwise.  No
+ * allocation.
+ */
+int hm_copy(hm_t *dst, const hm_t *src);
+
 double hm_time(const hm_t *hm);
 const double *hm_state(const hm_t *hm);
 /* Corrector passes the last step took (0 for a Runge-Kutta step). */

@@ -73,13 +73,16 @@ static const cfg_key_t keys[] = {
     {"aero", "spacing", KEY_SPACING, F(cosine_spacing), 0, 1, false, false, 0, ""},
     {"flight", "speed", KEY_DOUBLE, F(speed), 0, 1000, false, false, 0, "m/s"},
     {"flight", "alpha_deg", KEY_DOUBLE, F(alpha_deg), -45, 45, false, false, 0, "deg"},
+    {"coupling", "max_hw", KEY_DOUBLE, F(max_hw), 0, 0.4, true, false, 0.2, "rad"},
+    {"coupling", "tol", KEY_DOUBLE, F(coupling_tol), 0, 1e-2, false, false, 1e-6, ""},
+    {"coupling", "max_passes", KEY_INT, F(coupling_max_passes), 1, 50, false, false, 12, ""},
     {"actuator", "K1", KEY_DOUBLE, F(K1), -1e7, 1e7, false, false, 0, "N m/m"},
     {"actuator", "K2", KEY_DOUBLE, F(K2), 0, 1e7, false, false, 0, "1/V^2"},
 };
 #undef F
 #define N_KEYS (sizeof keys / sizeof keys[0])
 
-static const char *const sections[] = {"planform", "structure", "aero", "flight", "actuator"};
+static const char *const sections[] = {"planform", "structure", "aero", "flight", "coupling", "actuator"};
 #define N_SECTIONS (sizeof sections / sizeof sections[0])
 
 typedef struct {

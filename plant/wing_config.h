@@ -63,6 +63,11 @@ typedef struct {
     double speed;                 /* m/s */
     double alpha_deg;             /* root angle of attack */
 
+    /* [coupling] the coupled step (aeroelastic.h) */
+    double max_hw;                /* largest structural sub-step times the highest kept modal frequency */
+    double coupling_tol;          /* the iteration stops when the modal state moves by less (relative) */
+    int coupling_max_passes;      /* and after this many load solutions at most */
+
     /* [actuator] T = K1 tanh(K2 V^2) */
     double K1;                    /* N m per m of span */
     double K2;                    /* 1/V^2 */

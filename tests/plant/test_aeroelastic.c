@@ -42,17 +42,107 @@ static void test_impulsive_start_bends_the_wing_up(void **state)
     ae_destroy(b);
 }
 
-static void test_a_step_too_long_for_the_highest_mode_is_refused(void **state)
+/*
+ * The structure's integration alone (rho ~ 0: no loads to speak of): every
+ * kept mode, kicked, keeps its energy to 1e-4 in amplitude per cycle of its
+ * own, with 2, 3 and 4 modes, at the lowest and highest speeds of the
+ * flutter searches (the paper's wing 30..80 m/s, Goland 120..200 m/s).  At
+ * 30 m/s the paper's wing's step times its mode 3 is 0.69: one step a step
+ * would fake flutter (VALIDATION.md); the sub-steps keep h w <= 0.2.
+ */
+static void test_every_kept_mode_keeps_its_energy(void **state)
+{
+    (void)state;
+    const char *configs[] = {"hale.ini", "goland.ini"};
+    const double speeds[2][2] = {{30.0, 80.0}, {120.0, 200.0}};
+    for (size_t c = 0; c < 2; c++) {
+        for (int modes = 2; modes <= 4; modes++) {
+            for (size_t v = 0; v < 2; v++) {
+                wing_config_t cfg;
+                char err[1024], path[512];
+                snprintf(path, sizeof path, "%s/plant/configs/%s", SF_SOURCE_DIR, configs[c]);
+                assert_int_equal(wing_config_load(path, &cfg, err, sizeof err), 0);
+                cfg.modes = modes;
+                cfg.rho = 1e-9;
+                cfg.chordwise_panels = 2;
+                cfg.spanwise_panels = 6;
+                cfg.wake_chords = 1.0;
+                ae_t *ae;
+                assert_int_equal(ae_create(&cfg, speeds[c][v], 0.0, &ae, err, sizeof err), 0);
+                for (size_t j = 0; j < ae->m; j++) {
+                    assert_int_equal(ae_disturb(ae, j, 1e-3), 0);
+                }
+                double e0[4], e1[4];
+                const double *w2 = ae->beam->omega2;
+                for (size_t j = 0; j < ae->m; j++) {
+                    e0[j] = ae_qdot(ae)[j] * ae_qdot(ae)[j] + w2[j] * ae_q(ae)[j] * ae_q(ae)[j];
+                }
+                /* four cycles of the slowest mode */
+                const long steps = lround(4.0 * 2.0 * M_PI / sqrt(w2[0]) / ae->dt);
+                for (long k = 0; k < steps; k++) {
+                    assert_int_equal(ae_step(ae, 0.0), 0);
+                }
+                double worst = 0.0;
+                for (size_t j = 0; j < ae->m; j++) {
+                    e1[j] = ae_qdot(ae)[j] * ae_qdot(ae)[j] + w2[j] * ae_q(ae)[j] * ae_q(ae)[j];
+                    const double cycles = ae_time(ae) * sqrt(w2[j]) / (2.0 * M_PI);
+                    worst = fmax(worst, fabs(pow(e1[j] / e0[j], 0.5 / cycles) - 1.0));
+                }
+                print_message("aeroelastic: %s, %d modes at %.0f m/s: %zu sub-steps (h w %.3f); worst amplitude "
+                              "change per cycle %.1e\n",
+                              configs[c], modes, speeds[c][v], ae->substeps, ae->hw, worst);
+                assert_true(ae->hw <= 0.2);
+                assert_true(worst <= 1e-4);
+                ae_destroy(ae);
+            }
+        }
+    }
+}
+
+/*
+ * The actuator in the loop (Eqs. 10, 14): with no air, a voltage held from
+ * rest makes each mode oscillate about its static answer
+ * torque_gain_j K1 tanh(K2 V^2) / omega_j^2 (the midpoint of its swing),
+ * even in V, zero at V = 0.
+ */
+static void test_the_actuator_torque_reaches_the_modes(void **state)
 {
     (void)state;
     wing_config_t cfg;
     char err[1024];
     assert_int_equal(wing_config_load(SF_SOURCE_DIR "/plant/configs/hale.ini", &cfg, err, sizeof err), 0);
-    ae_t *a = NULL;
-    /* 30 m/s: dt 8 ms, mode 3 at 86 rad/s: h w = 0.69, where the integrator goes unstable */
-    assert_int_equal(ae_create(&cfg, 30.0, 0.0, &a, err, sizeof err), -1);
-    assert_null(a);
-    assert_non_null(strstr(err, "fewer modes"));
+    cfg.rho = 1e-9;
+    cfg.chordwise_panels = 2;
+    cfg.spanwise_panels = 6;
+    cfg.wake_chords = 1.0;
+    cfg.K1 = 300.0;
+    cfg.K2 = 0.5;
+    assert_double_near(ae_actuator_torque(&cfg, 0.0), 0.0, 0.0);
+    assert_double_near(ae_actuator_torque(&cfg, -1.3), ae_actuator_torque(&cfg, 1.3), 0.0);
+    assert_double_near(ae_actuator_torque(&cfg, 1.3), 300.0 * tanh(0.5 * 1.69), 1e-12);
+    const double volts[] = {0.0, 1.3, -2.0};
+    for (size_t i = 0; i < 3; i++) {
+        ae_t *ae;
+        assert_int_equal(ae_create(&cfg, 65.0, 0.0, &ae, err, sizeof err), 0);
+        double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
+        const long steps = lround(2.0 * 2.0 * M_PI / sqrt(ae->beam->omega2[0]) / ae->dt);
+        for (long k = 0; k < steps; k++) {
+            assert_int_equal(ae_step(ae, volts[i]), 0);
+            for (size_t j = 0; j < 3; j++) {
+                lo[j] = fmin(lo[j], ae_q(ae)[j]);
+                hi[j] = fmax(hi[j], ae_q(ae)[j]);
+            }
+        }
+        const double torque = 300.0 * tanh(0.5 * volts[i] * volts[i]);
+        for (size_t j = 0; j < 3; j++) {
+            const double expected = ae->beam->torque_gain[j] * torque / ae->beam->omega2[j];
+            print_message("aeroelastic: V %+.1f, T %.1f N m/m: mode %zu swings about %.4e, static answer %.4e\n",
+                          volts[i], torque, j + 1, 0.5 * (lo[j] + hi[j]), expected);
+            assert_double_near(0.5 * (lo[j] + hi[j]), expected, 1e-3 * fabs(ae->beam->torque_gain[1] * 300.0 /
+                                                                             ae->beam->omega2[j]) + 1e-12);
+        }
+        ae_destroy(ae);
+    }
 }
 
 static void test_bad_configuration_is_reported(void **state)
@@ -73,7 +163,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_impulsive_start_bends_the_wing_up),
-        cmocka_unit_test(test_a_step_too_long_for_the_highest_mode_is_refused),
+        cmocka_unit_test(test_every_kept_mode_keeps_its_energy),
+        cmocka_unit_test(test_the_actuator_torque_reaches_the_modes),
         cmocka_unit_test(test_bad_configuration_is_reported),
     };
     return cmocka_run_group_tests_name("plant/aeroelastic", tests, NULL, NULL);

@@ -179,6 +179,42 @@ static void test_two_half_runs_equal_one_run(void **state)
     hm_destroy(b);
 }
 
+/*
+ * A step re-run from a copy (the coupled wing's iteration): the copy, taken
+ * at step 7 (inside the multistep history), steps as the original does,
+ * bit for bit, and after the original has moved on it can be put back.
+ */
+static void test_copy_restores_state_and_history(void **state)
+{
+    (void)state;
+    double w = 2.0;
+    hm_t *a = hm_create(2, oscillator, &w), *saved = hm_create(2, oscillator, &w);
+    const double y0[2] = {0.3, -0.1};
+    assert_int_equal(hm_init(a, 0.0, y0, 0.05), HM_OK);
+    for (int k = 0; k < 7; k++) {
+        assert_int_equal(hm_step(a, NULL), HM_OK);
+    }
+    assert_int_equal(hm_copy(saved, a), HM_OK);
+    double first[2], again[2];
+    for (int k = 0; k < 20; k++) {
+        assert_int_equal(hm_step(a, first), HM_OK);
+    }
+    assert_int_equal(hm_copy(a, saved), HM_OK);
+    assert_double_near(hm_time(a), 7 * 0.05, 1e-12);
+    for (int k = 0; k < 20; k++) {
+        assert_int_equal(hm_step(a, again), HM_OK);
+    }
+    assert_memory_equal(first, again, sizeof first);
+    double other_w = 3.0;
+    hm_t *other = hm_create(2, oscillator, &other_w), *bigger = hm_create(3, oscillator, &w);
+    assert_int_equal(hm_copy(other, a), HM_ERR_ARG); /* another system */
+    assert_int_equal(hm_copy(bigger, a), HM_ERR_ARG);
+    hm_destroy(a);
+    hm_destroy(saved);
+    hm_destroy(other);
+    hm_destroy(bigger);
+}
+
 static void test_bad_arguments(void **state)
 {
     (void)state;
@@ -208,6 +244,7 @@ int main(void)
         cmocka_unit_test(test_callback_failure_leaves_the_state),
         cmocka_unit_test(test_non_finite_step_is_refused),
         cmocka_unit_test(test_two_half_runs_equal_one_run),
+        cmocka_unit_test(test_copy_restores_state_and_history),
         cmocka_unit_test(test_bad_arguments),
     };
     return cmocka_run_group_tests_name("plant/hamming", tests, NULL, NULL);
