@@ -13,7 +13,8 @@ TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_
 TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
                tests/plant/test_uvlm tests/plant/test_wingsim tests/plant/test_hamming tests/plant/test_transfer \
                tests/plant/test_aeroelastic
-TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app
+TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \
+               tests/firmware/test_board_clock
 TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl
 
 TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_FW:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%)
@@ -50,6 +51,7 @@ $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CPPFLAGS += 
 # Test code may use the whole C library and doubles freely.
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CFLAGS += -D_GNU_SOURCE
 $(BUILD)/tests/firmware/%.o $(BUILD)/san/tests/firmware/%.o: CPPFLAGS += -Ifirmware/core
+$(BUILD)/tests/firmware/test_board_clock.o $(BUILD)/san/tests/firmware/test_board_clock.o: CPPFLAGS += -Ifirmware/port/cortex-m
 $(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant
 $(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CFLAGS += $(PLANT_CFLAGS)
 

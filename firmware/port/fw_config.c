@@ -2,14 +2,14 @@
 
 #define FW_CONFIG_K3_LIMIT 32767
 
-fw_app_cfg_t fw_config_reference(uint16_t dt_us, fw_config_k3_sign_t k3_sign)
+void fw_config_reference(uint16_t dt_us, fw_config_k3_sign_t k3_sign, fw_app_cfg_t *cfg)
 {
     /* K3 = 100 1/rad, mu_c = 3 1/s suppress a 20 mrad LCO to ~3 mrad on the
      * mode model of tests/firmware/test_fw_ctl.c.  The reference wing flutters
      * at 4.8-4.9 Hz (plant/README.md), so the default and FIXED frequency
      * are wc = pi * 4.9 Hz; the band 2..30 Hz leaves room either side. */
     const int32_t k3_default = (k3_sign == FW_CONFIG_K3_NEGATIVE) ? INT32_C(-10000) : INT32_C(10000);
-    const fw_app_cfg_t cfg = {
+    *cfg = (fw_app_cfg_t){
         .ctl = {
             .tracker = {.dt_us = dt_us, .f_min_mhz = 2000, .f_max_mhz = 30000, .f_default_mhz = 4900,
                         .hyst_min_urad = 100, .hyst_shift = 2},
@@ -28,5 +28,4 @@ fw_app_cfg_t fw_config_reference(uint16_t dt_us, fw_config_k3_sign_t k3_sign)
         .sense_max_delta = 3,
         .telemetry_us = 100000,
     };
-    return cfg;
 }

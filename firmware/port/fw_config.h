@@ -26,7 +26,11 @@ typedef enum {
  * a K3 of the wrong sign pumps the flutter (firmware/README.md). */
 #define FW_CONFIG_K3_REFERENCE FW_CONFIG_K3_POSITIVE
 
-/* The reference configuration at sample period dt_us (100..65535) with the given K3 sign. */
-fw_app_cfg_t fw_config_reference(uint16_t dt_us, fw_config_k3_sign_t k3_sign);
+/*
+ * The reference configuration at sample period dt_us (100..65535) with the
+ * given K3 sign, written into *cfg (no struct-sized temporary on the stack:
+ * a board's stack budget is 512 B).
+ */
+void fw_config_reference(uint16_t dt_us, fw_config_k3_sign_t k3_sign, fw_app_cfg_t *cfg);
 
 #endif

@@ -42,6 +42,7 @@ int fw_main_run(fw_app_t *app, fw_main_counts_t *counts)
             send_all(&tx, counts);
             next_poll_us = after_us + FW_MAIN_POLL_US;
         }
+        fw_port_loop_alive();
     }
     return 0;
 }

@@ -4,7 +4,7 @@
  *   port/linux/     a Linux process on a SocketCAN interface (build/satctl)
  *   port/cortex-m/  an STM32F405 with its bxCAN peripheral (build/arm/satctl.elf)
  *   port/template/  compiles and does nothing: the contract, to copy from
- * fw_main.c runs the firmware on top of these five functions.
+ * fw_main.c runs the firmware on top of these six functions.
  */
 #ifndef FW_PORT_H
 #define FW_PORT_H
@@ -35,5 +35,12 @@ uint32_t fw_port_now_us(void);
 
 /* true once the firmware should stop (SIGINT/SIGTERM on Linux; never on a board). */
 bool fw_port_stop_requested(void);
+
+/*
+ * The loop made a full turn (it received or timed out, and polled when the
+ * poll was due): a board feeds its watchdog here and only here, so a loop
+ * that stops turning resets the board.  Nothing to do on Linux.
+ */
+void fw_port_loop_alive(void);
 
 #endif

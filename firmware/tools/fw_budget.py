@@ -4,11 +4,11 @@
 usage: fw_budget.py ELF SIZE_TOOL OBJDUMP FLASH_MAX RAM_MAX STACK_MAX CI_FILE...
 
 Flash is every allocated section loaded from flash (text, rodata, vectors,
-the .data image); RAM is .data + .bss (the stack is not in them: it grows
+the .data image); RAM is .data + .bss + .noinit (the stack is not in them: it grows
 down from the top of SRAM).  The worst-case stack is the deepest call path
 from Reset_Handler in GCC's -fcallgraph-info=su graphs, plus the deepest
-exception handler path stacked on top of it (with the 32-byte exception
-frame the core pushes).  A function with dynamic stack use, a cycle
+interrupt handler path stacked on top of it and the HardFault handler on
+top of that (each with the 32-byte exception frame the core pushes).  A function with dynamic stack use, a cycle
 (recursion) or an indirect call makes the check fail: the bound would not be
 a bound.  Library functions without a graph (libgcc's 64-bit division,
 newlib's memset and memcpy) are measured from the image's disassembly:
@@ -20,7 +20,9 @@ import subprocess
 import sys
 
 EXCEPTION_FRAME_BYTES = 32
-HANDLERS = ("SysTick_Handler", "Default_Handler")
+# Interrupts share one priority (no nesting among them); HardFault can preempt any of them.
+HANDLERS = ("SysTick_Handler", "Default_Handler", "CAN1_TX_IRQHandler", "CAN1_RX0_IRQHandler")
+FAULT_HANDLERS = ("HardFault_Handler",)
 
 
 def sections(size_tool, elf):
@@ -110,21 +112,24 @@ def main(argv):
     flash_max, ram_max, stack_max = int(argv[4]), int(argv[5]), int(argv[6])
     sizes = sections(size_tool, elf)
     flash = sum(sizes.get(s, 0) for s in (".isr_vector", ".text", ".ARM.exidx", ".data"))
-    ram = sizes.get(".data", 0) + sizes.get(".bss", 0)
+    ram = sizes.get(".data", 0) + sizes.get(".bss", 0) + sizes.get(".noinit", 0)
     frames, edges, problems = call_graph(argv[7:])
     lib_frames, lib_edges = library_graph(objdump, elf)
     library = set()
     try:
         main_depth, main_path = deepest("Reset_Handler", frames, edges, [], library, lib_frames, lib_edges)
         isr_depth, isr_path = max(deepest(h, frames, edges, [], library, lib_frames, lib_edges) for h in HANDLERS)
+        fault_depth, fault_path = max(deepest(h, frames, edges, [], library, lib_frames, lib_edges)
+                                      for h in FAULT_HANDLERS)
     except ValueError as e:
         problems.append(str(e))
-        main_depth, main_path, isr_depth, isr_path = 0, [], 0, []
-    stack = main_depth + EXCEPTION_FRAME_BYTES + isr_depth
+        main_depth, main_path, isr_depth, isr_path, fault_depth, fault_path = 0, [], 0, [], 0, []
+    stack = main_depth + EXCEPTION_FRAME_BYTES + isr_depth + EXCEPTION_FRAME_BYTES + fault_depth
     print(f"firmware: {elf}: flash {flash} B (budget {flash_max}), RAM {ram} B data+bss (budget {ram_max}), "
           f"worst-case stack {stack} B (budget {stack_max})")
     print(f"firmware: deepest path {main_depth} B: {' -> '.join(main_path)}")
-    print(f"firmware: + exception frame {EXCEPTION_FRAME_BYTES} B + {' -> '.join(isr_path)} {isr_depth} B")
+    print(f"firmware: + exception frame {EXCEPTION_FRAME_BYTES} B + {' -> '.join(isr_path)} {isr_depth} B"
+          f" + exception frame {EXCEPTION_FRAME_BYTES} B + {' -> '.join(fault_path)} {fault_depth} B")
     if library:
         print("firmware: library frames from the disassembly: " +
               ", ".join(f"{n} {lib_frames[n]} B" for n in sorted(library)))

@@ -1,8 +1,20 @@
 #include "bxcan.h"
 
+#include <stdatomic.h>
+
 #include "stm32f4_regs.h"
 
 #define BXCAN_MAILBOXES 3u
+
+static struct {
+    sf_frame_t ring[BXCAN_RX_RING];
+    volatile uint8_t head;         /* written by the RX ISR only */
+    volatile uint8_t tail;         /* written by bxcan_recv only */
+    sf_frame_t queue[BXCAN_TX_QUEUE];
+    bool queued[BXCAN_TX_QUEUE];
+    uint32_t urgent_id;
+    volatile bxcan_counts_t counts;
+} g_can;
 
 static uint32_t bytes_to_word(const uint8_t *b)
 {
@@ -17,8 +29,16 @@ static void word_to_bytes(uint32_t w, uint8_t *b)
     b[3] = (uint8_t)(w >> 24);
 }
 
-bool bxcan_init(uint32_t btr, uint32_t spins)
+static void count(volatile uint32_t *counter)
 {
+    if (*counter < UINT32_MAX) {
+        *counter = *counter + 1u;
+    }
+}
+
+bool bxcan_init(uint32_t btr, uint32_t urgent_id, uint32_t spins)
+{
+    g_can.urgent_id = urgent_id;
     CAN_MCR = (CAN_MCR & ~CAN_MCR_SLEEP) | CAN_MCR_INRQ;
     uint32_t left = spins;
     while ((CAN_MSR & CAN_MSR_INAK) == 0u && left > 0u) {
@@ -27,8 +47,8 @@ bool bxcan_init(uint32_t btr, uint32_t spins)
     if ((CAN_MSR & CAN_MSR_INAK) == 0u) {
         return false;
     }
-    /* automatic bus-off recovery; transmit in request order, not by ID */
-    CAN_MCR |= CAN_MCR_ABOM | CAN_MCR_TXFP;
+    /* automatic bus-off recovery; mailboxes leave in identifier order (TXFP clear) */
+    CAN_MCR = (CAN_MCR | CAN_MCR_ABOM) & ~CAN_MCR_TXFP;
     CAN_BTR = btr;
     /* filter bank 0: one 32-bit mask filter with mask 0, i.e. everything, to FIFO 0 */
     CAN_FMR |= CAN_FMR_FINIT;
@@ -45,50 +65,137 @@ bool bxcan_init(uint32_t btr, uint32_t spins)
     while ((CAN_MSR & CAN_MSR_INAK) != 0u && left > 0u) {
         left--;
     }
-    return (CAN_MSR & CAN_MSR_INAK) == 0u;
+    if ((CAN_MSR & CAN_MSR_INAK) != 0u) {
+        return false;
+    }
+    CAN_IER = CAN_IER_TMEIE | CAN_IER_FMPIE0 | CAN_IER_FOVIE0;
+    NVIC_ISER0 = (1u << IRQ_CAN1_TX) | (1u << IRQ_CAN1_RX0);
+    return true;
 }
 
-bool bxcan_send(const sf_frame_t *frame, bxcan_counts_t *counts)
+static uint32_t free_mailboxes(void)
 {
+    const uint32_t tsr = CAN_TSR;
+    uint32_t free = 0u;
     for (uint32_t box = 0u; box < BXCAN_MAILBOXES; box++) {
-        if ((CAN_TSR & (1u << (CAN_TSR_TME_SHIFT + box))) != 0u) {
+        free += (tsr >> (CAN_TSR_TME_SHIFT + box)) & 1u;
+    }
+    return free;
+}
+
+static void load_mailbox(const sf_frame_t *frame)
+{
+    const uint32_t tsr = CAN_TSR;
+    for (uint32_t box = 0u; box < BXCAN_MAILBOXES; box++) {
+        if ((tsr & (1u << (CAN_TSR_TME_SHIFT + box))) != 0u) {
             CAN_TDTR(box) = frame->dlc & 0xFu;
             CAN_TDLR(box) = bytes_to_word(&frame->data[0]);
             CAN_TDHR(box) = bytes_to_word(&frame->data[4]);
             CAN_TIR(box) = ((frame->id & 0x7FFu) << CAN_ID_SHIFT) | CAN_TIR_TXRQ;
-            return true;
+            return;
         }
     }
-    if (counts->tx_full < UINT32_MAX) {
-        counts->tx_full++;
-    }
-    return false;
 }
 
-bool bxcan_recv(sf_frame_t *frame, bxcan_counts_t *counts)
+/* Queued frames into free mailboxes, lowest identifier first; the last free one only for urgent frames. */
+static void refill(void)
+{
+    for (uint32_t round = 0u; round < BXCAN_MAILBOXES; round++) {
+        const uint32_t free = free_mailboxes();
+        uint32_t best = BXCAN_TX_QUEUE;
+        for (uint32_t i = 0u; i < BXCAN_TX_QUEUE; i++) {
+            if (g_can.queued[i] && (best == BXCAN_TX_QUEUE || g_can.queue[i].id < g_can.queue[best].id)) {
+                best = i;
+            }
+        }
+        if (free == 0u || best == BXCAN_TX_QUEUE || (free == 1u && g_can.queue[best].id > g_can.urgent_id)) {
+            return;
+        }
+        load_mailbox(&g_can.queue[best]);
+        g_can.queued[best] = false;
+    }
+}
+
+bool bxcan_send(const sf_frame_t *frame)
+{
+    NVIC_ICER0 = 1u << IRQ_CAN1_TX; /* the queue is the TX ISR's too */
+    bool taken = false;
+    for (uint32_t i = 0u; i < BXCAN_TX_QUEUE && !taken; i++) {
+        if (!g_can.queued[i]) {
+            g_can.queue[i] = *frame;
+            g_can.queued[i] = true;
+            taken = true;
+        }
+    }
+    if (!taken) {
+        count(&g_can.counts.tx_queue_full);
+    }
+    refill();
+    NVIC_ISER0 = 1u << IRQ_CAN1_TX;
+    return taken;
+}
+
+void CAN1_TX_IRQHandler(void)
+{
+    CAN_TSR = CAN_TSR_RQCP_ALL; /* write 1 to clear the request-completed flags */
+    refill();
+}
+
+void CAN1_RX0_IRQHandler(void)
 {
     if ((CAN_RF0R & CAN_RF0R_FOVR0) != 0u) {
         CAN_RF0R = CAN_RF0R_FOVR0; /* write 1 to clear */
-        if (counts->rx_overruns < UINT32_MAX) {
-            counts->rx_overruns++;
+        count(&g_can.counts.rx_overruns);
+    }
+    for (uint32_t slot = 0u; slot < 3u && (CAN_RF0R & CAN_RF0R_FMP0) != 0u; slot++) { /* the FIFO holds 3 */
+        const uint32_t rir = CAN_RI0R;
+        const uint32_t dlc = CAN_RDT0R & 0xFu;
+        const uint32_t low = CAN_RDL0R, high = CAN_RDH0R;
+        CAN_RF0R = CAN_RF0R_RFOM0; /* release the FIFO slot */
+        const uint8_t head = g_can.head;
+        const uint8_t next = (uint8_t)((head + 1u) & (BXCAN_RX_RING - 1u));
+        if ((rir & (CAN_RIR_IDE | CAN_RIR_RTR)) != 0u) {
+            count(&g_can.counts.rx_ignored);
+        } else if (next == g_can.tail) {
+            count(&g_can.counts.rx_ring_full);
+        } else {
+            sf_frame_t *frame = &g_can.ring[head];
+            frame->id = rir >> CAN_ID_SHIFT;
+            frame->dlc = (uint8_t)((dlc > SF_DLC) ? SF_DLC : dlc);
+            word_to_bytes(low, &frame->data[0]);
+            word_to_bytes(high, &frame->data[4]);
+            atomic_signal_fence(memory_order_release); /* the frame is written before it is published */
+            g_can.head = next;
         }
     }
-    if ((CAN_RF0R & CAN_RF0R_FMP0) == 0u) {
+}
+
+bool bxcan_recv(sf_frame_t *frame)
+{
+    const uint8_t tail = g_can.tail;
+    if (tail == g_can.head) {
         return false;
     }
-    const uint32_t rir = CAN_RI0R;
-    const uint32_t dlc = CAN_RDT0R & 0xFu;
-    const uint32_t low = CAN_RDL0R, high = CAN_RDH0R;
-    CAN_RF0R = CAN_RF0R_RFOM0; /* release the FIFO slot */
-    if ((rir & (CAN_RIR_IDE | CAN_RIR_RTR)) != 0u) {
-        if (counts->rx_ignored < UINT32_MAX) {
-            counts->rx_ignored++;
-        }
-        return false;
-    }
-    frame->id = rir >> CAN_ID_SHIFT;
-    frame->dlc = (uint8_t)((dlc > SF_DLC) ? SF_DLC : dlc);
-    word_to_bytes(low, &frame->data[0]);
-    word_to_bytes(high, &frame->data[4]);
+    atomic_signal_fence(memory_order_acquire); /* read the frame only after seeing it published */
+    *frame = g_can.ring[tail];
+    atomic_signal_fence(memory_order_release); /* and before handing its slot back */
+    g_can.tail = (uint8_t)((tail + 1u) & (BXCAN_RX_RING - 1u));
     return true;
+}
+
+bxcan_counts_t bxcan_counts(void)
+{
+    const bxcan_counts_t copy = {
+        .rx_overruns = g_can.counts.rx_overruns,
+        .rx_ring_full = g_can.counts.rx_ring_full,
+        .rx_ignored = g_can.counts.rx_ignored,
+        .tx_queue_full = g_can.counts.tx_queue_full,
+    };
+    return copy;
+}
+
+void bxcan_silence(void)
+{
+    CAN_IER = 0u;
+    CAN_MCR |= CAN_MCR_INRQ; /* initialisation mode: the node leaves the bus after the current frame */
 }

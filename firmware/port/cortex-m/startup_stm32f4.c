@@ -11,6 +11,9 @@ int main(void);
 void Reset_Handler(void);
 void Default_Handler(void);
 void SysTick_Handler(void);
+void HardFault_Handler(void);
+void CAN1_TX_IRQHandler(void);
+void CAN1_RX0_IRQHandler(void);
 
 void Default_Handler(void)
 {
@@ -32,20 +35,27 @@ void Reset_Handler(void)
     }
 }
 
-/* Vectors 0..15 (ARMv7-M) and the first STM32F4 interrupts are enough: no peripheral IRQ is enabled. */
+/* Vectors 0..15 (ARMv7-M) and the STM32F4 interrupts up to CAN1 RX0 (IRQ 20); the rest are never enabled. */
 typedef void (*vector_t)(void);
-__attribute__((section(".isr_vector"), used)) static const vector_t vectors[16] = {
+__attribute__((section(".isr_vector"), used)) static const vector_t vectors[16 + 21] = {
     (vector_t)(uintptr_t)&_estack, /* initial stack pointer */
     Reset_Handler,
-    Default_Handler, /* NMI */
-    Default_Handler, /* HardFault */
-    Default_Handler, /* MemManage */
-    Default_Handler, /* BusFault */
-    Default_Handler, /* UsageFault */
-    0, 0, 0, 0,      /* reserved */
-    Default_Handler, /* SVCall */
-    Default_Handler, /* DebugMonitor */
-    0,               /* reserved */
-    Default_Handler, /* PendSV */
+    Default_Handler,   /* NMI */
+    HardFault_Handler, /* records why and leaves the bus (board_stm32f4.c) */
+    Default_Handler,   /* MemManage: disabled, escalates to HardFault */
+    Default_Handler,   /* BusFault: likewise */
+    Default_Handler,   /* UsageFault: likewise */
+    0, 0, 0, 0,        /* reserved */
+    Default_Handler,   /* SVCall */
+    Default_Handler,   /* DebugMonitor */
+    0,                 /* reserved */
+    Default_Handler,   /* PendSV */
     SysTick_Handler,
+    /* IRQ 0..18: WWDG .. ADC, not enabled */
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler,
+    CAN1_TX_IRQHandler,  /* IRQ 19 */
+    CAN1_RX0_IRQHandler, /* IRQ 20 */
 };

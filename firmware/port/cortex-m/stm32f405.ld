@@ -17,5 +17,7 @@ SECTIONS
     _sidata = LOADADDR(.data);
     .data : { _sdata = .; *(.data*) . = ALIGN(4); _edata = .; } > RAM AT > FLASH
     .bss (NOLOAD) : { _sbss = .; *(.bss*) *(COMMON) . = ALIGN(4); _ebss = .; } > RAM
+    /* kept across a reset (not zeroed): the HardFault record for the next boot */
+    .noinit (NOLOAD) : { *(.noinit*) . = ALIGN(4); } > RAM
     /DISCARD/ : { *(.ARM.attributes) *(.comment) }
 }

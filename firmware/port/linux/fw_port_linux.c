@@ -63,6 +63,11 @@ bool fw_port_stop_requested(void)
     return g_stop != 0;
 }
 
+void fw_port_loop_alive(void)
+{
+    /* no watchdog: the process is supervised by whoever started it */
+}
+
 static int usage(const char *why)
 {
     fprintf(stderr, "satctl: %s\nusage: satctl --can IFACE [--dt-us N] [--k3-sign any|positive|negative]\n", why);
@@ -118,7 +123,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "satctl: warning: --k3-sign any accepts a K3 of either sign; with the wrong one (not the sign "
                         "of alpha_2 K1 K2) the coupling pumps the flutter instead of absorbing it\n");
     }
-    g_cfg = fw_config_reference(dt_us, k3_sign);
+    fw_config_reference(dt_us, k3_sign, &g_cfg);
 
     struct sigaction action;
     memset(&action, 0, sizeof action);

@@ -33,3 +33,8 @@ bool fw_port_stop_requested(void)
 {
     return true;
 }
+
+void fw_port_loop_alive(void)
+{
+    /* no watchdog to feed */
+}
