@@ -24,11 +24,11 @@ DEB_PKGS := build-essential pkg-config libcmocka-dev liblapacke-dev libopenblas-
             libfftw3-dev libinih-dev can-utils iproute2 kmod procps user-mode-linux \
             gcc-arm-none-eabi picolibc-arm-none-eabi libnewlib-arm-none-eabi \
             qemu-system-arm gnuplot-nox python3-can python3-canmatrix python3-numpy \
-            clang libclang-rt-14-dev cppcheck clang-tidy
+            clang libclang-rt-14-dev cppcheck clang-tidy gcovr
 DEPS_STAMP := $(BUILD)/.deps-$(shell echo $(DEB_PKGS) | cksum | cut -d' ' -f1)
 
 .DEFAULT_GOAL := all
-.PHONY: all test run firmware pil hil bench validate check check-misra deps clean dbc help
+.PHONY: all test run firmware pil hil bench validate check check-misra deps clean dbc help coverage mutants
 
 # ---- modules ----------------------------------------------------------------
 include common/common.mk
@@ -66,6 +66,14 @@ validate: $(DEPS_STAMP) $(VALIDATE)
 
 check: $(DEPS_STAMP) check-cppcheck check-misra check-tidy check-fuzz
 
+# Line and branch coverage of firmware/core and the protocol from the host suites (bar: 95 % of branches).
+coverage: $(DEPS_STAMP)
+	@tests/coverage
+
+# Single-point mutations of firmware/core and common/sf_proto.c against the host suites: mutants_killed=K/N.
+mutants: $(DEPS_STAMP)
+	@tests/mutants
+
 deps: $(DEPS_STAMP)
 
 # Installs only what is missing; the stamp's name changes with the package
@@ -97,6 +105,8 @@ help:
 	@echo "make firmware   build/arm/satctl.elf (STM32F405) with flash/RAM/stack budgets"
 	@echo "make pil        the firmware core on a Cortex-M4 under QEMU, against the host"
 	@echo "make bench      plant step speed, firmware instructions per step"
+	@echo "make coverage   line and branch coverage of firmware/core and the protocol (bar 95 % of branches)"
+	@echo "make mutants    single-point mutations of the core against the host suites: mutants_killed=K/N"
 	@echo "make hil | validate | clean"
 
 # ---- make check ---------------------------------------------------------------

@@ -105,7 +105,7 @@ const char *sf_status_name(sf_status_t status)
     }
 }
 
-#if defined(__GNUC__)
+#if defined(__GNUC__) && !defined(FW_COVERAGE) /* make coverage counts each helper's branches once */
 #define SF_INLINE static inline __attribute__((always_inline))
 #else
 #define SF_INLINE static inline
@@ -157,7 +157,7 @@ SF_INLINE void sf_bytes_of(uint64_t word, uint8_t data[SF_DLC])
     data[7] = (uint8_t)(high >> 24);
 }
 
-#define SF_MASK(bits) (((bits) >= 64u) ? UINT64_MAX : ((UINT64_C(1) << (bits)) - 1u))
+#define SF_MASK(bits) ((UINT64_C(1) << (bits)) - 1u) /* bits <= 32: asserted with the table above */
 
 /* Nearest multiple, ties away from zero.  In 32-bit unsigned magnitudes
  * (|v| + scale/2 <= 2^31 + 2^30 fits): with the scale a constant this is a

@@ -76,16 +76,17 @@ fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg)
     }
     const uint64_t dt = cfg->tracker.dt_us;
     fw_scale_t q31_per_milli, fade, wc_per_q31, f_per_q31, slew;
-    /* pi ~ 355/113 (8.5e-8 relative) for the flutter frequency f = wc / pi */
-    if (!fw_scale_make(dt * FW_CTL_Q31_SCALE, UINT64_C(1000000000), false, &q31_per_milli) ||
-        !fw_scale_make(FW_CTL_Q31_SCALE, cfg->fade_us, false, &fade) ||
-        !fw_scale_make(UINT64_C(1000000000), dt * FW_CTL_Q31_SCALE, false, &wc_per_q31) ||
-        !fw_scale_make(UINT64_C(113000000000), 355u * dt * FW_CTL_Q31_SCALE, false, &f_per_q31) ||
-        !fw_scale_make(dt * dt * FW_CTL_Q31_SCALE, UINT64_C(1000000000000000), false, &slew)) {
-        return FW_CTL_ERR_ARG;
-    }
     fw_scale_t k3_t;
-    if (!k3_factor(&cfg->gains_default, cfg->tracker.dt_us, &k3_t)) {
+    /* pi ~ 355/113 (8.5e-8 relative) for the flutter frequency f = wc / pi.  None of these can
+     * fail on a configuration fw_ctl_cfg_valid accepts (dt, fade and K3 in their ranges): one
+     * check for all, every factor formed either way (&, not &&) */
+    const bool formed = fw_scale_make(dt * FW_CTL_Q31_SCALE, UINT64_C(1000000000), false, &q31_per_milli) &
+                        fw_scale_make(FW_CTL_Q31_SCALE, cfg->fade_us, false, &fade) &
+                        fw_scale_make(UINT64_C(1000000000), dt * FW_CTL_Q31_SCALE, false, &wc_per_q31) &
+                        fw_scale_make(UINT64_C(113000000000), 355u * dt * FW_CTL_Q31_SCALE, false, &f_per_q31) &
+                        fw_scale_make(dt * dt * FW_CTL_Q31_SCALE, UINT64_C(1000000000000000), false, &slew) &
+                        k3_factor(&cfg->gains_default, cfg->tracker.dt_us, &k3_t);
+    if (!formed) {
         return FW_CTL_ERR_ARG;
     }
     (void)memset(self, 0, sizeof *self);

@@ -26,9 +26,12 @@ typedef int32_t fw_q31_t;
 /*
  * The helpers below are a few instructions each and sit on the control
  * step's path; under -Os GCC would sometimes call them out of line, which
- * costs more than their bodies.  FW_INLINE forces them inline.
+ * costs more than their bodies.  FW_INLINE forces them inline.  The
+ * coverage build (FW_COVERAGE, make coverage) leaves them functions, so a
+ * helper's branches count once, not once per expansion with constant
+ * arguments.
  */
-#if defined(__GNUC__)
+#if defined(__GNUC__) && !defined(FW_COVERAGE)
 #define FW_INLINE static inline __attribute__((always_inline))
 #else
 #define FW_INLINE static inline

@@ -27,7 +27,7 @@ bool fw_scale_make(uint64_t num, uint64_t den, bool negative, fw_scale_t *out)
         }
         shift++;
     }
-    if ((rem << 1u) >= den && rem != 0u) {
+    if ((rem << 1u) >= den) { /* (rem 0 never gets here: den >= 1) */
         mult++; /* round the last bit to nearest */
         if (mult == FW_SCALE_LIMIT) {
             if (shift == 0u) {

@@ -9,7 +9,6 @@
 #define FW_ZC_PERIOD_MIN_SAMPLES 4u
 #define FW_ZC_PERIOD_MAX_SAMPLES 1024u
 #define FW_ZC_PI_Q30 UINT32_C(3373259426) /* pi * 2^30, rounded */
-#define FW_ZC_MEAN_SHIFT_MIN 1u
 #define FW_ZC_MEAN_SHIFT_MAX 9u
 
 /* 2^16 * 1e9 / (f dt): the period of f_mhz in samples of dt_us, Q16.16 (64-bit, init only). */
@@ -42,13 +41,13 @@ static fw_q31_t theta_of(uint32_t period_q16)
     return (fw_q31_t)quotient;
 }
 
-/* Mean time constant 2^k with 2^k in (P/2, P]: k = floor(log2 P). */
+/* Mean time constant 2^k with 2^k in (P/2, P]: k = floor(log2 P), at most FW_ZC_MEAN_SHIFT_MAX. */
 static uint8_t mean_shift_of(uint32_t period_q16)
 {
-    const uint32_t samples = period_q16 >> 16; /* >= 4 inside any band */
-    const uint32_t k = (samples > 1u) ? 31u - fw_clz32(samples) : 0u;
-    return (uint8_t)((k < FW_ZC_MEAN_SHIFT_MIN) ? FW_ZC_MEAN_SHIFT_MIN
-                     : (k > FW_ZC_MEAN_SHIFT_MAX) ? FW_ZC_MEAN_SHIFT_MAX : k);
+    /* every period held (the default, a trimmed mean of accepted ones) is inside the band:
+     * >= 4 samples, so k >= 2 and the clz of a nonzero value */
+    const uint32_t k = 31u - fw_clz32(period_q16 >> 16);
+    return (uint8_t)((k > FW_ZC_MEAN_SHIFT_MAX) ? FW_ZC_MEAN_SHIFT_MAX : k);
 }
 
 static void set_period(fw_zc_t *self, uint32_t period_q16)
@@ -144,7 +143,7 @@ static uint32_t crossing_fraction_q16(int32_t prev_q8, int32_t x_q8)
     const uint32_t bits = 32u - fw_clz32(den);
     const uint32_t shift = (bits > 16u) ? bits - 16u : 0u;
     const uint32_t n = num >> shift, d = den >> shift;
-    return (d == 0u) ? 0u : ((n << 16) + d / 2u) / d; /* d >= 2^15 here; the test keeps that provable */
+    return ((n << 16) + d / 2u) / d; /* den >= num > 0 has `bits` bits, so d = den >> shift >= 2^15 */
 }
 
 /*

@@ -228,6 +228,41 @@ static void test_rejects_out_of_range_values(void **state)
     assert_int_equal(ws.y2_urad, -1000000);
 }
 
+/* The 32-bit fields (CTRL_CMD.V, the heartbeats' uptime) are range-checked on both sides too. */
+static void test_rejects_out_of_range_wide_fields(void **state)
+{
+    (void)state;
+    sf_seq_t seq;
+    sf_ctrl_cmd_t cmd;
+    assert_int_equal(sf_seq_init(&seq, 15), SF_OK);
+    sf_frame_t f = raw_frame(SF_ID_CTRL_CMD, (uint64_t)0x7FFFFFFFu << 32); /* V = +2147 V > 100 V */
+    assert_int_equal(sf_ctrl_cmd_unpack(&f, &seq, &cmd), SF_ERR_RANGE);
+    f = raw_frame(SF_ID_CTRL_CMD, ((uint64_t)0x80000000u << 32) | (1u << 8)); /* -2147 V */
+    assert_int_equal(sf_ctrl_cmd_unpack(&f, &seq, &cmd), SF_ERR_RANGE);
+    f = raw_frame(SF_ID_CTRL_CMD, ((uint64_t)100000000u << 32) | (2u << 8)); /* +100 V exactly */
+    assert_int_equal(sf_ctrl_cmd_unpack(&f, &seq, &cmd), SF_OK);
+    assert_int_equal(cmd.v_uv, 100000000);
+    sf_fw_hb_t hb;
+    assert_int_equal(sf_seq_init(&seq, 15), SF_OK);
+    f = raw_frame(SF_ID_FW_HB, (uint64_t)0xFFFFFFFFu << 16); /* uptime above 2^31 - 1 ms */
+    assert_int_equal(sf_fw_hb_unpack(&f, &seq, &hb), SF_ERR_RANGE);
+}
+
+/* The lost-frame count stops at UINT32_MAX. */
+static void test_lost_count_saturates(void **state)
+{
+    (void)state;
+    sf_seq_t seq;
+    assert_int_equal(sf_seq_init(&seq, 15), SF_OK);
+    sf_frame_t f = raw_frame(SF_ID_WING_SENSE, 0u);
+    sf_wing_sense_t ws;
+    assert_int_equal(sf_wing_sense_unpack(&f, &seq, &ws), SF_OK);
+    seq.lost = UINT32_MAX - 1u;
+    f = raw_frame(SF_ID_WING_SENSE, (uint64_t)5u << 8); /* 4 frames lost */
+    assert_int_equal(sf_wing_sense_unpack(&f, &seq, &ws), SF_OK);
+    assert_int_equal(seq.lost, UINT32_MAX);
+}
+
 static void test_rejects_bad_arguments(void **state)
 {
     (void)state;
@@ -238,6 +273,21 @@ static void test_rejects_bad_arguments(void **state)
     assert_int_equal(sf_unpack(SF_MSG_CTRL_MODE, fx.frame.id, fx.frame.data, 8, NULL, &fx.out), SF_ERR_ARG);
     assert_int_equal(sf_unpack(SF_MSG_CTRL_MODE, fx.frame.id, fx.frame.data, 8, &fx.seq, NULL), SF_ERR_ARG);
     assert_int_equal(sf_unpack_frame(SF_MSG_CTRL_MODE, NULL, &fx.seq, &fx.out), SF_ERR_ARG);
+    sf_frame_t long_frame = fx.frame;
+    long_frame.dlc = 9;
+    assert_int_equal(sf_unpack_frame(SF_MSG_CTRL_MODE, &long_frame, &fx.seq, &fx.out), SF_ERR_DLC);
+    assert_int_equal(sf_msg_id(SF_MSG_COUNT), 0u);
+    assert_null(sf_msg_desc(SF_MSG_COUNT));
+    /* every typed codec refuses NULL arguments */
+    sf_frame_t scratch;
+    assert_int_equal(sf_wing_sense_pack(NULL, 0, &scratch), SF_ERR_ARG);
+    assert_int_equal(sf_ctrl_cmd_pack(NULL, 0, &scratch), SF_ERR_ARG);
+    sf_ctrl_cmd_t cmd;
+    assert_int_equal(sf_ctrl_cmd_pack(&cmd, 0, NULL), SF_ERR_ARG);
+    assert_int_equal(sf_ctrl_cmd_unpack(NULL, &fx.seq, &cmd), SF_ERR_ARG);
+    assert_int_equal(sf_ctrl_cmd_unpack(&fx.frame, NULL, &cmd), SF_ERR_ARG);
+    assert_int_equal(sf_ctrl_cmd_unpack(&fx.frame, &fx.seq, NULL), SF_ERR_ARG);
+    assert_int_equal(sf_wing_sense_unpack(&long_frame, &fx.seq, (sf_wing_sense_t *)&cmd), SF_ERR_ID);
     assert_int_equal(sf_pack(SF_MSG_COUNT, &fx.out, 0, &fx.frame), SF_ERR_ARG);
     assert_int_equal(sf_pack(SF_MSG_CTRL_MODE, NULL, 0, &fx.frame), SF_ERR_ARG);
     assert_int_equal(sf_pack(SF_MSG_CTRL_MODE, &fx.out, 0, NULL), SF_ERR_ARG);
@@ -323,6 +373,8 @@ int main(void)
         cmocka_unit_test(test_rejects_repeated_counter),
         cmocka_unit_test(test_rejects_jumped_counter_then_recovers),
         cmocka_unit_test(test_rejects_out_of_range_values),
+        cmocka_unit_test(test_rejects_out_of_range_wide_fields),
+        cmocka_unit_test(test_lost_count_saturates),
         cmocka_unit_test(test_rejects_bad_arguments),
         cmocka_unit_test(test_layout_has_no_overlaps),
         cmocka_unit_test(test_sensor_resolution_at_least_12_bits),

@@ -309,6 +309,13 @@ static void test_lost_frames_advance_the_step(void **state)
     r.step += 1000;
     (void)plant_step(&r); /* alive advanced by 1, step by 1001 */
     assert_int_equal(r.app.counts.seq_errors, 1);
+    /* the edge: an advance of 15 steps is a long gap, 16 a re-synchronisation */
+    r.step += 14;
+    (void)plant_step(&r);
+    assert_int_equal(r.app.counts.seq_errors, 1);
+    r.step += 15;
+    (void)plant_step(&r);
+    assert_int_equal(r.app.counts.seq_errors, 2);
 }
 
 /* OFF is never refused: from any state, whatever gains come with it (the review found gains 0 rejected) */
@@ -434,24 +441,101 @@ static void test_every_commanded_transition(void **state)
     assert_int_equal(r.app.counts.rejected_cmds, 0);
 }
 
+/* Every configuration field just outside its range is refused (and the good one taken). */
 static void test_init_rejects_bad_configurations(void **state)
 {
     (void)state;
     fw_app_t app;
     const fw_app_cfg_t good = app_cfg();
+    assert_int_equal(fw_app_init(&app, &good, 0), FW_APP_OK);
     assert_int_equal(fw_app_init(NULL, &good, 0), FW_APP_ERR_ARG);
-    fw_app_cfg_t bad = good;
-    bad.stale_periods = 1;
-    assert_int_equal(fw_app_init(&app, &bad, 0), FW_APP_ERR_ARG);
-    bad = good;
-    bad.sense_max_delta = 16;
-    assert_int_equal(fw_app_init(&app, &bad, 0), FW_APP_ERR_ARG);
-    bad = good;
-    bad.telemetry_us = 10;
-    assert_int_equal(fw_app_init(&app, &bad, 0), FW_APP_ERR_ARG);
-    bad = good;
-    bad.ctl.v_max_uv = 0;
-    assert_int_equal(fw_app_init(&app, &bad, 0), FW_APP_ERR_ARG);
+    assert_int_equal(fw_app_init(&app, NULL, 0), FW_APP_ERR_ARG);
+    fw_app_cfg_t bad[7];
+    for (size_t i = 0; i < 7; i++) {
+        bad[i] = good;
+    }
+    bad[0].stale_periods = 1;
+    bad[1].error_streak_max = 0;
+    bad[2].sense_max_delta = 0;
+    bad[3].sense_max_delta = 16;
+    bad[4].telemetry_us = 9999;
+    bad[5].telemetry_us = 10000001;
+    bad[6].ctl.v_max_uv = 0;
+    for (size_t i = 0; i < 7; i++) {
+        assert_int_equal(fw_app_init(&app, &bad[i], 0), FW_APP_ERR_ARG);
+    }
+}
+
+/* The same step again (a repeated WING_SENSE with a fresh alive counter) is answered, not stepped. */
+static void test_a_repeated_step_is_answered_without_stepping(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    arm_and_fly(&r, 50);
+    r.step--; /* the plant sends its last step again */
+    const fw_ctl_t before = r.app.ctl;
+    const sf_ctrl_cmd_t cmd = plant_step(&r);
+    assert_memory_equal(&before, &r.app.ctl, sizeof before);
+    assert_int_equal(cmd.v_uv, fw_ctl_v_uv(&before));
+}
+
+/* A CTRL_MODE with a repeated alive counter is a sequence error, not a command. */
+static void test_a_repeated_ctrl_mode_is_a_sequence_error(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    const sf_frame_t arm = mode_frame(&r, SF_MODE_FIXED, 34558, 1000, 3000);
+    deliver(&r, &arm);
+    const sf_frame_t off = mode_frame(&r, SF_MODE_OFF, 0, 0, 0);
+    r.mode_alive = (uint8_t)((r.mode_alive + 15u) % 16u);
+    const sf_frame_t replay = mode_frame(&r, SF_MODE_OFF, 0, 0, 0); /* the alive counter of `off` again */
+    deliver(&r, &off);
+    deliver(&r, &replay);
+    assert_int_equal(r.app.counts.seq_errors, 1);
+}
+
+/*
+ * While the input is stale, FAILSAFE commands go out once a dt, not at every
+ * poll, and stop once V has reached 0 and been sent.
+ */
+static void test_stale_commands_once_a_period_until_zero_is_sent(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    arm_and_fly(&r, 200);
+    int sent = 0, polls = 0;
+    for (int n = 0; n < 2000; n++) { /* 1 s of polls every 250 us, no sensor frames */
+        r.now_us += 250u;
+        poll(&r);
+        polls++;
+        for (uint8_t i = 0; i < r.tx.count; i++) {
+            sent += r.tx.frame[i].id == SF_ID_CTRL_CMD;
+        }
+    }
+    print_message("app: stale input, %d polls: %d CTRL_CMD (fade 200 ms at dt 1 ms)\n", polls, sent);
+    /* stale after 20 ms, then one a millisecond until the 200 ms fade is over and 0 was sent */
+    assert_int_between(sent, 190, 215);
+    assert_false(fw_ctl_output_live(&r.app.ctl));
+    assert_int_equal(r.app.last_v_sent_uv, 0);
+}
+
+/* The error streak saturates at 255 instead of wrapping to 0 (which would end a FAILSAFE streak). */
+static void test_the_error_streak_saturates(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    arm_and_fly(&r, 20);
+    for (int n = 0; n < 300; n++) {
+        sf_frame_t bad = sense_frame(&r, 1000, 0);
+        bad.data[2] ^= 0x01u;
+        deliver(&r, &bad);
+    }
+    assert_int_equal(r.app.error_streak, 255);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_FAILSAFE);
 }
 
 int main(void)
@@ -469,6 +553,10 @@ int main(void)
         cmocka_unit_test(test_stale_input_in_off_is_not_a_fault),
         cmocka_unit_test(test_every_commanded_transition),
         cmocka_unit_test(test_init_rejects_bad_configurations),
+        cmocka_unit_test(test_a_repeated_step_is_answered_without_stepping),
+        cmocka_unit_test(test_a_repeated_ctrl_mode_is_a_sequence_error),
+        cmocka_unit_test(test_the_error_streak_saturates),
+        cmocka_unit_test(test_stale_commands_once_a_period_until_zero_is_sent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

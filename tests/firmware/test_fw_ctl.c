@@ -521,28 +521,79 @@ static void test_two_half_runs_equal_one_run(void **state)
     assert_memory_equal(&whole, &resumed, sizeof whole);
 }
 
+/* Every configuration field just outside its range is refused. */
 static void test_init_rejects_bad_configurations(void **state)
 {
     (void)state;
     fw_ctl_t ctl;
     const fw_ctl_cfg_t good = fw_test_ctl_cfg(1000.0);
+    assert_int_equal(fw_ctl_init(&ctl, &good), FW_CTL_OK);
     assert_int_equal(fw_ctl_init(NULL, &good), FW_CTL_ERR_ARG);
     assert_int_equal(fw_ctl_init(&ctl, NULL), FW_CTL_ERR_ARG);
-    fw_ctl_cfg_t bad = good;
-    bad.v0_uv = good.v_max_uv + 1;
-    assert_int_equal(fw_ctl_init(&ctl, &bad), FW_CTL_ERR_ARG);
-    bad = good;
-    bad.gains_default.k3_centi_rad = -5; /* outside its own bounds */
-    assert_int_equal(fw_ctl_init(&ctl, &bad), FW_CTL_ERR_ARG);
-    bad = good;
-    bad.gains_max.wc_fixed_mrad_s = 800000; /* wc dt above pi/4 */
-    assert_int_equal(fw_ctl_init(&ctl, &bad), FW_CTL_ERR_ARG);
-    bad = good;
-    bad.fade_us = 10;
-    assert_int_equal(fw_ctl_init(&ctl, &bad), FW_CTL_ERR_ARG);
-    bad = good;
-    bad.tracker.f_min_mhz = 0;
-    assert_int_equal(fw_ctl_init(&ctl, &bad), FW_CTL_ERR_ARG);
+    enum { N_BAD = 22 };
+    fw_ctl_cfg_t bad[N_BAD];
+    for (size_t i = 0; i < N_BAD; i++) {
+        bad[i] = good;
+    }
+    bad[0].v0_uv = good.v_max_uv + 1;
+    bad[1].v0_uv = 0;
+    bad[2].v_max_uv = 0;
+    bad[3].v_max_uv = 100000001;
+    bad[4].wc_rate_mrad_s2 = 0;
+    bad[5].wc_rate_mrad_s2 = 10000001;
+    bad[6].fade_us = 999;
+    bad[7].fade_us = 100000001;
+    bad[8].gains_default.k3_centi_rad = -5;            /* below its own bounds */
+    bad[9].gains_default.k3_centi_rad = 30001;         /* above them */
+    bad[10].gains_max.wc_fixed_mrad_s = 800000;        /* wc dt above pi/4 */
+    bad[11].gains_min.wc_fixed_mrad_s = 130000;        /* min above max */
+    bad[12].gains_min.mu_c_milli_s = 30000;
+    bad[13].gains_min.k3_centi_rad = 31000;
+    bad[14].gains_min.k3_centi_rad = -32768;           /* beyond the bus field */
+    bad[15].gains_max.k3_centi_rad = 32768;
+    bad[16].gains_max.mu_c_milli_s = 0x80000000u;      /* above INT32_MAX */
+    bad[17].gains_default.wc_fixed_mrad_s = 4999;
+    bad[18].gains_default.wc_fixed_mrad_s = 120001;
+    bad[19].gains_default.mu_c_milli_s = 20001;
+    bad[20].gains_min.mu_c_milli_s = 2000;             /* above the default's 1000 */
+    bad[21].gains_min.mu_c_milli_s = 1; /* the default mu_c (1000) stays inside: this one is fine */
+    fw_ctl_cfg_t no_tracker = good;
+    no_tracker.tracker.f_min_mhz = 0;
+    assert_int_equal(fw_ctl_init(&ctl, &no_tracker), FW_CTL_ERR_ARG);
+    for (size_t i = 0; i < N_BAD - 1; i++) {
+        assert_int_equal(fw_ctl_init(&ctl, &bad[i]), FW_CTL_ERR_ARG);
+    }
+    assert_int_equal(fw_ctl_init(&ctl, &bad[N_BAD - 1]), FW_CTL_OK);
+    /* and each gain bound at set_gains, from both sides */
+    const fw_ctl_gains_t outside[] = {
+        {.wc_fixed_mrad_s = 30000, .mu_c_milli_s = 0, .k3_centi_rad = 3000},     /* mu below 1 */
+        {.wc_fixed_mrad_s = 30000, .mu_c_milli_s = 20001, .k3_centi_rad = 3000},
+    };
+    for (size_t i = 0; i < 2; i++) {
+        assert_int_equal(fw_ctl_set_gains(&ctl, &outside[i]), FW_CTL_ERR_BOUNDS);
+    }
+    assert_int_equal(fw_ctl_set_gains(NULL, &outside[0]), FW_CTL_ERR_ARG);
+    assert_int_equal(fw_ctl_set_gains(&ctl, NULL), FW_CTL_ERR_ARG);
+    assert_int_equal(fw_ctl_set_mode(NULL, FW_CTL_OFF, 0), FW_CTL_ERR_ARG);
+}
+
+/* OFF when already OFF, FAILSAFE when already in it, and idle in an active mode change nothing. */
+static void test_repeated_transitions_change_nothing(void **state)
+{
+    (void)state;
+    fw_ctl_t ctl = make_ctl(1000.0);
+    const fw_ctl_t at_rest = ctl;
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_OFF, 5), FW_CTL_OK);
+    assert_memory_equal(&ctl, &at_rest, sizeof ctl);
+    assert_false(fw_ctl_output_live(&ctl));
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
+    assert_true(fw_ctl_output_live(&ctl));
+    const int32_t v = fw_ctl_v_uv(&ctl);
+    assert_int_equal(fw_ctl_idle(&ctl, 123456), v); /* no sample, active: V holds */
+    fw_ctl_failsafe(&ctl, 1000);
+    const fw_ctl_t failing = ctl;
+    fw_ctl_failsafe(&ctl, 90000); /* a second entry does not restart the fade */
+    assert_memory_equal(&ctl, &failing, sizeof ctl);
 }
 
 int main(void)
@@ -564,6 +615,7 @@ int main(void)
         cmocka_unit_test(test_lost_frames_one_step_error_and_bound),
         cmocka_unit_test(test_two_half_runs_equal_one_run),
         cmocka_unit_test(test_init_rejects_bad_configurations),
+        cmocka_unit_test(test_repeated_transitions_change_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,7 @@
 /*
  * The controller oscillator (firmware/core/fw_osc) against its theory and
- * against a reference of the same scheme in double precision.
+ * against a reference of the same scheme in double precision; the Q31
+ * helpers and scale factors it is built from.
  */
 #include "sf_test.h"
 
@@ -11,6 +12,7 @@
 #include "fw_golden.h"
 #include "fw_osc.h"
 #include "fw_q31.h"
+#include "fw_scale.h"
 
 #define Q31_ONE 2147483648.0
 
@@ -44,6 +46,69 @@ static double ref_step(ref_t *r, double theta, double g)
     r->u = r->u - theta * r->v + g * r->u;
     r->v = r->v + theta * r->u;
     return r->v;
+}
+
+/* Counters stop at UINT32_MAX instead of wrapping back to 0 (they count faults). */
+static void test_counters_saturate(void **state)
+{
+    (void)state;
+    assert_int_equal(fw_u32_add_sat(UINT32_MAX - 1u, 5u), UINT32_MAX);
+    assert_int_equal(fw_u32_add_sat(7u, 5u), 12u);
+    uint32_t count = UINT32_MAX - 1u;
+    fw_count_u32(&count);
+    assert_int_equal(count, UINT32_MAX);
+    fw_count_u32(&count);
+    assert_int_equal(count, UINT32_MAX);
+}
+
+/*
+ * fw_scale_make rounds its 31 significant bits to nearest, so x * c comes
+ * out within half an LSB plus |x c| 2^-31 of the exact product; truncating
+ * the last bit would allow |x c| 2^-30.  Checked over ratios whose bit
+ * after the 31st is set (and others), at |x| near 2^31.
+ */
+static void test_scale_factors_are_rounded(void **state)
+{
+    (void)state;
+    double worst = 0.0;
+    for (uint64_t den = 3; den < 400; den += 7) {
+        for (uint64_t num = 1; num < den * 3; num += 5) {
+            fw_scale_t c;
+            assert_true(fw_scale_make(num, den, false, &c));
+            const double exact_c = (double)num / (double)den;
+            const int32_t xs[] = {INT32_MAX, -INT32_MAX, 1999999999, -1234567891};
+            for (size_t i = 0; i < 4; i++) {
+                if (fabs(xs[i] * exact_c) >= 2147483647.0) {
+                    continue; /* saturates */
+                }
+                const double err = fabs(fw_scale_apply(c, xs[i]) - xs[i] * exact_c) - 0.5;
+                worst = fmax(worst, err / fabs(xs[i] * exact_c));
+            }
+        }
+    }
+    print_message("scale: worst error beyond half an LSB %.3g of |x c| (bound 2^-31 = %.3g)\n", worst, ldexp(1.0, -31));
+    assert_true(worst <= ldexp(1.0, -31) * 1.0001);
+}
+
+/* Factors that cannot be held are refused, and a rounding that carries into a new bit is renormalised. */
+static void test_scale_factor_limits(void **state)
+{
+    (void)state;
+    fw_scale_t c = {.mult = 7, .shift = 3};
+    assert_false(fw_scale_make(1, 0, false, &c));                        /* den 0 */
+    assert_false(fw_scale_make(1, UINT64_C(1) << 62, false, &c));        /* den too large */
+    assert_false(fw_scale_make(UINT64_C(1) << 31, 1, false, &c));        /* 2^31 does not fit */
+    assert_false(fw_scale_make(1, 1, false, NULL));
+    assert_int_equal(c.mult, 7);                                         /* untouched */
+    /* (2^31 - 1/2) / 1 rounds up to 2^31 with shift 0: refused */
+    assert_false(fw_scale_make((UINT64_C(1) << 32) - 1u, 2, false, &c));
+    /* 1 - 2^-33 rounds up to 1 = 2^30 * 2^-30: the carry renormalises to 30 significant bits */
+    assert_true(fw_scale_make((UINT64_C(1) << 33) - 1u, UINT64_C(1) << 33, false, &c));
+    assert_int_equal(c.mult, 1 << 30);
+    assert_int_equal(c.shift, 30);
+    assert_int_equal(fw_scale_apply(c, 123456789), 123456789);
+    assert_true(fw_scale_make(0, 5, false, &c));
+    assert_int_equal(fw_scale_apply(c, INT32_MAX), 0);
 }
 
 static void test_zero_is_an_equilibrium(void **state)
@@ -204,6 +269,9 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_q31_primitives),
+        cmocka_unit_test(test_counters_saturate),
+        cmocka_unit_test(test_scale_factors_are_rounded),
+        cmocka_unit_test(test_scale_factor_limits),
         cmocka_unit_test(test_zero_is_an_equilibrium),
         cmocka_unit_test(test_frequency_matches_the_scheme),
         cmocka_unit_test(test_undamped_amplitude_bounded_over_a_million_steps),

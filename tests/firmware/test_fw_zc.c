@@ -344,6 +344,10 @@ static void test_lost_frames(void **state)
     const outcome_t o = run(&s, 5.0, NULL);
     print_message("zc: 11 Hz, every 7th frame lost: worst error %.4f %%\n", 100.0 * o.worst_error);
     assert_true(o.worst_error <= 1e-3);
+    s.lose_every = 2; /* every other frame: each crossing is interpolated across a gap of 2 */
+    const outcome_t half = run(&s, 5.0, NULL);
+    print_message("zc: 11 Hz, every other frame lost: worst error %.4f %%\n", 100.0 * half.worst_error);
+    assert_true(half.worst_error <= 1e-3);
 }
 
 static void test_holds_the_default_without_crossings(void **state)
@@ -439,6 +443,7 @@ static void test_state_lives_in_the_struct(void **state)
     assert_memory_equal(&alone[0], &moved[1], sizeof alone[0]);
 }
 
+/* Every configuration field just outside its range is refused. */
 static void test_init_rejects_bad_configurations(void **state)
 {
     (void)state;
@@ -447,24 +452,58 @@ static void test_init_rejects_bad_configurations(void **state)
     assert_int_equal(fw_zc_init(&zc, &good), FW_ZC_OK);
     assert_int_equal(fw_zc_init(NULL, &good), FW_ZC_ERR_ARG);
     assert_int_equal(fw_zc_init(&zc, NULL), FW_ZC_ERR_ARG);
-    fw_zc_cfg_t bad = good;
-    bad.f_max_mhz = 300000; /* above fs/4 */
-    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
-    bad = good;
-    bad.f_min_mhz = 500; /* 2000 samples a period */
-    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
-    bad = good;
-    bad.f_default_mhz = 40000; /* outside the band */
-    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
-    bad = good;
-    bad.hyst_min_urad = 0;
-    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
-    bad = good;
-    bad.hyst_shift = 0;
-    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
-    bad = good;
-    bad.dt_us = 50;
-    assert_int_equal(fw_zc_init(&zc, &bad), FW_ZC_ERR_ARG);
+    fw_zc_cfg_t bad[13];
+    for (size_t i = 0; i < 13; i++) {
+        bad[i] = good;
+    }
+    bad[0].f_max_mhz = 300000;          /* above fs/4 */
+    bad[1].f_min_mhz = 500;             /* 2000 samples a period */
+    bad[2].f_default_mhz = 40000;       /* above the band */
+    bad[3].f_default_mhz = 1000;        /* below it */
+    bad[4].hyst_min_urad = 0;
+    bad[5].hyst_min_urad = 1000001;
+    bad[6].hyst_shift = 0;
+    bad[7].hyst_shift = 7;
+    bad[8].dt_us = 99;
+    bad[9].f_min_mhz = 0;
+    bad[10].f_min_mhz = bad[10].f_max_mhz; /* an empty band */
+    bad[11].hyst_min_urad = -5;
+    bad[12].f_max_mhz = 250001;          /* just above fs/4 */
+    for (size_t i = 0; i < 13; i++) {
+        assert_int_equal(fw_zc_init(&zc, &bad[i]), FW_ZC_ERR_ARG);
+    }
+}
+
+/*
+ * Crossings closer than a crossing's three-sample pipeline (a tone at 3.5
+ * samples a period, far above any band) are dropped and counted as
+ * rejected, and the estimate is never touched by them.
+ */
+static void test_crossings_faster_than_the_pipeline_are_dropped(void **state)
+{
+    (void)state;
+    const fw_zc_cfg_t cfg = cfg_for(1000.0, 0.0);
+    fw_zc_t zc;
+    assert_int_equal(fw_zc_init(&zc, &cfg), FW_ZC_OK);
+    const uint32_t p_default = fw_zc_period_q16(&zc);
+    for (int n = 0; n < 2000; n++) {
+        (void)fw_zc_step(&zc, (int32_t)lround(5000.0 * sin(2.0 * M_PI * n / 3.5)), 1);
+    }
+    assert_true(zc.crossings > 400u);
+    assert_true(zc.rejected > 100u);
+    assert_int_equal(zc.accepted, 0);
+    assert_int_equal(fw_zc_period_q16(&zc), p_default);
+}
+
+/* The longest band (1024 samples a period) keeps the mean's time constant at its cap, 2^9 samples. */
+static void test_the_slowest_band_caps_the_mean(void **state)
+{
+    (void)state;
+    const fw_zc_cfg_t cfg = {.dt_us = 1000, .f_min_mhz = 980, .f_max_mhz = 20000, .f_default_mhz = 990,
+                             .hyst_min_urad = 100, .hyst_shift = 2};
+    fw_zc_t zc;
+    assert_int_equal(fw_zc_init(&zc, &cfg), FW_ZC_OK);
+    assert_int_equal(zc.mean_shift, 9);
 }
 
 int main(void)
@@ -487,6 +526,8 @@ int main(void)
         cmocka_unit_test(test_out_of_band_periods_are_rejected),
         cmocka_unit_test(test_state_lives_in_the_struct),
         cmocka_unit_test(test_init_rejects_bad_configurations),
+        cmocka_unit_test(test_crossings_faster_than_the_pipeline_are_dropped),
+        cmocka_unit_test(test_the_slowest_band_caps_the_mean),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
