@@ -31,10 +31,10 @@ fw_app_status_t fw_app_init(fw_app_t *self, const fw_app_cfg_t *cfg, uint32_t no
     (void)memset(self, 0, sizeof *self);
     /* none of these can fail on the configuration checked above: one check for all (&, not &&).
      * CTRL_MODE comes from an operator, whose frames may be far apart: any advance is accepted */
-    const bool ready = (fw_ctl_init(&self->ctl, &cfg->ctl) == FW_CTL_OK) &
-                       (sf_seq_init(&self->sense_seq, cfg->sense_max_delta) == SF_OK) &
-                       (sf_seq_init(&self->mode_seq, SF_ALIVE_MODULO - 1u) == SF_OK);
-    if (!ready) {
+    const bool ctl_ready = fw_ctl_init(&self->ctl, &cfg->ctl) == FW_CTL_OK;
+    const bool sense_ready = sf_seq_init(&self->sense_seq, cfg->sense_max_delta) == SF_OK;
+    const bool mode_ready = sf_seq_init(&self->mode_seq, SF_ALIVE_MODULO - 1u) == SF_OK;
+    if (!(ctl_ready & sense_ready & mode_ready)) {
         return FW_APP_ERR_ARG;
     }
     self->dt_us = cfg->ctl.tracker.dt_us;
