@@ -142,8 +142,11 @@ static uint32_t crossing_fraction_q16(int32_t prev_q8, int32_t x_q8)
     /* halve both until den < 2^16, so num << 16 fits (one CLZ, no loop) */
     const uint32_t bits = 32u - fw_clz32(den);
     const uint32_t shift = (bits > 16u) ? bits - 16u : 0u;
+    /* den >= num > 0, so d >= 1 (>= 2^15 once halved); the max(d, 1) only keeps that visible
+     * to a checker, without a branch */
     const uint32_t n = num >> shift, d = den >> shift;
-    return ((n << 16) + d / 2u) / d; /* den >= num > 0 has `bits` bits, so d = den >> shift >= 2^15 */
+    const uint32_t divisor = d | ((d - 1u) >> 31); /* d < 2^17: 1 when d is 0, else d */
+    return ((n << 16) + divisor / 2u) / divisor;
 }
 
 /*
