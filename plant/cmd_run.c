@@ -1,48 +1,164 @@
 /*
  * wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG]
+ *             [--controller none|fixed|tracking] [--controller-on STEP]
+ *             [--disturb STEP:MODE:AMP]...
  *
  * The flexible wing in the time domain (aeroelastic.h), from rest and an
- * impulsive start.  Writes DIR/history.csv (step,t_s,y1..ym,V,torque), a
- * row a step, flushed as it goes, so a run that diverges keeps everything
- * it computed.  Prints the last row's modal coordinates.  Without a
- * controller on the bus V and the torque are 0.
+ * impulsive start, with the actuator (Eq. 10) driven by the built-in
+ * reference controller (refctl.h, gains from [controller]) from step
+ * --controller-on.  Each step the sample (y2, y2dot) goes to the
+ * controller and the V it returns is held over the next step: the seam the
+ * firmware will use over CAN.  --disturb adds AMP to modal coordinate MODE
+ * (1-based; m or rad, the modes' scaling) before step STEP.
+ *
+ * Writes DIR/history.csv (step,t_s,y1..ym,V,torque,CL,tip_deflection_m,
+ * tip_twist_deg,wc_rad_s), a row a step, flushed as it goes, so a run that
+ * diverges or is interrupted keeps everything it computed.  Exit 0; 2 bad
+ * usage or configuration; 3 when the state stops being finite (the step and
+ * the quantity named); 130 on SIGINT or SIGTERM (the step finishes first).
  */
 #include <errno.h>
+#include <math.h>
+#include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "aeroelastic.h"
 #include "cli.h"
+#include "refctl.h"
 
-static const char usage[] = "usage: wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG]\n";
+static const char usage[] =
+    "usage: wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking]\n"
+    "                   [--controller-on STEP] [--disturb STEP:MODE:AMP]...\n";
 
-static void write_row(FILE *f, size_t step, const ae_t *ae, double v, double torque)
+#define RUN_MAX_DISTURBANCES 16
+#define RUN_EXIT_INTERRUPTED 130
+
+typedef struct {
+    long step;
+    size_t mode;
+    double amp;
+} disturbance_t;
+
+static volatile sig_atomic_t g_interrupted;
+
+static void on_signal(int sig)
 {
-    fprintf(f, "%zu,%.6f", step, ae_time(ae));
+    (void)sig;
+    g_interrupted = 1;
+}
+
+/* "STEP:MODE:AMP" with 1 <= MODE <= m; 0 or -1. */
+static int parse_disturbance(const char *text, size_t m, disturbance_t *d)
+{
+    char *end;
+    const long step = strtol(text, &end, 10);
+    if (*end != ':') {
+        return -1;
+    }
+    const long mode = strtol(end + 1, &end, 10);
+    if (*end != ':') {
+        return -1;
+    }
+    const double amp = strtod(end + 1, &end);
+    if (*end != '\0' || step < 1 || mode < 1 || (size_t)mode > m || !isfinite(amp)) {
+        return -1;
+    }
+    d->step = step;
+    d->mode = (size_t)(mode - 1);
+    d->amp = amp;
+    return 0;
+}
+
+/* The reference controller's configuration from [controller] at the plant's step. */
+static refctl_cfg_t controller_cfg(const wing_config_t *cfg, double dt)
+{
+    const refctl_cfg_t c = {
+        .dt_s = dt, .mu_c = cfg->ctl_mu_c, .k3 = cfg->ctl_k3,
+        .wc_fixed = (cfg->ctl_wc_fixed > 0.0) ? cfg->ctl_wc_fixed : M_PI * cfg->ctl_f_default,
+        .v_max = cfg->ctl_v_max, .v0 = cfg->ctl_v0, .wc_rate = cfg->ctl_wc_rate,
+        .f_min_hz = cfg->ctl_f_min, .f_max_hz = cfg->ctl_f_max, .f_default_hz = cfg->ctl_f_default,
+        .hyst_min = cfg->ctl_hyst_min, .hyst_shift = cfg->ctl_hyst_shift,
+    };
+    return c;
+}
+
+static void write_header(FILE *f, size_t m)
+{
+    fprintf(f, "step,t_s");
+    for (size_t j = 0; j < m; j++) {
+        fprintf(f, ",y%zu", j + 1);
+    }
+    fprintf(f, ",V,torque,CL,tip_deflection_m,tip_twist_deg,wc_rad_s\n");
+}
+
+static void write_row(FILE *f, long step, const ae_t *ae, double v, double wc)
+{
+    double tip_w = 0.0, tip_alpha = 0.0;
+    for (size_t j = 0; j < ae->m; j++) {
+        double w, slope, alpha;
+        beam_shape_at(ae->beam, j, ae->beam->span_m, &w, &slope, &alpha);
+        tip_w += ae_q(ae)[j] * w;
+        tip_alpha += ae_q(ae)[j] * alpha;
+    }
+    fprintf(f, "%ld,%.6f", step, ae_time(ae));
     for (size_t j = 0; j < ae->m; j++) {
         fprintf(f, ",%.9e", ae_q(ae)[j]);
     }
-    fprintf(f, ",%.6g,%.6g\n", v, torque);
+    fprintf(f, ",%.6g,%.6g,%.6f,%.6e,%.6e,%.6g\n", v, ae->torque_nm_m, ae->uvlm->cl, tip_w, tip_alpha * 180.0 / M_PI,
+            wc);
+}
+
+/* The mode of --controller; -1 for a name it does not know. */
+static int controller_mode(const char *name)
+{
+    return (strcmp(name, "none") == 0) ? (int)REFCTL_OFF
+           : (strcmp(name, "fixed") == 0) ? (int)REFCTL_FIXED
+           : (strcmp(name, "tracking") == 0) ? (int)REFCTL_TRACKING
+                                              : -1;
 }
 
 int cmd_run(int argc, char **argv)
 {
-    const char *config = NULL, *out_dir = NULL;
+    const char *config = NULL, *out_dir = NULL, *controller = "none";
+    const char *disturb_text[RUN_MAX_DISTURBANCES];
+    size_t n_disturb = 0;
     double speed = -1.0, alpha = 0.0;
-    long steps = -1;
+    long steps = -1, controller_on = 0;
     int have_alpha = 0;
     const cli_opt_t opts[] = {
         {"--speed", CLI_DOUBLE, &speed, NULL},
         {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
         {"--steps", CLI_LONG, &steps, NULL},
         {"--out", CLI_STRING, &out_dir, NULL},
+        {"--controller", CLI_STRING, &controller, NULL},
+        {"--controller-on", CLI_LONG, &controller_on, NULL},
     };
-    if (cli_parse("run", usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
+    /* --disturb repeats: taken out before the common parser sees the rest */
+    char *rest[256];
+    int n_rest = 0;
+    for (int i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--disturb") == 0 && i + 1 < argc) {
+            if (n_disturb == RUN_MAX_DISTURBANCES) {
+                fprintf(stderr, "wingsim run: at most %d --disturb\n", RUN_MAX_DISTURBANCES);
+                return CLI_EXIT_USAGE;
+            }
+            disturb_text[n_disturb++] = argv[++i];
+        } else if (n_rest < 256) {
+            rest[n_rest++] = argv[i];
+        }
+    }
+    if (cli_parse("run", usage, n_rest, rest, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
         return CLI_EXIT_USAGE;
     }
+    const int mode = controller_mode(controller);
     if (config == NULL || out_dir == NULL || !(speed > 0.0 && speed <= 1000.0) || steps < 1 ||
-        !(alpha >= -45.0 && alpha <= 45.0)) {
-        fprintf(stderr, "wingsim run: need CONFIG, 0 < --speed <= 1000 m/s, --steps >= 1, --out DIR\n%s", usage);
+        !(alpha >= -45.0 && alpha <= 45.0) || mode < 0 || controller_on < 0) {
+        fprintf(stderr, "wingsim run: need CONFIG, 0 < --speed <= 1000 m/s, --steps >= 1, --out DIR, "
+                        "--controller none|fixed|tracking, --controller-on >= 0\n%s", usage);
         return CLI_EXIT_USAGE;
     }
     wing_config_t cfg;
@@ -50,8 +166,46 @@ int cmd_run(int argc, char **argv)
     if (rc != CLI_EXIT_OK) {
         return rc;
     }
+    ae_t *ae;
+    char err[1024];
+    if (ae_create(&cfg, speed, alpha, &ae, err, sizeof err) != 0) {
+        fprintf(stderr, "wingsim run: %s\n", err);
+        return CLI_EXIT_USAGE;
+    }
+    disturbance_t disturb[RUN_MAX_DISTURBANCES];
+    for (size_t i = 0; i < n_disturb; i++) {
+        if (parse_disturbance(disturb_text[i], ae->m, &disturb[i]) != 0) {
+            fprintf(stderr, "wingsim run: --disturb '%s': want STEP:MODE:AMP, STEP >= 1, 1 <= MODE <= %zu\n",
+                    disturb_text[i], ae->m);
+            ae_destroy(ae);
+            return CLI_EXIT_USAGE;
+        }
+    }
+    refctl_t ctl;
+    const refctl_cfg_t ctl_cfg = controller_cfg(&cfg, ae->dt);
+    if (refctl_init(&ctl, &ctl_cfg, err, sizeof err) != 0) {
+        fprintf(stderr, "wingsim run: %s: [controller] %s\n", config, err);
+        ae_destroy(ae);
+        return CLI_EXIT_USAGE;
+    }
+    const double alpha2 = ae->beam->torque_gain[(ae->m > 1) ? 1 : 0];
+    if (mode != (int)REFCTL_OFF && (cfg.K1 == 0.0 || cfg.K2 == 0.0)) {
+        fprintf(stderr, "wingsim run: %s: --controller %s, but [actuator] K1 and K2 give no torque\n", config,
+                controller);
+        ae_destroy(ae);
+        return CLI_EXIT_USAGE;
+    }
+    if (mode != (int)REFCTL_OFF && cfg.ctl_k3 * alpha2 * cfg.K1 * cfg.K2 <= 0.0) {
+        fprintf(stderr,
+                "wingsim run: %s: [controller] K3 = %g has not the sign of alpha_2 K1 K2 = %.4g: energy would flow "
+                "into the flutter, not out of it\n",
+                config, cfg.ctl_k3, alpha2 * cfg.K1 * cfg.K2);
+        ae_destroy(ae);
+        return CLI_EXIT_USAGE;
+    }
     if (mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
         perror(out_dir);
+        ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
     char path[4096];
@@ -59,37 +213,57 @@ int cmd_run(int argc, char **argv)
     FILE *history = fopen(path, "w");
     if (history == NULL) {
         perror(path);
+        ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
-    ae_t *ae;
-    char err[1024];
-    if (ae_create(&cfg, speed, alpha, &ae, err, sizeof err) != 0) {
-        fprintf(stderr, "wingsim run: %s\n", err);
-        fclose(history);
-        return CLI_EXIT_USAGE;
-    }
-    fprintf(history, "step,t_s");
-    for (size_t j = 0; j < ae->m; j++) {
-        fprintf(history, ",y%zu", j + 1);
-    }
-    fprintf(history, ",V,torque\n");
+    struct sigaction action;
+    memset(&action, 0, sizeof action);
+    action.sa_handler = on_signal;
+    (void)sigaction(SIGINT, &action, NULL);
+    (void)sigaction(SIGTERM, &action, NULL);
+    const int progress = isatty(STDERR_FILENO);
+    write_header(history, ae->m);
     write_row(history, 0, ae, 0.0, 0.0);
     rc = CLI_EXIT_OK;
     long done = 0;
+    double v = 0.0;
     for (long k = 1; k <= steps; k++) {
-        const int st = ae_step(ae, 0.0); /* no controller yet: V = 0 */
+        if (k == controller_on + 1 && mode != (int)REFCTL_OFF) {
+            refctl_set_mode(&ctl, (refctl_mode_t)mode);
+        }
+        for (size_t i = 0; i < n_disturb; i++) {
+            if (disturb[i].step == k && ae_disturb(ae, disturb[i].mode, disturb[i].amp) != 0) {
+                fprintf(stderr, "wingsim run: step %ld: the disturbance could not be applied\n", k);
+            }
+        }
+        const int st = ae_step(ae, v);
         if (st != 0) {
             fprintf(stderr, "wingsim run: step %ld (t = %.4f s): %s\n", k, ae_time(ae),
                     st == -1 ? "the influence matrix is singular" : "the modal state or the wake is no longer finite");
             rc = CLI_EXIT_NUMERIC;
             break;
         }
-        write_row(history, (size_t)k, ae, 0.0, 0.0);
+        /* this step's sample to the controller; its V acts over the next step */
+        const double *q = ae_q(ae), *qdot = ae_qdot(ae);
+        const size_t j2 = (ae->m > 1) ? 1 : 0;
+        v = refctl_step(&ctl, q[j2], qdot[j2]);
+        write_row(history, k, ae, v, (ctl.mode == REFCTL_OFF) ? 0.0 : ctl.wc);
         fflush(history);
         done = k;
+        if (progress && (k % 50 == 0 || k == steps)) {
+            fprintf(stderr, "\rwingsim run: step %ld of %ld (%.0f %%)", k, steps, 100.0 * (double)k / (double)steps);
+        }
+        if (g_interrupted) {
+            rc = RUN_EXIT_INTERRUPTED;
+            break;
+        }
+    }
+    if (progress) {
+        fprintf(stderr, "\n");
     }
     fclose(history);
-    fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s: %s\n", done, ae->dt, speed, path);
+    fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s\n", done, ae->dt, speed,
+            rc == RUN_EXIT_INTERRUPTED ? " (interrupted)" : "", path);
     fprintf(stderr,
             "wingsim run: structure %zu sub-steps a step (h w %.3f); load solutions a step: mean %.2f, worst %d, "
             "%lu steps ended unconverged at tol %.1e\n",
@@ -99,8 +273,7 @@ int cmd_run(int argc, char **argv)
     for (size_t j = 0; j < ae->m; j++) {
         printf(",y%zu", j + 1);
     }
-    printf("\n");
-    printf("%ld,%.6f", done, ae_time(ae));
+    printf("\n%ld,%.6f", done, ae_time(ae));
     for (size_t j = 0; j < ae->m; j++) {
         printf(",%.9e", ae_q(ae)[j]);
     }

@@ -78,11 +78,23 @@ static const cfg_key_t keys[] = {
     {"coupling", "max_passes", KEY_INT, F(coupling_max_passes), 1, 50, false, false, 12, ""},
     {"actuator", "K1", KEY_DOUBLE, F(K1), -1e7, 1e7, false, false, 0, "N m/m"},
     {"actuator", "K2", KEY_DOUBLE, F(K2), 0, 1e7, false, false, 0, "1/V^2"},
+    {"controller", "mu_c", KEY_DOUBLE, F(ctl_mu_c), 0, 100, false, false, 1.0, "1/s"},
+    {"controller", "K3", KEY_DOUBLE, F(ctl_k3), -1e4, 1e4, false, false, 0.5, "1/rad"},
+    {"controller", "wc_fixed", KEY_DOUBLE, F(ctl_wc_fixed), 0, 1e4, false, false, 0, "rad/s (0: pi f_default)"},
+    {"controller", "V_max", KEY_DOUBLE, F(ctl_v_max), 0, 1e6, true, false, 1.41421356, "V"},
+    {"controller", "V0", KEY_DOUBLE, F(ctl_v0), 0, 1e6, true, false, 0.1, "V"},
+    {"controller", "wc_rate", KEY_DOUBLE, F(ctl_wc_rate), 0, 1e6, true, false, 50, "rad/s^2"},
+    {"controller", "f_min", KEY_DOUBLE, F(ctl_f_min), 0, 1e3, true, false, 2, "Hz"},
+    {"controller", "f_max", KEY_DOUBLE, F(ctl_f_max), 0, 1e3, true, false, 30, "Hz"},
+    {"controller", "f_default", KEY_DOUBLE, F(ctl_f_default), 0, 1e3, true, false, 4.9, "Hz"},
+    {"controller", "hyst_min", KEY_DOUBLE, F(ctl_hyst_min), 0, 1, true, false, 1e-4, "rad"},
+    {"controller", "hyst_shift", KEY_INT, F(ctl_hyst_shift), 1, 6, false, false, 2, ""},
 };
 #undef F
 #define N_KEYS (sizeof keys / sizeof keys[0])
 
-static const char *const sections[] = {"planform", "structure", "aero", "flight", "coupling", "actuator"};
+static const char *const sections[] = {"planform", "structure", "aero", "flight", "coupling", "actuator",
+                                       "controller"};
 #define N_SECTIONS (sizeof sections / sizeof sections[0])
 
 typedef struct {

@@ -71,6 +71,16 @@ typedef struct {
     /* [actuator] T = K1 tanh(K2 V^2) */
     double K1;                    /* N m per m of span */
     double K2;                    /* 1/V^2 */
+
+    /* [controller] the reference controller, Eq. (18) (refctl.h): V in volts, y2 read as rad */
+    double ctl_mu_c;              /* 1/s */
+    double ctl_k3;                /* 1/rad, with the sign of alpha_2 K1 K2 */
+    double ctl_wc_fixed;          /* rad/s, FIXED (0: pi f_default) */
+    double ctl_v_max, ctl_v0;     /* V: the clamp and the seed */
+    double ctl_wc_rate;           /* rad/s^2 */
+    double ctl_f_min, ctl_f_max, ctl_f_default; /* Hz: the tracker's band and first value */
+    double ctl_hyst_min;          /* rad */
+    int ctl_hyst_shift;
 } wing_config_t;
 
 /*

@@ -140,8 +140,111 @@ static void test_run_writes_its_history(void **state)
     snprintf(cmd, sizeof cmd, WINGSIM " run %s/plant/configs/hale.ini --speed 55 --steps 20 --out " OUT "/run",
              SF_SOURCE_DIR);
     assert_int_equal(run(cmd, out, sizeof out), 0);
-    assert_int_equal(csv_rows(OUT "/run/history.csv", "step,t_s,y1,y2,y3,V,torque\n"), 21);
+    assert_int_equal(
+        csv_rows(OUT "/run/history.csv", "step,t_s,y1,y2,y3,V,torque,CL,tip_deflection_m,tip_twist_deg,wc_rad_s\n"), 21);
     assert_non_null(strstr(out, "step,t_s,y1,y2,y3\n20,"));
+}
+
+/* A config with the actuator and the controller, written next to the test output. */
+static void write_controlled_config(const char *path, double k3)
+{
+    FILE *in = fopen(SF_SOURCE_DIR "/plant/configs/hale.ini", "r"), *out = fopen(path, "w");
+    assert_non_null(in);
+    assert_non_null(out);
+    char line[512];
+    while (fgets(line, sizeof line, in) != NULL) {
+        if (strncmp(line, "airfoil", 7) == 0) {
+            fprintf(out, "airfoil = file:%s/plant/data/fx60126.dat\n", SF_SOURCE_DIR);
+        } else if (strncmp(line, "K1 ", 3) == 0) {
+            fputs("K1 = 3000\n", out);
+        } else if (strncmp(line, "K2 ", 3) == 0) {
+            fputs("K2 = 1\n", out);
+        } else if (line[0] == '[' && strncmp(line, "[controller]", 12) == 0) {
+            break; /* replaced below */
+        } else {
+            fputs(line, out);
+        }
+    }
+    fprintf(out, "[controller]\nmu_c = 1\nK3 = %g\n", k3);
+    fclose(in);
+    fclose(out);
+}
+
+/*
+ * The controller in the loop: from step 10, V moves (seeded, then Eq. 18)
+ * and the torque follows Eq. (10); the wrong K3 sign and a controller
+ * without actuator authority are refused before anything runs.
+ */
+static void test_run_with_the_controller(void **state)
+{
+    (void)state;
+    char out[8192], cmd[2048];
+    assert_int_equal(system("mkdir -p " OUT), 0);
+    write_controlled_config(OUT "/controlled.ini", 0.5);
+    snprintf(cmd, sizeof cmd,
+             WINGSIM " run " OUT "/controlled.ini --speed 55 --steps 30 --out " OUT "/ctl --controller tracking "
+                     "--controller-on 10 --disturb 5:2:0.001 --disturb 20:1:-0.01");
+    assert_int_equal(run(cmd, out, sizeof out), 0);
+    FILE *f = fopen(OUT "/ctl/history.csv", "r");
+    assert_non_null(f);
+    char line[1024];
+    int row = -1, moved = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        double cols[14];
+        int n = 0;
+        for (char *tok = strtok(line, ","); tok != NULL && n < 14; tok = strtok(NULL, ",")) {
+            cols[n++] = strtod(tok, NULL);
+        }
+        if (row >= 0) {
+            assert_int_equal(n, 11);
+            const double v = cols[5], torque = cols[6];
+            if (row < 10) {
+                assert_true(v == 0.0 && torque == 0.0);
+            } else {
+                moved += v != 0.0;
+            }
+            if (row >= 2) { /* the torque of a row is the one applied over it: the previous row's V */
+                assert_true(torque >= 0.0);
+            }
+        }
+        row++;
+    }
+    fclose(f);
+    assert_int_equal(row, 31);
+    assert_true(moved >= 19);
+    write_controlled_config(OUT "/wrong_sign.ini", -0.5);
+    snprintf(cmd, sizeof cmd,
+             WINGSIM " run " OUT "/wrong_sign.ini --speed 55 --steps 5 --out " OUT "/ctl --controller fixed");
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+    assert_non_null(strstr(out, "has not the sign of alpha_2 K1 K2"));
+    snprintf(cmd, sizeof cmd, WINGSIM " run %s/plant/configs/hale.ini --speed 55 --steps 5 --out " OUT
+             "/ctl --controller fixed", SF_SOURCE_DIR);
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+    assert_non_null(strstr(out, "give no torque"));
+    snprintf(cmd, sizeof cmd, WINGSIM " run " OUT "/controlled.ini --speed 55 --steps 5 --out " OUT
+             "/ctl --disturb 3:4:0.1");
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+    assert_non_null(strstr(out, "STEP:MODE:AMP"));
+    snprintf(cmd, sizeof cmd, WINGSIM " run " OUT "/controlled.ini --speed 55 --steps 5 --out " OUT
+             "/ctl --controller sometimes");
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+}
+
+/* SIGINT: the step in hand finishes, everything computed is on disk, exit 130. */
+static void test_run_interrupted_keeps_its_history(void **state)
+{
+    (void)state;
+    char out[4096], cmd[1024];
+    snprintf(cmd, sizeof cmd,
+             "rm -f " OUT "/int/history.csv; timeout --preserve-status -s INT 2 " WINGSIM
+             " run %s/plant/configs/hale.ini --speed 55 --steps 100000 --out " OUT "/int",
+             SF_SOURCE_DIR);
+    assert_int_equal(run(cmd, out, sizeof out), 130);
+    assert_non_null(strstr(out, "(interrupted)"));
+    const int rows =
+        csv_rows(OUT "/int/history.csv", "step,t_s,y1,y2,y3,V,torque,CL,tip_deflection_m,tip_twist_deg,wc_rad_s\n");
+    print_message("wingsim run: interrupted after %d rows\n", rows);
+    assert_true(rows > 10);
 }
 
 static void test_run_and_flutter_bad_input(void **state)
@@ -170,6 +273,8 @@ int main(void)
         cmocka_unit_test(test_steady_rigid_with_history_and_vtk),
         cmocka_unit_test(test_steady_bad_input),
         cmocka_unit_test(test_run_writes_its_history),
+        cmocka_unit_test(test_run_with_the_controller),
+        cmocka_unit_test(test_run_interrupted_keeps_its_history),
         cmocka_unit_test(test_run_and_flutter_bad_input),
     };
     return cmocka_run_group_tests_name("plant/wingsim", tests, NULL, NULL);

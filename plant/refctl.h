@@ -1,0 +1,74 @@
+/*
+ * refctl - the built-in reference controller: the paper's law, Eq. (18),
+ *
+ *     Vddot + mu_c Vdot + wc^2 V = K3 y2dot Vdot,
+ *
+ * in double precision, with the firmware's rules (firmware/README.md) so
+ * that it can check the firmware and stand in for it: V clamped to
+ * |V| <= v_max, V seeded with v0 when control starts (V = 0 is an
+ * equilibrium), wc slewed at no more than wc_rate, and two modes:
+ *   FIXED     wc = wc_fixed (the beating of Figs. 5a/5b);
+ *   TRACKING  wc = pi / P, P the period of the mode-2 signal's upward zero
+ *             crossings about its moving mean (Fig. 6): hysteresis that
+ *             decays toward its floor, interpolated crossing instants, the
+ *             flutter band, the mean of the last five periods without their
+ *             largest and smallest, valid from the third.
+ * It shares no code with the firmware (the plant never includes firmware
+ * headers): an independent implementation of the same rules.
+ *
+ * One refctl_step per plant step, the seam the firmware uses over CAN: the
+ * sample (y2, y2dot) of step k in, V for step k+1 out, held over the step.
+ * Over the step Eq. (18) is advanced by four RK4 sub-steps with y2dot held
+ * (the controller only knows the sample); the clamp acts on V after each
+ * and leaves Vdot to the law, as the firmware's does.
+ * No allocation; constant work a step.
+ */
+#ifndef REFCTL_H
+#define REFCTL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+typedef enum { REFCTL_OFF = 0, REFCTL_FIXED = 1, REFCTL_TRACKING = 2 } refctl_mode_t;
+
+typedef struct {
+    double dt_s;              /* the plant step: the sample period */
+    double mu_c;              /* 1/s */
+    double k3;                /* 1/rad (y2 reads as a twist in rad); sign: that of alpha_2 K1 K2 */
+    double wc_fixed;          /* rad/s, FIXED */
+    double v_max;             /* V: the clamp (K2 v_max^2 ~ 2 past which tanh only adds static torque) */
+    double v0;                /* V: the seed, 0 < v0 <= v_max */
+    double wc_rate;           /* rad/s^2: the slew limit on wc */
+    double f_min_hz, f_max_hz, f_default_hz; /* the tracker's band and its value before the first estimate */
+    double hyst_min;          /* rad: the crossings' re-arm floor, above the signal's noise */
+    int hyst_shift;           /* re-arm below -(peak / 2^hyst_shift) */
+} refctl_cfg_t;
+
+typedef struct {
+    refctl_cfg_t cfg;
+    refctl_mode_t mode;
+    double v, vdot;           /* the law's state */
+    double wc;                /* in use, rad/s (slewed) */
+    bool clamped;             /* the last step clamped V */
+    /* tracker (samples as the time unit) */
+    bool primed, armed, have_crossing, valid;
+    double mean1, mean2, prev, threshold, peak, elapsed, cross_level, cross_slope;
+    double window[5];
+    int count, head;
+    double period;            /* samples */
+    unsigned long crossings, rejected;
+} refctl_t;
+
+/* Check cfg (every value in range, else -1 and a message naming it), start in OFF. */
+int refctl_init(refctl_t *c, const refctl_cfg_t *cfg, char *err, size_t err_size);
+
+/* OFF, FIXED or TRACKING; entering an active mode from OFF seeds V with v0. */
+void refctl_set_mode(refctl_t *c, refctl_mode_t mode);
+
+/* The sample of this step in, V for the next step out (0 in OFF; the tracker runs in every mode). */
+double refctl_step(refctl_t *c, double y2, double y2dot);
+
+/* The tracked flutter frequency [Hz] (the default until valid). */
+double refctl_flutter_hz(const refctl_t *c);
+
+#endif
