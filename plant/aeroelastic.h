@@ -108,15 +108,4 @@ const double *ae_q(const ae_t *ae);
 const double *ae_qdot(const ae_t *ae);
 double ae_time(const ae_t *ae);
 
-/*
- * The flexible wing of `cfg` from rest at `speed` for `steps` steps
- * (aeroelastic.h): the growth rate [1/s] of mode `mode`'s oscillation about
- * its mean, from its amplitude over the run's second to fourth tenths
- * against the sixth and seventh (after the start's transient, before a
- * limit cycle caps the growth), and its frequency [Hz] there.  0, or -1 on
- * failure.
- */
-int ae_growth(const wing_config_t *cfg, double speed, long steps, size_t mode, double *growth_per_s,
-              double *frequency_hz);
-
 #endif

@@ -1,60 +1,54 @@
 /*
- * wingsim flutter CONFIG --vmin A --vmax B [--mode J] [--steps N] [--alpha DEG] [--tol DV]
+ * wingsim flutter CONFIG --vmin A --vmax B [--steps N] [--alpha DEG] [--tol DV] [--runs R]
  *
- * The flutter speed from time-domain growth rates (aeroelastic.h,
- * ae_growth): mode J (2 by default) must decay at A and grow at B; the
- * bracket is then narrowed by regula falsi (Illinois) until it is narrower
- * than DV (1 m/s) or eight runs have been made.  Prints
- * flutter_speed_m_s,flutter_frequency_hz (the zero of the growth rate,
- * interpolated in the last bracket).  Each run is N steps (1300) of the
- * coupled wing from rest: tens of seconds.  A symmetric section at 0 deg
- * carries no load, so nothing starts moving: give --alpha.
+ * The flutter speed from time-domain growth rates (flutter.h): every mode
+ * kicked from rest, the growth of the fastest-growing one fitted over whole
+ * cycles; it must decay at A and grow at B, and the bracket is narrowed by
+ * regula falsi until it is narrower than DV (1 m/s) or R runs (8) have
+ * been made.  Prints flutter_speed_m_s,flutter_frequency_hz (the zero
+ * of the growth interpolated in the last bracket); each run and the wall
+ * time on stderr, and says so when the bracket did not close.  Each run is N
+ * steps (1300) of the coupled wing: tens of seconds.
  */
 #include <math.h>
 #include <stdio.h>
+#include <time.h>
 
-#include "aeroelastic.h"
 #include "cli.h"
+#include "flutter.h"
 
 static const char usage[] =
-    "usage: wingsim flutter CONFIG --vmin A --vmax B [--mode J] [--steps N] [--alpha DEG] [--tol DV]\n";
+    "usage: wingsim flutter CONFIG --vmin A --vmax B [--steps N] [--alpha DEG] [--tol DV] [--runs R]\n";
 
-#define FLUTTER_MAX_RUNS 8
-
-typedef struct {
-    double speed, growth, frequency;
-} sample_t;
-
-static int sample(const wing_config_t *cfg, double speed, long steps, size_t mode, sample_t *s)
+static void report(const flutter_sample_t *s, void *user)
 {
-    s->speed = speed;
-    if (ae_growth(cfg, speed, steps, mode, &s->growth, &s->frequency) != 0 || !isfinite(s->growth)) {
-        fprintf(stderr, "wingsim flutter: the run at %.4g m/s failed\n", speed);
-        return -1;
+    const wing_config_t *cfg = user;
+    fprintf(stderr, "wingsim flutter: %.4g m/s: growth %+.5f 1/s (mode %zu, %.3f Hz); modes", s->speed, s->growth,
+            s->mode + 1, s->frequency_hz);
+    for (int j = 0; j < cfg->modes && j < FLUTTER_MAX_MODES; j++) {
+        fprintf(stderr, " %+.4f", s->mode_growth[j]);
     }
-    fprintf(stderr, "wingsim flutter: %.4g m/s: mode %zu growth %+.5f 1/s at %.3f Hz\n", speed, mode + 1, s->growth,
-            s->frequency);
-    return 0;
+    fprintf(stderr, "; %.1f s\n", s->wall_s);
 }
 
 int cmd_flutter(int argc, char **argv)
 {
     const char *config = NULL;
     double vmin = -1.0, vmax = -1.0, alpha = 0.0, tol = 1.0;
-    long steps = 1300, mode = 2;
+    long steps = 1300, runs = 8;
     int have_alpha = 0;
     const cli_opt_t opts[] = {
         {"--vmin", CLI_DOUBLE, &vmin, NULL},   {"--vmax", CLI_DOUBLE, &vmax, NULL},
-        {"--mode", CLI_LONG, &mode, NULL},     {"--steps", CLI_LONG, &steps, NULL},
-        {"--alpha", CLI_DOUBLE, &alpha, &have_alpha}, {"--tol", CLI_DOUBLE, &tol, NULL},
+        {"--steps", CLI_LONG, &steps, NULL},   {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
+        {"--tol", CLI_DOUBLE, &tol, NULL},     {"--runs", CLI_LONG, &runs, NULL},
     };
     if (cli_parse("flutter", usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
         return CLI_EXIT_USAGE;
     }
-    if (config == NULL || !(vmin > 0.0 && vmin < vmax && vmax <= 1000.0) || mode < 1 || steps < 100 ||
-        !(tol > 0.0) || !(alpha >= -45.0 && alpha <= 45.0)) {
-        fprintf(stderr, "wingsim flutter: need CONFIG, 0 < --vmin < --vmax <= 1000 m/s, --mode >= 1, "
-                        "--steps >= 100, --tol > 0\n%s", usage);
+    if (config == NULL || !(vmin > 0.0 && vmin < vmax && vmax <= 1000.0) || steps < 100 || !(tol > 0.0) ||
+        runs < 2 || runs > 50 || !(alpha >= -45.0 && alpha <= 45.0)) {
+        fprintf(stderr, "wingsim flutter: need CONFIG, 0 < --vmin < --vmax <= 1000 m/s, --steps >= 100, --tol > 0, "
+                        "2 <= --runs <= 50\n%s", usage);
         return CLI_EXIT_USAGE;
     }
     wing_config_t cfg;
@@ -62,43 +56,23 @@ int cmd_flutter(int argc, char **argv)
     if (rc != CLI_EXIT_OK) {
         return rc;
     }
-    if (mode > cfg.modes) {
-        fprintf(stderr, "wingsim flutter: --mode %ld, but %s keeps %d modes\n", mode, config, cfg.modes);
-        return CLI_EXIT_USAGE;
-    }
     cfg.alpha_deg = alpha;
-    const size_t j = (size_t)(mode - 1);
-    sample_t lo, hi;
-    if (sample(&cfg, vmin, steps, j, &lo) != 0 || sample(&cfg, vmax, steps, j, &hi) != 0) {
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    flutter_result_t res;
+    char err[1024];
+    if (flutter_search(&cfg, vmin, vmax, tol, steps, (int)runs, report, &cfg, &res, err, sizeof err) != 0) {
+        fprintf(stderr, "wingsim flutter: %s\n", err);
         return CLI_EXIT_NUMERIC;
     }
-    if (!(lo.growth < 0.0 && hi.growth > 0.0)) {
-        fprintf(stderr, "wingsim flutter: mode %ld %s at both %.4g and %.4g m/s: no onset in between\n", mode,
-                lo.growth >= 0.0 ? "grows" : "decays", vmin, vmax);
-        return CLI_EXIT_NUMERIC;
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    const double wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    if (!res.closed) {
+        fprintf(stderr, "wingsim flutter: the bracket [%.4g, %.4g] m/s did not close to %.3g m/s in %d runs "
+                        "(raise --runs)\n", res.bracket_lo, res.bracket_hi, tol, res.runs);
     }
-    int kept_lo = 0, kept_hi = 0; /* Illinois: halve the weight of an end kept twice */
-    double w_lo = 1.0, w_hi = 1.0;
-    for (int runs = 2; runs < FLUTTER_MAX_RUNS && hi.speed - lo.speed > tol; runs++) {
-        const double ga = w_lo * lo.growth, gb = w_hi * hi.growth;
-        sample_t mid;
-        if (sample(&cfg, lo.speed + (hi.speed - lo.speed) * (-ga) / (gb - ga), steps, j, &mid) != 0) {
-            return CLI_EXIT_NUMERIC;
-        }
-        if (mid.growth < 0.0) {
-            lo = mid;
-            w_lo = 1.0;
-            w_hi = (++kept_hi >= 2) ? 0.5 * w_hi : w_hi;
-            kept_lo = 0;
-        } else {
-            hi = mid;
-            w_hi = 1.0;
-            w_lo = (++kept_lo >= 2) ? 0.5 * w_lo : w_lo;
-            kept_hi = 0;
-        }
-    }
-    const double s = -lo.growth / (hi.growth - lo.growth);
+    fprintf(stderr, "wingsim flutter: %d runs in %.1f s\n", res.runs, wall);
     printf("flutter_speed_m_s,flutter_frequency_hz\n");
-    printf("%.4f,%.4f\n", lo.speed + s * (hi.speed - lo.speed), lo.frequency + s * (hi.frequency - lo.frequency));
+    printf("%.4f,%.4f\n", res.speed_m_s, res.frequency_hz);
     return CLI_EXIT_OK;
 }

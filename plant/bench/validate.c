@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "aeroelastic.h"
+#include "flutter.h"
 #include "airfoil.h"
 #include "beam.h"
 #include "classics.h"
@@ -21,6 +22,15 @@ static void row(const char *name, double ours, double ref, double err, double ba
     const int ok = isfinite(ours) && fabs(err) <= bar;
     failures += !ok;
     printf("%-44s,%12.5g,%12.5g,%+9.3f %s,%6.3g %s,%s\n", name, ours, ref, err, unit, bar, unit, ok ? "ok" : "FAIL");
+    fflush(stdout);
+}
+
+/* A row whose bar is a sign: `ours` must be below 0 (want_negative) or above it. */
+static void sign_row(const char *name, double ours, bool want_negative)
+{
+    const int ok = isfinite(ours) && (want_negative ? ours < 0.0 : ours > 0.0);
+    failures += !ok;
+    printf("%-44s,%12.5g,%12s,%12s,%12s,%s\n", name, ours, want_negative ? "< 0" : "> 0", "", "sign", ok ? "ok" : "FAIL");
     fflush(stdout);
 }
 
@@ -150,17 +160,21 @@ static void integrator(void)
     }
 }
 
+static void print_run(const flutter_sample_t *s, void *user)
+{
+    (void)user;
+    printf("#   %.2f m/s: growth %+.4f 1/s (mode %zu, %.3f Hz), %.0f s\n", s->speed, s->growth, s->mode + 1,
+           s->frequency_hz, s->wall_s);
+}
+
 /*
- * Flutter in the time domain (aeroelastic.h, wingsim run).  Goland's wing
- * (plant/configs/goland.ini) against the 3D UVLM results of VALIDATION.md:
- * mode-2 growth rates bracketing the onset, the onset where their linear
- * interpolation crosses zero, the frequency there.  Two modes: the third
- * (38.9 Hz) would put h w at 0.5 on this mesh, where Hamming's method adds
- * its own negative damping (VALIDATION.md), and the coupled step does not
- * sub-step the structure yet.  A 1 deg root angle starts the motion (at 0
- * the flat plate carries no load).  Then the paper's wing with both readings
- * of r_x, as evidence for hale.ini's sign (printed, not a bar: the paper
- * gives neither span nor chord, so the onset speed is not comparable).
+ * Flutter in the time domain (flutter.h, wingsim flutter).  Goland's wing
+ * (plant/configs/goland.ini, flat plate at 0 deg, every mode kicked)
+ * against the 3D UVLM results of VALIDATION.md, by a search of 120-200 m/s
+ * (regula falsi to 0.5 m/s) with 2, 3 and 4 modes: the row is the mode
+ * count past which the onset moves by less than 0.5 %; then decay at 150
+ * and growth at 180 m/s with it.  Then the paper's wing with both readings
+ * of r_x, as evidence for hale.ini's sign (printed, not a bar).
  */
 static void flutter(void)
 {
@@ -168,31 +182,54 @@ static void flutter(void)
     if (!load("plant/configs/goland.ini", &c)) {
         return;
     }
-    c.modes = 2;
-    c.alpha_deg = 1.0;
-    const double v_lo = 160.0, v_hi = 165.0;
-    double g_lo = NAN, g_hi = NAN, f_lo = NAN, f_hi = NAN;
-    if (ae_growth(&c, v_lo, 1300, 1, &g_lo, &f_lo) != 0 ||
-        ae_growth(&c, v_hi, 1300, 1, &g_hi, &f_hi) != 0) {
-        row("Goland flutter: time-domain runs", NAN, 0, 0, 0, "");
+    c.alpha_deg = 0.0;
+    flutter_result_t res[3];
+    int ok[3], converged = -1;
+    char err[1024];
+    for (int i = 0; i < 3; i++) {
+        c.modes = 2 + i;
+        printf("# Goland flutter search, %d modes, 120-200 m/s:\n", c.modes);
+        ok[i] = flutter_search(&c, 120.0, 200.0, 0.5, 1300, 10, print_run, NULL, &res[i], err, sizeof err) == 0;
+        if (!ok[i]) {
+            printf("#   failed: %s\n", err);
+        } else {
+            printf("#   onset %.2f m/s, %.3f Hz (%d runs%s)\n", res[i].speed_m_s, res[i].frequency_hz, res[i].runs,
+                   res[i].closed ? "" : ", bracket not closed");
+        }
+        if (i > 0 && converged < 0 && ok[i] && ok[i - 1] &&
+            fabs(res[i].speed_m_s / res[i - 1].speed_m_s - 1.0) < 5e-3) {
+            converged = i - 1;
+        }
+    }
+    if (converged < 0) {
+        row("Goland flutter: the onset did not converge in 2-4 modes", NAN, 0, 0, 0, "");
         return;
     }
-    printf("# Goland, 2 modes: mode-2 growth %+.4f 1/s at %.0f m/s, %+.4f 1/s at %.0f m/s\n", g_lo, v_lo, g_hi, v_hi);
-    const double s = (g_lo < 0.0 && g_hi > 0.0) ? -g_lo / (g_hi - g_lo) : (double)NAN;
-    const double onset = v_lo + (v_hi - v_lo) * s, omega = 2.0 * M_PI * (f_lo + (f_hi - f_lo) * s);
-    row("Goland flutter speed, 3D UVLM [m/s]", onset, 165.0, 100.0 * (onset / 165.0 - 1.0), 3.0, "%");
-    row("Goland flutter frequency [rad/s]", omega, 70.0, 100.0 * (omega / 70.0 - 1.0), 5.0, "%");
+    const flutter_result_t *r = &res[converged];
+    printf("# Goland: %d modes converged (the next count moves the onset by %+.2f %%)\n", 2 + converged,
+           100.0 * (res[converged + 1].speed_m_s / r->speed_m_s - 1.0));
+    row("Goland flutter speed, 3D UVLM [m/s]", r->speed_m_s, 165.0, 100.0 * (r->speed_m_s / 165.0 - 1.0), 3.0, "%");
+    row("Goland flutter frequency [Hz]", r->frequency_hz, 11.14, 100.0 * (r->frequency_hz / 11.14 - 1.0), 5.0, "%");
+    c.modes = 2 + converged;
+    flutter_sample_t below, above;
+    if (flutter_growth(&c, 150.0, 1300, &below, err, sizeof err) == 0 &&
+        flutter_growth(&c, 180.0, 1300, &above, err, sizeof err) == 0) {
+        sign_row("Goland growth at 150 m/s, decays [1/s]", below.growth, true);
+        sign_row("Goland growth at 180 m/s, grows [1/s]", above.growth, false);
+    } else {
+        row("Goland 150 / 180 m/s runs", NAN, 0, 0, 0, "");
+    }
 
     if (!load("plant/configs/hale.ini", &c)) {
         return;
     }
     const double rx = c.rx.root;
-    double g_plus = NAN, g_minus = NAN, f;
-    const int ok_plus = ae_growth(&c, 55.0, 1300, 1, &g_plus, &f);
+    flutter_sample_t plus, minus;
+    const int ok_plus = flutter_growth(&c, 55.0, 1300, &plus, err, sizeof err);
     c.rx.root = c.rx.tip = -rx;
-    const int ok_minus = ae_growth(&c, 55.0, 1300, 1, &g_minus, &f);
-    printf("# HALE wing at 55 m/s, mode-2 growth: %+.4f 1/s with rx = %+.2f m (hale.ini), %+.4f 1/s with %+.2f m%s\n",
-           g_plus, rx, g_minus, -rx, (ok_plus == 0 && ok_minus == 0) ? "" : " (a run failed)");
+    const int ok_minus = flutter_growth(&c, 55.0, 1300, &minus, err, sizeof err);
+    printf("# HALE wing at 55 m/s, growth: %+.4f 1/s with rx = %+.2f m (hale.ini), %+.4f 1/s with %+.2f m%s\n",
+           plus.growth, rx, minus.growth, -rx, (ok_plus == 0 && ok_minus == 0) ? "" : " (a run failed)");
 }
 
 int main(void)

@@ -247,6 +247,26 @@ static void test_run_interrupted_keeps_its_history(void **state)
     assert_true(rows > 10);
 }
 
+/* wingsim flutter as a user runs it, on a coarse Goland (two runs: the bracket is the tolerance). */
+static void test_flutter_on_a_coarse_lattice(void **state)
+{
+    (void)state;
+    char out[8192], cmd[2048];
+    assert_int_equal(system("mkdir -p " OUT " && sed 's/^chordwise_panels = .*/chordwise_panels = 3/; "
+                            "s/^spanwise_panels = .*/spanwise_panels = 10/; s/^wake_chords = .*/wake_chords = 3/; "
+                            "s/^modes = .*/modes = 2/' " SF_SOURCE_DIR "/plant/configs/goland.ini > " OUT
+                            "/goland_coarse.ini"),
+                     0);
+    snprintf(cmd, sizeof cmd, WINGSIM " flutter " OUT "/goland_coarse.ini --vmin 120 --vmax 185 --tol 100 --steps 900");
+    assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_non_null(strstr(out, "flutter_speed_m_s,flutter_frequency_hz\n1"));
+    assert_non_null(strstr(out, "2 runs in"));
+    /* no onset inside: exit 3, and why */
+    snprintf(cmd, sizeof cmd, WINGSIM " flutter " OUT "/goland_coarse.ini --vmin 100 --vmax 120 --steps 900");
+    assert_int_equal(run(cmd, out, sizeof out), 3);
+    assert_non_null(strstr(out, "no onset between"));
+}
+
 static void test_run_and_flutter_bad_input(void **state)
 {
     (void)state;
@@ -259,9 +279,8 @@ static void test_run_and_flutter_bad_input(void **state)
     assert_int_equal(run(cmd, out, sizeof out), 2);
     snprintf(cmd, sizeof cmd, WINGSIM " flutter %s --vmin 50 --vmax 40", cfg);
     assert_int_equal(run(cmd, out, sizeof out), 2);
-    snprintf(cmd, sizeof cmd, WINGSIM " flutter %s --vmin 40 --vmax 50 --mode 4", cfg); /* 3 modes kept */
+    snprintf(cmd, sizeof cmd, WINGSIM " flutter %s --vmin 40 --vmax 50 --runs 1", cfg);
     assert_int_equal(run(cmd, out, sizeof out), 2);
-    assert_non_null(strstr(out, "keeps 3 modes"));
 }
 
 int main(void)
@@ -275,6 +294,7 @@ int main(void)
         cmocka_unit_test(test_run_writes_its_history),
         cmocka_unit_test(test_run_with_the_controller),
         cmocka_unit_test(test_run_interrupted_keeps_its_history),
+        cmocka_unit_test(test_flutter_on_a_coarse_lattice),
         cmocka_unit_test(test_run_and_flutter_bad_input),
     };
     return cmocka_run_group_tests_name("plant/wingsim", tests, NULL, NULL);

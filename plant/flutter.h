@@ -1,0 +1,65 @@
+/*
+ * flutter - the flutter speed from time-domain runs of the coupled wing
+ * (aeroelastic.h), as the paper finds it: a small disturbance, then
+ * whether the motion grows or decays.
+ *
+ * flutter_growth: the wing from rest at one speed, every mode kicked by
+ * FLUTTER_KICK at the first step (so a flat wing at 0 deg, which carries no
+ * load, moves too), run for `steps` steps.  For every mode, the oscillation
+ * about its mean is cut into whole cycles at its upward crossings of the
+ * mean after the first twentieth of the run (the start's transient), and the
+ * logarithm of each cycle's half peak-to-peak is fitted against time by
+ * least squares: the slope is the growth rate.  A motion that grows is
+ * fitted only up to the first cycle above a third of its largest: past that
+ * a limit cycle caps it, and a fit across would read a slower growth (far
+ * above the onset, fitted over a fixed window, 180 m/s read 8 times slower
+ * than 160).  The wing's rate is the largest over its modes (the fluttering
+ * mode; every mode takes part at one frequency in flutter).
+ *
+ * flutter_search: growth at vmin and vmax must bracket zero, then regula
+ * falsi (Illinois) until the bracket is narrower than tol, or max_runs runs.
+ * The onset is the zero of the growth interpolated in the last bracket;
+ * `closed` says whether the bracket reached tol.
+ */
+#ifndef FLUTTER_H
+#define FLUTTER_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "wing_config.h"
+
+#define FLUTTER_KICK 1e-3          /* m or rad: the modes' scaling */
+#define FLUTTER_MAX_MODES 16
+
+typedef struct {
+    double speed;                  /* m/s */
+    double growth;                 /* 1/s, the largest over the modes */
+    double frequency_hz;           /* of that mode */
+    size_t mode;                   /* 0-based */
+    double mode_growth[FLUTTER_MAX_MODES];
+    double wall_s;
+} flutter_sample_t;
+
+typedef struct {
+    double speed_m_s, frequency_hz;
+    double bracket_lo, bracket_hi; /* m/s, the last bracket */
+    int runs;
+    bool closed;                   /* the bracket narrowed below tol */
+} flutter_result_t;
+
+/* One speed.  0, or -1 with the reason in err (the run failed, or too few cycles to fit). */
+int flutter_growth(const wing_config_t *cfg, double speed, long steps, flutter_sample_t *out, char *err,
+                   size_t err_size);
+
+/* Called after every run of a search, e.g. to print it. */
+typedef void (*flutter_report_t)(const flutter_sample_t *s, void *user);
+
+/*
+ * The search.  0; -1 with the reason in err (a run failed, or vmin and vmax
+ * do not bracket an onset).
+ */
+int flutter_search(const wing_config_t *cfg, double vmin, double vmax, double tol, long steps, int max_runs,
+                   flutter_report_t report, void *user, flutter_result_t *out, char *err, size_t err_size);
+
+#endif

@@ -1,0 +1,76 @@
+/*
+ * The flutter search (plant/flutter) on a coarse lattice of Goland's wing
+ * (3 x 10 panels, 3 chords of wake: seconds, not minutes): a flat plate at
+ * 0 deg carries no load, so only the kick moves it; the motion decays well
+ * below the onset and grows well above, every mode's growth is fitted, and
+ * the search brackets an onset between.  The fine-mesh onset is in make
+ * validate.
+ */
+#include "sf_test.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "flutter.h"
+#include "wing_config.h"
+
+static wing_config_t coarse_goland(void)
+{
+    wing_config_t cfg;
+    char err[1024];
+    assert_int_equal(wing_config_load(SF_SOURCE_DIR "/plant/configs/goland.ini", &cfg, err, sizeof err), 0);
+    cfg.chordwise_panels = 3;
+    cfg.spanwise_panels = 10;
+    cfg.wake_chords = 3.0;
+    cfg.modes = 2;
+    cfg.alpha_deg = 0.0;
+    return cfg;
+}
+
+static void test_decays_below_and_grows_above(void **state)
+{
+    (void)state;
+    const wing_config_t cfg = coarse_goland();
+    flutter_sample_t below, above;
+    char err[1024];
+    if (flutter_growth(&cfg, 120.0, 900, &below, err, sizeof err) != 0 || flutter_growth(&cfg, 185.0, 900, &above, err, sizeof err) != 0) {
+        fail_msg("%s", err);
+    }
+    print_message("flutter: coarse Goland: %+.4f 1/s at 120 m/s (modes %+.4f %+.4f), %+.4f 1/s at 185 m/s at %.2f Hz\n",
+                  below.growth, below.mode_growth[0], below.mode_growth[1], above.growth, above.frequency_hz);
+    assert_true(below.growth < 0.0);
+    assert_true(above.growth > 0.0);
+    assert_true(above.frequency_hz > 9.0 && above.frequency_hz < 13.0); /* between the two modes, 7.7 and 15.2 Hz */
+    assert_true(isfinite(below.mode_growth[0]) && isfinite(below.mode_growth[1]));
+}
+
+static void test_the_search_brackets_the_onset(void **state)
+{
+    (void)state;
+    const wing_config_t cfg = coarse_goland();
+    flutter_result_t res;
+    char err[1024];
+    if (flutter_search(&cfg, 120.0, 185.0, 3.0, 900, 8, NULL, NULL, &res, err, sizeof err) != 0) {
+        fail_msg("%s", err);
+    }
+    print_message("flutter: coarse Goland onset %.2f m/s at %.3f Hz in %d runs (bracket %.2f..%.2f, %s)\n",
+                  res.speed_m_s, res.frequency_hz, res.runs, res.bracket_lo, res.bracket_hi,
+                  res.closed ? "closed" : "open");
+    assert_true(res.closed);
+    assert_true(res.speed_m_s >= res.bracket_lo && res.speed_m_s <= res.bracket_hi);
+    assert_true(res.bracket_hi - res.bracket_lo <= 3.0);
+    /* the same bracket with no onset inside is refused, and says why */
+    assert_int_equal(flutter_search(&cfg, 100.0, 120.0, 3.0, 900, 8, NULL, NULL, &res, err, sizeof err), -1);
+    assert_non_null(strstr(err, "no onset between"));
+    assert_int_equal(flutter_growth(&cfg, 150.0, 50, &(flutter_sample_t){0}, err, sizeof err), -1);
+    assert_non_null(strstr(err, "too few"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_decays_below_and_grows_above),
+        cmocka_unit_test(test_the_search_brackets_the_onset),
+    };
+    return cmocka_run_group_tests_name("plant/flutter", tests, NULL, NULL);
+}
