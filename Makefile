@@ -55,9 +55,11 @@ pil: $(DEPS_STAMP) pil-run
 hil:
 	@echo "make hil: the hardware-in-the-loop harness does not exist yet (HIL issue)"
 
-bench: $(DEPS_STAMP) $(BENCH_UVLM) $(PIL_ELF)
+bench: $(DEPS_STAMP) $(BENCH_UVLM) $(BENCH_COUPLED) $(PIL_ELF)
 	@echo "# plant: vortex-lattice step (2 threads where the machine has them)"
 	@$(BENCH_UVLM) plant/configs/hale.ini
+	@echo "# plant: the coupled step on the paper's wing at 65 m/s (full wake, modes, sub-steps, iterated coupling)"
+	@$(BENCH_COUPLED) plant/configs/hale.ini
 	@$(MAKE) --no-print-directory fw-bench
 	@echo "# loop latency comes with the HIL issue"
 

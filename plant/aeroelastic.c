@@ -91,6 +91,7 @@ int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **o
         return -1;
     }
     uvlm_t *u = ae->uvlm;
+    u->induced_drag = false; /* the coupled wing uses the loads, not the drag: half the solve's Biot-Savart work */
     ae->m = ae->beam->n_modes;
     const size_t nodes = (u->nc + 1) * (u->ns + 1), n = u->n;
     ae->block = calloc(6 * nodes + ae->m + 3 * n, sizeof *ae->block);

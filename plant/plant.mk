@@ -1,5 +1,5 @@
 # plant/: the wing simulator wingsim.
-PLANT_PKGS := inih lapacke openblas
+PLANT_PKGS := inih lapacke openblas fftw3
 PLANT_CFLAGS = $(shell pkg-config --cflags $(PLANT_PKGS) 2>/dev/null) -D_GNU_SOURCE -fopenmp
 PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 
@@ -7,7 +7,8 @@ PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c plant/vortex.c plant/uvlm.c \
                  plant/hamming.c plant/transfer.c plant/aeroelastic.c plant/flutter.c plant/refctl.c \
                  plant/steady.c plant/vtk.c plant/cli.c plant/classics.c
-PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/cmd_run.c plant/cmd_flutter.c plant/wingsim.c
+PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/cmd_run.c plant/cmd_flutter.c plant/cmd_sweep.c \
+                 plant/wingsim.c
 
 PLANT_LIB_OBJ     := $(PLANT_LIB_SRC:%.c=$(BUILD)/%.o)
 PLANT_LIB_SAN_OBJ := $(PLANT_LIB_SRC:%.c=$(BUILD)/san/%.o)
@@ -24,6 +25,10 @@ $(WINGSIM): $(PLANT_CLI_SRC:%.c=$(BUILD)/%.o) $(PLANT_LIB_OBJ)
 # square roots vectorise.  Neither changes a result: nothing here reads errno
 # or unmasks floating-point traps (no -ffast-math: sums keep their order).
 $(BUILD)/plant/vortex.o $(BUILD)/san/plant/vortex.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -ffp-contract=fast
+
+BENCH_COUPLED := $(BUILD)/bench-coupled
+$(BENCH_COUPLED): $(BUILD)/plant/bench/bench_coupled.o $(PLANT_LIB_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS)
 
 BENCH_UVLM := $(BUILD)/bench-uvlm
 $(BENCH_UVLM): $(BUILD)/plant/bench/bench_uvlm.o $(PLANT_LIB_OBJ)

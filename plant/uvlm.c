@@ -193,6 +193,7 @@ int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_
     u->ns = (size_t)cfg->spanwise_panels;
     u->n = u->nc * u->ns;
     u->symmetric = cfg->symmetric;
+    u->induced_drag = true;
     u->rho = cfg->rho;
     u->panel_chord = cfg->root_chord_m / (double)u->nc;
     u->ref_area = (u->symmetric ? 2.0 : 1.0) * 0.5 * (cfg->root_chord_m + cfg->tip_chord_m) * cfg->semi_span_m;
@@ -300,22 +301,24 @@ static void compute_loads(uvlm_t *u, const double vinf[3], double dt)
      * and the wake's first spanwise edge coincide and nearly cancel; leaving
      * either out would put a bound vortex half a panel behind the last
      * control points. */
-    u->segs.n = 0;
-    add_lattice(&u->segs, u->symmetric, nc, ns, u->rx, u->ry, u->rz, u->gamma, true);
-    for (size_t j = 0; j < ns; j++) {
-        double a[3], b[3];
-        corner(u->rx, u->ry, u->rz, NODE(u, nc, j), a);
-        corner(u->rx, u->ry, u->rz, NODE(u, nc, j + 1), b);
-        add_segment(&u->segs, u->symmetric, a, b, -u->gamma[PANEL(u, nc - 1, j)]);
-    }
-    add_wake(u, vinf);
     double *du = u->vu + u->n, *dv = u->vv + u->n, *dw = u->vw + u->n;
     memset(du, 0, u->n * sizeof *du);
     memset(dv, 0, u->n * sizeof *dv);
     memset(dw, 0, u->n * sizeof *dw);
-    const double core2 = pow(UVLM_CORE_BOUND * u->panel_chord, 2);
-    vortex_induce(&u->segs, u->n, u->cx, u->cy, u->cz, core2, du, dv, dw);
-    u->seg_evals += (uint64_t)u->segs.n * u->n;
+    if (u->induced_drag) {
+        u->segs.n = 0;
+        add_lattice(&u->segs, u->symmetric, nc, ns, u->rx, u->ry, u->rz, u->gamma, true);
+        for (size_t j = 0; j < ns; j++) {
+            double a[3], b[3];
+            corner(u->rx, u->ry, u->rz, NODE(u, nc, j), a);
+            corner(u->rx, u->ry, u->rz, NODE(u, nc, j + 1), b);
+            add_segment(&u->segs, u->symmetric, a, b, -u->gamma[PANEL(u, nc - 1, j)]);
+        }
+        add_wake(u, vinf);
+        const double core2 = pow(UVLM_CORE_BOUND * u->panel_chord, 2);
+        vortex_induce(&u->segs, u->n, u->cx, u->cy, u->cz, core2, du, dv, dw);
+        u->seg_evals += (uint64_t)u->segs.n * u->n;
+    }
     double lift = 0.0, drag = 0.0;
     for (size_t i = 0; i < nc; i++) {
         for (size_t j = 0; j < ns; j++) {
@@ -374,7 +377,7 @@ static void compute_loads(uvlm_t *u, const double vinf[3], double dt)
     const double halves = u->symmetric ? 2.0 : 1.0;
     const double q_ref = 0.5 * u->rho * speed * speed * u->ref_area;
     u->lift_n = halves * lift;
-    u->drag_n = halves * drag;
+    u->drag_n = u->induced_drag ? halves * drag : (double)NAN;
     u->cl = u->lift_n / q_ref;
     u->cdi = u->drag_n / q_ref;
 }

@@ -76,7 +76,10 @@ typedef struct uvlm {
     double *wx, *wy, *wz;     /* nodes, (wake_rows_max+1)*(ns+1) */
     double *wgamma;           /* rings, wake_rows_max*ns */
 
-    /* Totals of the last step (whole wing). */
+    /* Totals of the last step (whole wing).  drag_n and cdi need the trailing lines' downwash at
+     * every control point, as much Biot-Savart work as the solve itself: with induced_drag
+     * false (the coupled wing, which does not use them) they are NaN and the work is skipped. */
+    bool induced_drag;        /* true after uvlm_create */
     double lift_n, drag_n, cl, cdi;
     double time_s;
     size_t steps;

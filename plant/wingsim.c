@@ -13,10 +13,13 @@ static const char usage[] =
     "  modes CONFIG [--shapes FILE [--plot]]   natural modes: mode,frequency_hz,kind\n"
     "  steady CONFIG --speed V [--alpha DEG] --rigid [--history FILE]\n"
     "                                          impulsive start to steady state (rigid wing for now)\n"
-    "  run CONFIG --speed V --steps N --out DIR [--alpha DEG]\n"
+    "  run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking]\n"
+    "      [--controller-on STEP] [--disturb STEP:MODE:AMP]...\n"
     "                                          the flexible wing in time: DIR/history.csv\n"
-    "  flutter CONFIG --vmin A --vmax B [--mode J] [--steps N] [--alpha DEG] [--tol DV]\n"
-    "                                          flutter speed from time-domain growth rates\n";
+    "  flutter CONFIG --vmin A --vmax B [--steps N] [--alpha DEG] [--tol DV] [--runs R]\n"
+    "                                          flutter speed from time-domain growth rates\n"
+    "  sweep CONFIG --speeds V1,V2,... --out DIR [--steps N] [--alpha DEG]\n"
+    "                                          limit cycles and FFT moduli across speeds (Fig. 3)\n";
 
 int main(int argc, char **argv)
 {
@@ -35,6 +38,9 @@ int main(int argc, char **argv)
     }
     if (strcmp(argv[1], "flutter") == 0) {
         return cmd_flutter(argc - 2, argv + 2);
+    }
+    if (strcmp(argv[1], "sweep") == 0) {
+        return cmd_sweep(argc - 2, argv + 2);
     }
     fprintf(stderr, "wingsim: unknown subcommand '%s'\n%s", argv[1], usage);
     return CLI_EXIT_USAGE;

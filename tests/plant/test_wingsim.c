@@ -146,7 +146,7 @@ static void test_run_writes_its_history(void **state)
 }
 
 /* A config with the actuator and the controller, written next to the test output. */
-static void write_controlled_config(const char *path, double k3)
+static void write_controlled_config(const char *path, double k3, double k1)
 {
     FILE *in = fopen(SF_SOURCE_DIR "/plant/configs/hale.ini", "r"), *out = fopen(path, "w");
     assert_non_null(in);
@@ -156,7 +156,7 @@ static void write_controlled_config(const char *path, double k3)
         if (strncmp(line, "airfoil", 7) == 0) {
             fprintf(out, "airfoil = file:%s/plant/data/fx60126.dat\n", SF_SOURCE_DIR);
         } else if (strncmp(line, "K1 ", 3) == 0) {
-            fputs("K1 = 3000\n", out);
+            fprintf(out, "K1 = %g\n", k1);
         } else if (strncmp(line, "K2 ", 3) == 0) {
             fputs("K2 = 1\n", out);
         } else if (line[0] == '[' && strncmp(line, "[controller]", 12) == 0) {
@@ -180,7 +180,7 @@ static void test_run_with_the_controller(void **state)
     (void)state;
     char out[8192], cmd[2048];
     assert_int_equal(system("mkdir -p " OUT), 0);
-    write_controlled_config(OUT "/controlled.ini", 0.5);
+    write_controlled_config(OUT "/controlled.ini", 0.5, 3000.0);
     snprintf(cmd, sizeof cmd,
              WINGSIM " run " OUT "/controlled.ini --speed 55 --steps 30 --out " OUT "/ctl --controller tracking "
                      "--controller-on 10 --disturb 5:2:0.001 --disturb 20:1:-0.01");
@@ -212,13 +212,14 @@ static void test_run_with_the_controller(void **state)
     fclose(f);
     assert_int_equal(row, 31);
     assert_true(moved >= 19);
-    write_controlled_config(OUT "/wrong_sign.ini", -0.5);
+    write_controlled_config(OUT "/wrong_sign.ini", -0.5, 3000.0);
     snprintf(cmd, sizeof cmd,
              WINGSIM " run " OUT "/wrong_sign.ini --speed 55 --steps 5 --out " OUT "/ctl --controller fixed");
     assert_int_equal(run(cmd, out, sizeof out), 2);
     assert_non_null(strstr(out, "has not the sign of alpha_2 K1 K2"));
-    snprintf(cmd, sizeof cmd, WINGSIM " run %s/plant/configs/hale.ini --speed 55 --steps 5 --out " OUT
-             "/ctl --controller fixed", SF_SOURCE_DIR);
+    write_controlled_config(OUT "/no_authority.ini", 0.5, 0.0);
+    snprintf(cmd, sizeof cmd, WINGSIM " run " OUT "/no_authority.ini --speed 55 --steps 5 --out " OUT
+             "/ctl --controller fixed");
     assert_int_equal(run(cmd, out, sizeof out), 2);
     assert_non_null(strstr(out, "give no torque"));
     snprintf(cmd, sizeof cmd, WINGSIM " run " OUT "/controlled.ini --speed 55 --steps 5 --out " OUT
@@ -267,6 +268,35 @@ static void test_flutter_on_a_coarse_lattice(void **state)
     assert_non_null(strstr(out, "no onset between"));
 }
 
+/* wingsim sweep on the coarse Goland: a decaying and a fluttering speed, CSV and both PNGs. */
+static void test_sweep_on_a_coarse_lattice(void **state)
+{
+    (void)state;
+    char out[8192], cmd[2048];
+    assert_int_equal(system("rm -rf " OUT "/sweep"), 0);
+    snprintf(cmd, sizeof cmd, WINGSIM " sweep " OUT "/goland_coarse.ini --speeds 120,185 --steps 1000 --out " OUT
+             "/sweep");
+    assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_int_equal(csv_rows(OUT "/sweep/sweep.csv", "speed_m_s,amplitude1,frequency1_hz,amplitude2,frequency2_hz\n"),
+                     2);
+    FILE *f = fopen(OUT "/sweep/sweep.csv", "r");
+    assert_non_null(f);
+    char line[512];
+    double v[2][5];
+    assert_non_null(fgets(line, sizeof line, f));
+    for (int r = 0; r < 2; r++) {
+        assert_non_null(fgets(line, sizeof line, f));
+        assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf", &v[r][0], &v[r][1], &v[r][2], &v[r][3], &v[r][4]), 5);
+    }
+    fclose(f);
+    print_message("sweep: mode 2 swings %.3g at 120 m/s, %.3g at 185 m/s (%.2f Hz)\n", v[0][3], v[1][3], v[1][4]);
+    assert_true(v[1][3] > 100.0 * v[0][3]);             /* decayed below the onset, a limit cycle above */
+    assert_true(v[1][4] > 9.0 && v[1][4] < 14.0);       /* between the two modes */
+    assert_int_equal(system("test -s " OUT "/sweep/fft_modes23.png && test -s " OUT "/sweep/lco.png"), 0);
+    snprintf(cmd, sizeof cmd, WINGSIM " sweep " OUT "/goland_coarse.ini --speeds 120,x --out " OUT "/sweep");
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+}
+
 static void test_run_and_flutter_bad_input(void **state)
 {
     (void)state;
@@ -295,6 +325,7 @@ int main(void)
         cmocka_unit_test(test_run_with_the_controller),
         cmocka_unit_test(test_run_interrupted_keeps_its_history),
         cmocka_unit_test(test_flutter_on_a_coarse_lattice),
+        cmocka_unit_test(test_sweep_on_a_coarse_lattice),
         cmocka_unit_test(test_run_and_flutter_bad_input),
     };
     return cmocka_run_group_tests_name("plant/wingsim", tests, NULL, NULL);

@@ -1,0 +1,215 @@
+/*
+ * wingsim sweep CONFIG --speeds LIST --out DIR [--steps N] [--alpha DEG]
+ *
+ * The uncontrolled wing at each speed of LIST (comma-separated, m/s), from
+ * rest (every mode kicked, as `flutter` does), N steps (6000).  Over the
+ * second half of each run (after the start's transient): the FFT moduli of
+ * every modal coordinate about its mean (FFTW, Hann window), and per mode
+ * the LCO amplitude (half peak-to-peak) and the frequency of its largest
+ * FFT peak.  Writes DIR/sweep.csv (speed_m_s, then amplitude and frequency
+ * per mode), DIR/fft.csv (speed_m_s,frequency_hz,|Y1|..|Ym|) and, with
+ * gnuplot, DIR/fft_modes23.png (the moduli of modes 2 and 3 across speeds,
+ * as the paper's Fig. 3) and DIR/lco.png (the LCO amplitude and frequency
+ * of mode 2 against speed).  Prints sweep.csv's rows as they are done.
+ * Exit 3 (everything done so far written) when a run diverges.
+ */
+#include <errno.h>
+#include <fftw3.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "aeroelastic.h"
+#include "cli.h"
+#include "flutter.h"
+
+static const char usage[] = "usage: wingsim sweep CONFIG --speeds V1,V2,... --out DIR [--steps N] [--alpha DEG]\n";
+
+#define SWEEP_MAX_SPEEDS 32
+
+/* Run one speed; y gets steps x m samples (mode-major).  0 or the failing step. */
+static long run_speed(const wing_config_t *cfg, double speed, long steps, double *y, size_t m, double *dt,
+                      char *err, size_t err_size)
+{
+    ae_t *ae;
+    if (ae_create(cfg, speed, cfg->alpha_deg, &ae, err, err_size) != 0) {
+        return -1;
+    }
+    *dt = ae->dt;
+    for (size_t j = 0; j < m; j++) {
+        (void)ae_disturb(ae, j, FLUTTER_KICK);
+    }
+    for (long k = 0; k < steps; k++) {
+        if (ae_step(ae, 0.0) != 0) {
+            snprintf(err, err_size, "%.4g m/s: step %ld: the state is no longer finite", speed, k + 1);
+            ae_destroy(ae);
+            return k + 1;
+        }
+        for (size_t j = 0; j < m; j++) {
+            y[j * (size_t)steps + (size_t)k] = ae_q(ae)[j];
+        }
+    }
+    ae_destroy(ae);
+    return 0;
+}
+
+int cmd_sweep(int argc, char **argv)
+{
+    const char *config = NULL, *speeds_text = NULL, *out_dir = NULL;
+    double alpha = 0.0;
+    long steps = 6000;
+    int have_alpha = 0;
+    const cli_opt_t opts[] = {
+        {"--speeds", CLI_STRING, &speeds_text, NULL}, {"--out", CLI_STRING, &out_dir, NULL},
+        {"--steps", CLI_LONG, &steps, NULL},          {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
+    };
+    if (cli_parse("sweep", usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
+        return CLI_EXIT_USAGE;
+    }
+    double speeds[SWEEP_MAX_SPEEDS];
+    int n_speeds = 0;
+    for (const char *p = speeds_text; p != NULL && *p != '\0' && n_speeds < SWEEP_MAX_SPEEDS;) {
+        char *end;
+        speeds[n_speeds] = strtod(p, &end);
+        if (end == p || !(speeds[n_speeds] > 0.0 && speeds[n_speeds] <= 1000.0) || (*end != ',' && *end != '\0')) {
+            n_speeds = -1;
+            break;
+        }
+        n_speeds++;
+        p = (*end == ',') ? end + 1 : end;
+    }
+    if (config == NULL || out_dir == NULL || n_speeds <= 0 || steps < 400 || !(alpha >= -45.0 && alpha <= 45.0)) {
+        fprintf(stderr, "wingsim sweep: need CONFIG, --speeds V1,V2,... (0 < V <= 1000 m/s, up to %d), --out DIR, "
+                        "--steps >= 400\n%s", SWEEP_MAX_SPEEDS, usage);
+        return CLI_EXIT_USAGE;
+    }
+    wing_config_t cfg;
+    int rc = cli_load_flight(config, &cfg, have_alpha, &alpha);
+    if (rc != CLI_EXIT_OK) {
+        return rc;
+    }
+    cfg.alpha_deg = alpha;
+    if (mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
+        perror(out_dir);
+        return CLI_EXIT_USAGE;
+    }
+    char path[4096];
+    snprintf(path, sizeof path, "%s/sweep.csv", out_dir);
+    FILE *sweep = fopen(path, "w");
+    snprintf(path, sizeof path, "%s/fft.csv", out_dir);
+    FILE *fft = fopen(path, "w");
+    const size_t m = (size_t)cfg.modes, n = (size_t)steps, half = n / 2;
+    double *y = malloc(n * m * sizeof *y);
+    double *in = fftw_malloc(half * sizeof *in);
+    fftw_complex *spec = fftw_malloc((half / 2 + 1) * sizeof *spec);
+    if (sweep == NULL || fft == NULL || y == NULL || in == NULL || spec == NULL) {
+        fprintf(stderr, "wingsim sweep: cannot write in %s or out of memory\n", out_dir);
+        rc = CLI_EXIT_USAGE;
+        goto done;
+    }
+    const fftw_plan plan = fftw_plan_dft_r2c_1d((int)half, in, spec, FFTW_ESTIMATE);
+    fprintf(sweep, "speed_m_s");
+    fprintf(fft, "speed_m_s,frequency_hz");
+    for (size_t j = 0; j < m; j++) {
+        fprintf(sweep, ",amplitude%zu,frequency%zu_hz", j + 1, j + 1);
+        fprintf(fft, ",modulus%zu", j + 1);
+    }
+    fprintf(sweep, "\n");
+    fprintf(fft, "\n");
+    fputs("speed_m_s,lco_amplitude_y2,lco_frequency_hz\n", stdout);
+    for (int s = 0; s < n_speeds; s++) {
+        char err[1024];
+        double dt = 0.0;
+        const long failed = run_speed(&cfg, speeds[s], steps, y, m, &dt, err, sizeof err);
+        if (failed != 0) {
+            fprintf(stderr, "wingsim sweep: %s\n", err);
+            rc = (failed < 0) ? CLI_EXIT_USAGE : CLI_EXIT_NUMERIC;
+            break;
+        }
+        const size_t bins = half / 2 + 1;
+        double *mod = malloc(bins * m * sizeof *mod);
+        if (mod == NULL) {
+            rc = CLI_EXIT_USAGE;
+            break;
+        }
+        fprintf(sweep, "%.4g", speeds[s]);
+        double amp2 = 0.0, f2 = 0.0;
+        for (size_t j = 0; j < m; j++) {
+            const double *x = y + j * n + (n - half);
+            double mean = 0.0, lo = x[0], hi = x[0];
+            for (size_t k = 0; k < half; k++) {
+                mean += x[k];
+                lo = fmin(lo, x[k]);
+                hi = fmax(hi, x[k]);
+            }
+            mean /= (double)half;
+            for (size_t k = 0; k < half; k++) { /* Hann window: side lobes of a short record stay low */
+                in[k] = (x[k] - mean) * 0.5 * (1.0 - cos(2.0 * M_PI * (double)k / (double)(half - 1)));
+            }
+            fftw_execute(plan);
+            size_t peak = 1;
+            for (size_t b = 0; b < bins; b++) {
+                mod[j * bins + b] = 4.0 * hypot(spec[b][0], spec[b][1]) / (double)half; /* Hann: amplitude */
+                if (b > 0 && mod[j * bins + b] > mod[j * bins + peak]) {
+                    peak = b;
+                }
+            }
+            const double f_peak = (double)peak / ((double)half * dt);
+            fprintf(sweep, ",%.6e,%.4f", 0.5 * (hi - lo), f_peak);
+            if (j == 1 || m == 1) {
+                amp2 = 0.5 * (hi - lo);
+                f2 = f_peak;
+            }
+        }
+        fprintf(sweep, "\n");
+        for (size_t b = 0; b < bins && (double)b / ((double)half * dt) <= 30.0; b++) {
+            fprintf(fft, "%.4g,%.5f", speeds[s], (double)b / ((double)half * dt));
+            for (size_t j = 0; j < m; j++) {
+                fprintf(fft, ",%.6e", mod[j * bins + b]);
+            }
+            fprintf(fft, "\n");
+        }
+        fprintf(fft, "\n"); /* a blank line between speeds: gnuplot's data blocks */
+        fflush(sweep);
+        fflush(fft);
+        free(mod);
+        printf("%.4g,%.6e,%.4f\n", speeds[s], amp2, f2);
+        fflush(stdout);
+        fprintf(stderr, "wingsim sweep: %.4g m/s done (mode 2: LCO %.4g at %.3f Hz)\n", speeds[s], amp2, f2);
+    }
+    fftw_destroy_plan(plan);
+    fclose(sweep);
+    fclose(fft);
+    sweep = fft = NULL;
+    if (m >= 2) {
+        char script[8192];
+        snprintf(script, sizeof script,
+                 "set terminal pngcairo size 1000,700\nset datafile separator ','\n"
+                 "set output '%s/fft_modes23.png'\nset xlabel 'frequency [Hz]'\nset ylabel 'speed [m/s]'\n"
+                 "set zlabel 'FFT modulus'\nset title 'Moduli of the FFTs of mode 2 (solid) and mode 3 (dashed)'\n"
+                 "splot '%s/fft.csv' using 2:1:4 with lines lw 2 title 'mode 2'%s\n"
+                 "set output '%s/lco.png'\nset multiplot layout 2,1\nset xlabel 'speed [m/s]'\n"
+                 "set ylabel 'mode-2 LCO amplitude'\nset title 'Limit cycles against speed'\n"
+                 "plot '%s/sweep.csv' using 1:4 with linespoints lw 2 notitle\n"
+                 "set ylabel 'frequency [Hz]'\nset title ''\n"
+                 "plot '%s/sweep.csv' using 1:5 with linespoints lw 2 notitle\nunset multiplot\n",
+                 out_dir, out_dir, (m >= 3) ? ", '' using 2:1:5 with lines dt 2 title 'mode 3'" : "", out_dir,
+                 out_dir, out_dir);
+        if (cli_gnuplot(script) != 0) {
+            fprintf(stderr, "wingsim sweep: gnuplot failed: no PNGs (the CSV files are written)\n");
+        }
+    }
+done:
+    if (sweep != NULL) {
+        fclose(sweep);
+    }
+    if (fft != NULL) {
+        fclose(fft);
+    }
+    free(y);
+    fftw_free(in);
+    fftw_free(spec);
+    return rc;
+}

@@ -1,0 +1,67 @@
+#!/usr/bin/python3
+"""windows.py HISTORY.csv [--on STEP] [--from STEP] [--window N] [--column y2]
+
+Suppression figures from a `wingsim run` history: the RMS of a modal
+coordinate about its own mean (the oscillation) and its raw RMS, over
+consecutive windows of N steps (500), against the N steps before the
+controller came on (--on).  Prints the reference window, the worst and the
+median window from --from on (with their ratios to the reference), the
+dominant frequency before activation (upward crossings of the mean), and
+the peaks of V and the torque after it.  For the study in plant/README.md.
+"""
+import argparse
+import csv
+import math
+import statistics
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("history")
+    ap.add_argument("--on", type=int, default=4500)
+    ap.add_argument("--from", dest="start", type=int, default=6000)
+    ap.add_argument("--to", type=int, default=0)
+    ap.add_argument("--window", type=int, default=500)
+    ap.add_argument("--column", default="y2")
+    a = ap.parse_args()
+    with open(a.history) as f:
+        rows = list(csv.DictReader(f))
+    y = [float(r[a.column]) for r in rows]
+    t = [float(r["t_s"]) for r in rows]
+    v = [float(r["V"]) for r in rows]
+    torque = [float(r["torque"]) for r in rows]
+    end = a.to if a.to > 0 else len(y)
+
+    def stats(lo, hi):
+        seg = y[lo:hi]
+        mean = sum(seg) / len(seg)
+        ac = math.sqrt(sum((x - mean) ** 2 for x in seg) / len(seg))
+        raw = math.sqrt(sum(x * x for x in seg) / len(seg))
+        return ac, raw, mean
+
+    ref_ac, ref_raw, ref_mean = stats(a.on - a.window, a.on)
+    seg = y[a.on - 2000:a.on]
+    mean = sum(seg) / len(seg)
+    ups = [t[a.on - 2000 + k] for k in range(1, len(seg)) if seg[k - 1] < mean <= seg[k]]
+    freq = (len(ups) - 1) / (ups[-1] - ups[0]) if len(ups) > 2 else float("nan")
+    print(f"reference {a.on - a.window}-{a.on}: {a.column} AC RMS {ref_ac:.4e}, raw RMS {ref_raw:.4e}, "
+          f"mean {ref_mean:+.4e}; frequency before {freq:.3f} Hz")
+    wins = []
+    for lo in range(a.start, end - a.window + 1, a.window):
+        ac, raw, m = stats(lo, lo + a.window)
+        wins.append((ac, raw, m, lo))
+    if not wins:
+        print("no window after --from")
+        return
+    worst = max(wins)
+    med = statistics.median(w[0] for w in wins)
+    print(f"windows {a.start}-{end}: worst AC RMS {worst[0]:.4e} at {worst[3]} (1/{ref_ac / worst[0]:.1f} of the "
+          f"reference), median {med:.4e} (1/{ref_ac / med:.1f}); raw RMS there {worst[1]:.4e}, mean {worst[2]:+.4e}")
+    print("per window (AC RMS / reference): " + " ".join(f"{w[3]}:{w[0] / ref_ac:.3f}" for w in wins))
+    after = slice(a.on, end)
+    print(f"after {a.on}: peak |V| {max(abs(x) for x in v[after]):.4f} V, peak torque "
+          f"{max(torque[after]):.1f} N m/m, mean torque {sum(torque[after]) / max(1, end - a.on):.1f} N m/m")
+
+
+if __name__ == "__main__":
+    main()
