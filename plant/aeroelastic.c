@@ -306,3 +306,54 @@ double ae_time(const ae_t *ae)
 {
     return hm_time(ae->hm);
 }
+
+void ae_tip(const ae_t *ae, double *deflection_m, double *twist_rad)
+{
+    double w_tip = 0.0, alpha_tip = 0.0;
+    for (size_t j = 0; j < ae->m; j++) {
+        double w, slope, alpha;
+        beam_shape_at(ae->beam, j, ae->beam->span_m, &w, &slope, &alpha);
+        w_tip += ae_q(ae)[j] * w;
+        alpha_tip += ae_q(ae)[j] * alpha;
+    }
+    *deflection_m = w_tip;
+    *twist_rad = alpha_tip;
+}
+
+int ae_mean_over(const wing_config_t *cfg, double speed, double alpha_deg, long steps, ae_mean_t *out, char *err,
+                 size_t err_size)
+{
+    ae_t *ae;
+    if (steps < 2 || ae_create(cfg, speed, alpha_deg, &ae, err, err_size) != 0) {
+        if (steps < 2) {
+            snprintf(err, err_size, "aeroelastic: at least 2 steps to average over");
+        }
+        return -1;
+    }
+    ae_mean_t sum = {0};
+    long counted = 0;
+    for (long k = 0; k < steps; k++) {
+        if (ae_step(ae, 0.0) != 0) {
+            snprintf(err, err_size, "%.4g m/s, %.3g deg: step %ld: the state is no longer finite", speed, alpha_deg,
+                     k + 1);
+            ae_destroy(ae);
+            return -1;
+        }
+        if (k >= steps / 2) {
+            double w, a;
+            ae_tip(ae, &w, &a);
+            sum.lift_n += ae->uvlm->lift_n;
+            sum.cl += ae->uvlm->cl;
+            sum.tip_deflection_m += w;
+            sum.tip_twist_rad += a;
+            counted++;
+        }
+    }
+    ae_destroy(ae);
+    const double n = (double)counted;
+    out->lift_n = sum.lift_n / n;
+    out->cl = sum.cl / n;
+    out->tip_deflection_m = sum.tip_deflection_m / n;
+    out->tip_twist_rad = sum.tip_twist_rad / n;
+    return 0;
+}

@@ -103,6 +103,18 @@ int ae_step(ae_t *ae, double v);
  */
 int ae_disturb(ae_t *ae, size_t mode, double dq);
 
+/* The tip's deflection [m, up] and twist [rad, nose-up] of the current modal state. */
+void ae_tip(const ae_t *ae, double *deflection_m, double *twist_rad);
+
+/* Means over the second half of a run from rest: the static answer below the onset, the mean about the motion above. */
+typedef struct {
+    double lift_n, cl, tip_deflection_m, tip_twist_rad;
+} ae_mean_t;
+
+/* cfg's wing from rest at speed and alpha, `steps` steps with V = 0.  0, or -1 with the reason in err. */
+int ae_mean_over(const wing_config_t *cfg, double speed, double alpha_deg, long steps, ae_mean_t *out, char *err,
+                 size_t err_size);
+
 /* Modal coordinates q (m values) and their rates, after the last step. */
 const double *ae_q(const ae_t *ae);
 const double *ae_qdot(const ae_t *ae);

@@ -45,5 +45,6 @@ int cmd_steady(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_flutter(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_lift(int argc, char **argv);
 
 #endif

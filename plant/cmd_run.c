@@ -97,13 +97,8 @@ static void write_header(FILE *f, size_t m)
 
 static void write_row(FILE *f, long step, const ae_t *ae, double v, double wc)
 {
-    double tip_w = 0.0, tip_alpha = 0.0;
-    for (size_t j = 0; j < ae->m; j++) {
-        double w, slope, alpha;
-        beam_shape_at(ae->beam, j, ae->beam->span_m, &w, &slope, &alpha);
-        tip_w += ae_q(ae)[j] * w;
-        tip_alpha += ae_q(ae)[j] * alpha;
-    }
+    double tip_w, tip_alpha;
+    ae_tip(ae, &tip_w, &tip_alpha);
     fprintf(f, "%ld,%.6f", step, ae_time(ae));
     for (size_t j = 0; j < ae->m; j++) {
         fprintf(f, ",%.9e", ae_q(ae)[j]);

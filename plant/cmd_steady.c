@@ -1,11 +1,17 @@
 /*
- * wingsim steady CONFIG --speed V [--alpha DEG] [--rigid] [--history FILE]
+ * wingsim steady CONFIG --speed V [--alpha DEG] [--rigid] [--history FILE] [--steps N]
  *
- * Impulsive start, marched until CL settles (steady.h).  Prints
+ * Rigid: impulsive start, marched until CL settles (steady.h).  Flexible
+ * (the default): the coupled wing from rest, N steps (2000), averaged over
+ * the second half (aeroelastic.h, ae_mean_over): the static equilibrium
+ * below the flutter speed, the mean about the oscillation above it; CDi is
+ * not computed there (nan).  Prints
  * speed_m_s,alpha_deg,CL,CDi,lift_N,tip_deflection_m,tip_twist_deg.
  */
+#include <math.h>
 #include <stdio.h>
 
+#include "aeroelastic.h"
 #include "cli.h"
 #include "steady.h"
 #include "uvlm.h"
@@ -31,25 +37,26 @@ static int write_frames(const uvlm_t *u, void *user)
     return (u->steps % (size_t)out->every == 0) ? vtk_series_write(&out->series, u) : 0;
 }
 
-static const char usage[] = "usage: wingsim steady CONFIG --speed V [--alpha DEG] [--rigid] [--history FILE]\n"
+static const char usage[] = "usage: wingsim steady CONFIG --speed V [--alpha DEG] [--rigid] [--history FILE] [--steps N]\n"
                             "                      [--vtk DIR [--vtk-every K]]\n";
 
 int cmd_steady(int argc, char **argv)
 {
     const char *config = NULL, *history_path = NULL, *vtk_dir = NULL;
-    long vtk_every = 10;
+    long vtk_every = 10, flexible_steps = 2000;
     double speed = -1.0, alpha = 0.0;
     int have_alpha = 0, rigid = 0;
     const cli_opt_t opts[] = {
         {"--speed", CLI_DOUBLE, &speed, NULL},       {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
         {"--rigid", CLI_FLAG, &rigid, NULL},         {"--history", CLI_STRING, &history_path, NULL},
         {"--vtk", CLI_STRING, &vtk_dir, NULL},       {"--vtk-every", CLI_LONG, &vtk_every, NULL},
+        {"--steps", CLI_LONG, &flexible_steps, NULL},
     };
     if (cli_parse("steady", usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
         return CLI_EXIT_USAGE;
     }
     if (config == NULL || !(speed > 0.0 && speed <= 1000.0) || !(alpha >= -45.0 && alpha <= 45.0) ||
-        vtk_every < 1) {
+        vtk_every < 1 || flexible_steps < 2) {
         fprintf(stderr, "wingsim steady: need CONFIG and 0 < --speed <= 1000 m/s, |--alpha| <= 45 deg\n%s", usage);
         return CLI_EXIT_USAGE;
     }
@@ -59,9 +66,24 @@ int cmd_steady(int argc, char **argv)
         return rc;
     }
     if (!rigid) {
-        fputs("wingsim steady: the flexible wing needs the aeroelastic coupling, not built yet: use --rigid\n",
-              stderr);
-        return CLI_EXIT_USAGE;
+        /* the flexible wing: the coupled run from rest, averaged over its second half */
+        if (history_path != NULL || vtk_dir != NULL) {
+            fputs("wingsim steady: --history and --vtk go with --rigid; for the flexible wing use wingsim run\n",
+                  stderr);
+            return CLI_EXIT_USAGE;
+        }
+        ae_mean_t mean;
+        char err[1024];
+        if (ae_mean_over(&cfg, speed, alpha, flexible_steps, &mean, err, sizeof err) != 0) {
+            fprintf(stderr, "wingsim steady: %s\n", err);
+            return CLI_EXIT_NUMERIC;
+        }
+        fprintf(stderr, "wingsim steady: the flexible wing, mean over steps %ld-%ld from rest\n", flexible_steps / 2,
+                flexible_steps);
+        printf("speed_m_s,alpha_deg,CL,CDi,lift_N,tip_deflection_m,tip_twist_deg\n");
+        printf("%.6g,%.6g,%.6f,%s,%.3f,%.6f,%.6f\n", speed, alpha, mean.cl, "nan", mean.lift_n,
+               mean.tip_deflection_m, mean.tip_twist_rad * 180.0 / M_PI);
+        return CLI_EXIT_OK;
     }
     FILE *history = NULL;
     if (history_path != NULL && (history = fopen(history_path, "w")) == NULL) {

@@ -7,7 +7,7 @@ PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c plant/vortex.c plant/uvlm.c \
                  plant/hamming.c plant/transfer.c plant/aeroelastic.c plant/flutter.c plant/refctl.c \
                  plant/steady.c plant/vtk.c plant/cli.c plant/classics.c
-PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/cmd_run.c plant/cmd_flutter.c plant/cmd_sweep.c \
+PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/cmd_run.c plant/cmd_flutter.c plant/cmd_sweep.c plant/cmd_lift.c \
                  plant/wingsim.c
 
 PLANT_LIB_OBJ     := $(PLANT_LIB_SRC:%.c=$(BUILD)/%.o)

@@ -19,7 +19,9 @@ static const char usage[] =
     "  flutter CONFIG --vmin A --vmax B [--steps N] [--alpha DEG] [--tol DV] [--runs R]\n"
     "                                          flutter speed from time-domain growth rates\n"
     "  sweep CONFIG --speeds V1,V2,... --out DIR [--steps N] [--alpha DEG]\n"
-    "                                          limit cycles and FFT moduli across speeds (Fig. 3)\n";
+    "                                          limit cycles and FFT moduli across speeds (Fig. 3)\n"
+    "  lift CONFIG --speed V --alphas A1,A2,... [--steps N]\n"
+    "                                          lift against angle of attack, rigid and flexible (Fig. 2a)\n";
 
 int main(int argc, char **argv)
 {
@@ -41,6 +43,9 @@ int main(int argc, char **argv)
     }
     if (strcmp(argv[1], "sweep") == 0) {
         return cmd_sweep(argc - 2, argv + 2);
+    }
+    if (strcmp(argv[1], "lift") == 0) {
+        return cmd_lift(argc - 2, argv + 2);
     }
     fprintf(stderr, "wingsim: unknown subcommand '%s'\n%s", argv[1], usage);
     return CLI_EXIT_USAGE;

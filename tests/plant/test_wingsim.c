@@ -1,6 +1,7 @@
 /* The wingsim command line, run as a user runs it. */
 #include "sf_test.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
@@ -120,9 +121,11 @@ static void test_steady_bad_input(void **state)
     char out[4096];
     const char *cfg = SF_SOURCE_DIR "/plant/configs/goland.ini";
     char cmd[1024];
-    snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed 100", cfg);
-    assert_int_equal(run(cmd, out, sizeof out), 2); /* flexible: not yet */
-    assert_non_null(strstr(out, "use --rigid"));
+    snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed 100 --history /dev/null", cfg);
+    assert_int_equal(run(cmd, out, sizeof out), 2); /* the flexible wing keeps no steady history */
+    assert_non_null(strstr(out, "go with --rigid"));
+    snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed 100 --steps 1", cfg);
+    assert_int_equal(run(cmd, out, sizeof out), 2);
     snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed -5 --rigid", cfg);
     assert_int_equal(run(cmd, out, sizeof out), 2);
     snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed 10x --rigid", cfg);
@@ -297,6 +300,47 @@ static void test_sweep_on_a_coarse_lattice(void **state)
     assert_int_equal(run(cmd, out, sizeof out), 2);
 }
 
+/* wingsim steady, flexible: the coarse Goland below its onset bends up and twists nose-up under its lift. */
+static void test_steady_flexible(void **state)
+{
+    (void)state;
+    char out[4096], cmd[2048];
+    snprintf(cmd, sizeof cmd, WINGSIM " steady " OUT "/goland_coarse.ini --speed 100 --alpha 2 --steps 600");
+    assert_int_equal(run(cmd, out, sizeof out), 0);
+    double v, a, cl, lift, w, twist;
+    const char *row = strstr(out, "tip_twist_deg\n");
+    assert_non_null(row);
+    assert_int_equal(sscanf(row, "tip_twist_deg\n%lf,%lf,%lf,nan,%lf,%lf,%lf", &v, &a, &cl, &lift, &w, &twist), 6);
+    print_message("steady: coarse Goland, 100 m/s, 2 deg, flexible: tip %.4f m up, %.3f deg nose-up, %.0f N\n", w,
+                  twist, lift);
+    assert_true(w > 0.005 && w < 0.2);
+    assert_true(twist > 0.0 && twist < 2.0);
+}
+
+/*
+ * wingsim lift on the coarse Goland below its onset: no lift at 0 deg (a flat
+ * plate), and at 2 deg the flexible wing lifts more than the rigid one (its
+ * elastic axis, at 33 % chord, lies aft of the lift: the load twists it nose-up).
+ */
+static void test_lift_rigid_and_flexible(void **state)
+{
+    (void)state;
+    char out[4096], cmd[2048];
+    snprintf(cmd, sizeof cmd, WINGSIM " lift " OUT "/goland_coarse.ini --speed 100 --alphas 0,2 --steps 600");
+    assert_int_equal(run(cmd, out, sizeof out), 0);
+    double a0, r0, f0, a2, r2, f2;
+    const char *rows = strstr(out, "alpha_deg,lift_rigid_N,lift_flexible_N\n");
+    assert_non_null(rows);
+    assert_int_equal(sscanf(rows, "alpha_deg,lift_rigid_N,lift_flexible_N\n%lf,%lf,%lf\n%lf,%lf,%lf", &a0, &r0, &f0,
+                            &a2, &r2, &f2),
+                     6);
+    print_message("lift: coarse Goland at 100 m/s, 2 deg: rigid %.0f N, flexible %.0f N\n", r2, f2);
+    assert_true(fabs(r0) < 1.0 && fabs(f0) < 1.0);
+    assert_true(r2 > 1e4 && f2 > r2);
+    snprintf(cmd, sizeof cmd, WINGSIM " lift " OUT "/goland_coarse.ini --speed 100 --alphas 0,,2");
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+}
+
 static void test_run_and_flutter_bad_input(void **state)
 {
     (void)state;
@@ -326,6 +370,8 @@ int main(void)
         cmocka_unit_test(test_run_interrupted_keeps_its_history),
         cmocka_unit_test(test_flutter_on_a_coarse_lattice),
         cmocka_unit_test(test_sweep_on_a_coarse_lattice),
+        cmocka_unit_test(test_lift_rigid_and_flexible),
+        cmocka_unit_test(test_steady_flexible),
         cmocka_unit_test(test_run_and_flutter_bad_input),
     };
     return cmocka_run_group_tests_name("plant/wingsim", tests, NULL, NULL);
