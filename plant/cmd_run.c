@@ -13,7 +13,12 @@
  *
  * Writes DIR/history.csv (step,t_s,y1..ym,V,torque,CL,tip_deflection_m,
  * tip_twist_deg,wc_rad_s), a row a step, flushed as it goes, so a run that
- * diverges or is interrupted keeps everything it computed.  Exit 0; 2 bad
+ * diverges or is interrupted keeps everything it computed, and
+ * DIR/frequencies.csv (t_s,mode,frequency_hz): each mode's frequency from
+ * the time between its successive upward crossings of its moving mean, as
+ * the paper measures it (Fig. 5b).  --plot draws DIR/modes.png (modal
+ * amplitudes and V against step: Figs. 5a, 6a) and DIR/frequencies.png
+ * (modes 2 and 3 and the controller's wc / pi: Fig. 5b) with gnuplot.  Exit 0; 2 bad
  * usage or configuration; 3 when the state stops being finite (the step and
  * the quantity named); 130 on SIGINT or SIGTERM (the step finishes first).
  */
@@ -32,10 +37,11 @@
 
 static const char usage[] =
     "usage: wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking]\n"
-    "                   [--controller-on STEP] [--disturb STEP:MODE:AMP]...\n";
+    "                   [--controller-on STEP] [--disturb STEP:MODE:AMP]... [--plot]\n";
 
 #define RUN_MAX_DISTURBANCES 16
 #define RUN_EXIT_INTERRUPTED 130
+#define FREQ_MAX_MODES 16
 
 typedef struct {
     long step;
@@ -86,6 +92,63 @@ static refctl_cfg_t controller_cfg(const wing_config_t *cfg, double dt)
     return c;
 }
 
+/* Upward crossings of each mode's moving mean (time constant ~0.2 s): the paper's frequency measure. */
+typedef struct {
+    double mean[FREQ_MAX_MODES], prev[FREQ_MAX_MODES], last_t[FREQ_MAX_MODES];
+    int primed;
+} crossings_t;
+
+static void note_crossings(crossings_t *c, FILE *f, const ae_t *ae)
+{
+    const size_t m = (ae->m < FREQ_MAX_MODES) ? ae->m : FREQ_MAX_MODES;
+    const double a = fmin(1.0, ae->dt / 0.2), t = ae_time(ae);
+    for (size_t j = 0; j < m; j++) {
+        const double y = ae_q(ae)[j];
+        if (!c->primed) {
+            c->mean[j] = y;
+            c->prev[j] = 0.0;
+            c->last_t[j] = -1.0;
+            continue;
+        }
+        c->mean[j] += a * (y - c->mean[j]);
+        const double x = y - c->mean[j];
+        if (c->prev[j] < 0.0 && x >= 0.0) {
+            const double tc = t - ae->dt * x / (x - c->prev[j]);
+            if (c->last_t[j] >= 0.0) {
+                fprintf(f, "%.6f,%zu,%.5f\n", tc, j + 1, 1.0 / (tc - c->last_t[j]));
+            }
+            c->last_t[j] = tc;
+        }
+        c->prev[j] = x;
+    }
+    c->primed = 1;
+}
+
+/* Figs. 5a/6a and 5b from the two CSV files; 0 when gnuplot drew both. */
+static int plot(const char *dir, size_t m)
+{
+    char script[4096];
+    int n = snprintf(script, sizeof script,
+                     "set terminal pngcairo size 1100,800\nset datafile separator ','\nset key autotitle columnhead\n"
+                     "set output '%s/modes.png'\nset multiplot layout %zu,1\nset xlabel 'step'\n",
+                     dir, m + 1);
+    for (size_t j = 0; j < m && n > 0 && (size_t)n < sizeof script; j++) {
+        n += snprintf(script + n, sizeof script - (size_t)n,
+                      "set ylabel 'y%zu'\nplot '%s/history.csv' using 1:%zu with lines notitle\n", j + 1, dir, j + 3);
+    }
+    if (n > 0 && (size_t)n < sizeof script) {
+        n += snprintf(script + n, sizeof script - (size_t)n,
+                      "set ylabel 'V [V]'\nplot '%s/history.csv' using 1:%zu with lines notitle\nunset multiplot\n"
+                      "set output '%s/frequencies.png'\nset xlabel 't [s]'\nset ylabel 'frequency [Hz]'\n"
+                      "set key autotitle\n"
+                      "plot '%s/frequencies.csv' using 1:($2 == 2 ? $3 : 1/0) with points pt 7 ps 0.5 title 'mode 2', "
+                      "'' using 1:($2 == 3 ? $3 : 1/0) with points pt 6 ps 0.5 title 'mode 3', "
+                      "'%s/history.csv' using 2:($%zu > 0 ? $%zu / pi : 1/0) with lines lw 2 title 'controller wc / pi'\n",
+                      dir, m + 3, dir, dir, dir, m + 8, m + 8);
+    }
+    return (n > 0 && (size_t)n < sizeof script) ? cli_gnuplot(script) : -1;
+}
+
 static void write_header(FILE *f, size_t m)
 {
     fprintf(f, "step,t_s");
@@ -123,7 +186,7 @@ int cmd_run(int argc, char **argv)
     size_t n_disturb = 0;
     double speed = -1.0, alpha = 0.0;
     long steps = -1, controller_on = 0;
-    int have_alpha = 0;
+    int have_alpha = 0, want_plot = 0;
     const cli_opt_t opts[] = {
         {"--speed", CLI_DOUBLE, &speed, NULL},
         {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
@@ -131,6 +194,7 @@ int cmd_run(int argc, char **argv)
         {"--out", CLI_STRING, &out_dir, NULL},
         {"--controller", CLI_STRING, &controller, NULL},
         {"--controller-on", CLI_LONG, &controller_on, NULL},
+        {"--plot", CLI_FLAG, &want_plot, NULL},
     };
     /* --disturb repeats: taken out before the common parser sees the rest */
     char *rest[256];
@@ -206,11 +270,18 @@ int cmd_run(int argc, char **argv)
     char path[4096];
     snprintf(path, sizeof path, "%s/history.csv", out_dir);
     FILE *history = fopen(path, "w");
-    if (history == NULL) {
+    snprintf(path, sizeof path, "%s/frequencies.csv", out_dir);
+    FILE *freqs = fopen(path, "w");
+    if (history == NULL || freqs == NULL) {
         perror(path);
+        if (history != NULL) {
+            fclose(history);
+        }
         ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
+    fprintf(freqs, "t_s,mode,frequency_hz\n");
+    crossings_t crossings = {0};
     struct sigaction action;
     memset(&action, 0, sizeof action);
     action.sa_handler = on_signal;
@@ -244,6 +315,7 @@ int cmd_run(int argc, char **argv)
         v = refctl_step(&ctl, q[j2], qdot[j2]);
         write_row(history, k, ae, v, (ctl.mode == REFCTL_OFF) ? 0.0 : ctl.wc);
         fflush(history);
+        note_crossings(&crossings, freqs, ae);
         done = k;
         if (progress && (k % 50 == 0 || k == steps)) {
             fprintf(stderr, "\rwingsim run: step %ld of %ld (%.0f %%)", k, steps, 100.0 * (double)k / (double)steps);
@@ -257,8 +329,13 @@ int cmd_run(int argc, char **argv)
         fprintf(stderr, "\n");
     }
     fclose(history);
+    fclose(freqs);
+    snprintf(path, sizeof path, "%s/history.csv", out_dir);
     fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s\n", done, ae->dt, speed,
             rc == RUN_EXIT_INTERRUPTED ? " (interrupted)" : "", path);
+    if (want_plot && plot(out_dir, ae->m) != 0) {
+        fprintf(stderr, "wingsim run: gnuplot failed: no PNGs (the CSV files are written)\n");
+    }
     fprintf(stderr,
             "wingsim run: structure %zu sub-steps a step (h w %.3f); load solutions a step: mean %.2f, worst %d, "
             "%lu steps ended unconverged at tol %.1e\n",

@@ -186,8 +186,11 @@ static void test_run_with_the_controller(void **state)
     write_controlled_config(OUT "/controlled.ini", 0.5, 3000.0);
     snprintf(cmd, sizeof cmd,
              WINGSIM " run " OUT "/controlled.ini --speed 55 --steps 30 --out " OUT "/ctl --controller tracking "
-                     "--controller-on 10 --disturb 5:2:0.001 --disturb 20:1:-0.01");
+                     "--controller-on 10 --disturb 5:2:0.001 --disturb 20:1:-0.01 --plot");
     assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_int_equal(system("test -s " OUT "/ctl/modes.png && test -s " OUT "/ctl/frequencies.png && "
+                            "head -1 " OUT "/ctl/frequencies.csv | grep -qx 't_s,mode,frequency_hz'"),
+                     0);
     FILE *f = fopen(OUT "/ctl/history.csv", "r");
     assert_non_null(f);
     char line[1024];
