@@ -41,7 +41,6 @@ static const char usage[] =
 
 #define RUN_MAX_DISTURBANCES 16
 #define RUN_EXIT_INTERRUPTED 130
-#define FREQ_MAX_MODES 16
 
 typedef struct {
     long step;
@@ -94,13 +93,13 @@ static refctl_cfg_t controller_cfg(const wing_config_t *cfg, double dt)
 
 /* Upward crossings of each mode's moving mean (time constant ~0.2 s): the paper's frequency measure. */
 typedef struct {
-    double mean[FREQ_MAX_MODES], prev[FREQ_MAX_MODES], last_t[FREQ_MAX_MODES];
+    double *mean, *prev, *last_t; /* ae->m each */
     int primed;
 } crossings_t;
 
 static void note_crossings(crossings_t *c, FILE *f, const ae_t *ae)
 {
-    const size_t m = (ae->m < FREQ_MAX_MODES) ? ae->m : FREQ_MAX_MODES;
+    const size_t m = ae->m;
     const double a = fmin(1.0, ae->dt / 0.2), t = ae_time(ae);
     for (size_t j = 0; j < m; j++) {
         const double y = ae_q(ae)[j];
@@ -281,7 +280,16 @@ int cmd_run(int argc, char **argv)
         return CLI_EXIT_USAGE;
     }
     fprintf(freqs, "t_s,mode,frequency_hz\n");
-    crossings_t crossings = {0};
+    double *crossing_block = calloc(3 * ae->m, sizeof *crossing_block);
+    if (crossing_block == NULL) {
+        fprintf(stderr, "wingsim run: out of memory\n");
+        fclose(history);
+        fclose(freqs);
+        ae_destroy(ae);
+        return CLI_EXIT_USAGE;
+    }
+    crossings_t crossings = {.mean = crossing_block, .prev = crossing_block + ae->m,
+                             .last_t = crossing_block + 2 * ae->m};
     struct sigaction action;
     memset(&action, 0, sizeof action);
     action.sa_handler = on_signal;
@@ -330,6 +338,7 @@ int cmd_run(int argc, char **argv)
     }
     fclose(history);
     fclose(freqs);
+    free(crossing_block);
     snprintf(path, sizeof path, "%s/history.csv", out_dir);
     fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s\n", done, ae->dt, speed,
             rc == RUN_EXIT_INTERRUPTED ? " (interrupted)" : "", path);

@@ -109,7 +109,7 @@ int cmd_sweep(int argc, char **argv)
         rc = CLI_EXIT_USAGE;
         goto done;
     }
-    const fftw_plan plan = fftw_plan_dft_r2c_1d((int)half, in, spec, FFTW_ESTIMATE);
+    fftw_plan plan = fftw_plan_dft_r2c_1d((int)half, in, spec, FFTW_ESTIMATE);
     fprintf(sweep, "speed_m_s");
     fprintf(fft, "speed_m_s,frequency_hz");
     for (size_t j = 0; j < m; j++) {

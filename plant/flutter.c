@@ -75,7 +75,10 @@ int flutter_growth(const wing_config_t *cfg, double speed, long steps, flutter_s
     if (ae_create(cfg, speed, cfg->alpha_deg, &ae, err, err_size) != 0) {
         return -1;
     }
-    const size_t m = (ae->m < FLUTTER_MAX_MODES) ? ae->m : FLUTTER_MAX_MODES;
+    size_t m = ae->m;
+    if (m > FLUTTER_MAX_MODES) {
+        m = FLUTTER_MAX_MODES; /* the rest are run, not fitted */
+    }
     double *y = malloc(((size_t)steps * m + (size_t)steps) * sizeof *y);
     if (y == NULL) {
         snprintf(err, err_size, "out of memory");
