@@ -1,8 +1,10 @@
 #include "cli.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 int cli_load_config(const char *path, wing_config_t *cfg)
 {
@@ -68,4 +70,40 @@ int cli_parse(const char *command, const char *usage, int argc, char **argv, con
         }
     }
     return CLI_EXIT_OK;
+}
+
+int cli_parse_list(const char *text, double lo, bool lo_open, double hi, double *out, int max)
+{
+    int n = 0;
+    const char *p = text;
+    while (p != NULL && *p != '\0') {
+        char *end;
+        const double v = strtod(p, &end);
+        if (n == max || end == p || !(lo_open ? v > lo : v >= lo) || !(v <= hi) || (*end != ',' && *end != '\0')) {
+            return -1;
+        }
+        out[n++] = v;
+        p = (*end == ',') ? end + 1 : end;
+    }
+    return (n > 0) ? n : -1;
+}
+
+int cli_make_dir(const char *dir)
+{
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        perror(dir);
+        return -1;
+    }
+    return 0;
+}
+
+FILE *cli_create_in(const char *dir, const char *name)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        perror(path);
+    }
+    return f;
 }

@@ -5,6 +5,9 @@
 #ifndef CLI_H
 #define CLI_H
 
+#include <stdbool.h>
+#include <stdio.h>
+
 #include "wing_config.h"
 
 enum {
@@ -30,6 +33,18 @@ typedef struct {
  */
 int cli_parse(const char *command, const char *usage, int argc, char **argv, const cli_opt_t *opts, size_t n_opts,
               const char **config);
+
+/*
+ * A comma-separated list of numbers, each in [lo, hi] (lo excluded when lo_open), at most max of them:
+ * their count, or -1 for an empty list, a value that is not a number or out of range, or too many.
+ */
+int cli_parse_list(const char *text, double lo, bool lo_open, double hi, double *out, int max);
+
+/* DIR for a command's output: made if missing; 0, or -1 with the reason on stderr. */
+int cli_make_dir(const char *dir);
+
+/* DIR/NAME opened for writing; NULL with the reason on stderr. */
+FILE *cli_create_in(const char *dir, const char *name);
 
 /* Load CONFIG; on error print "FILE:LINE: key: ..." to stderr and return CLI_EXIT_USAGE. */
 int cli_load_config(const char *path, wing_config_t *cfg);

@@ -33,17 +33,7 @@ int cmd_lift(int argc, char **argv)
         return CLI_EXIT_USAGE;
     }
     double alphas[LIFT_MAX_ALPHAS];
-    int n = 0;
-    for (const char *p = alphas_text; p != NULL && *p != '\0' && n < LIFT_MAX_ALPHAS;) {
-        char *end;
-        alphas[n] = strtod(p, &end);
-        if (end == p || !(alphas[n] >= -45.0 && alphas[n] <= 45.0) || (*end != ',' && *end != '\0')) {
-            n = -1;
-            break;
-        }
-        n++;
-        p = (*end == ',') ? end + 1 : end;
-    }
+    const int n = cli_parse_list(alphas_text, -45.0, false, 45.0, alphas, LIFT_MAX_ALPHAS);
     if (config == NULL || !(speed > 0.0 && speed <= 1000.0) || n <= 0 || steps < 100) {
         fprintf(stderr, "wingsim lift: need CONFIG, 0 < --speed <= 1000 m/s, --alphas A1,A2,... (-45..45 deg, up to "
                         "%d), --steps >= 100\n%s", LIFT_MAX_ALPHAS, usage);

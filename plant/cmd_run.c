@@ -22,13 +22,11 @@
  * usage or configuration; 3 when the state stops being finite (the step and
  * the quantity named); 130 on SIGINT or SIGTERM (the step finishes first).
  */
-#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "aeroelastic.h"
@@ -261,18 +259,9 @@ int cmd_run(int argc, char **argv)
         ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
-    if (mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
-        perror(out_dir);
-        ae_destroy(ae);
-        return CLI_EXIT_USAGE;
-    }
-    char path[4096];
-    snprintf(path, sizeof path, "%s/history.csv", out_dir);
-    FILE *history = fopen(path, "w");
-    snprintf(path, sizeof path, "%s/frequencies.csv", out_dir);
-    FILE *freqs = fopen(path, "w");
+    FILE *history = (cli_make_dir(out_dir) == 0) ? cli_create_in(out_dir, "history.csv") : NULL;
+    FILE *freqs = (history != NULL) ? cli_create_in(out_dir, "frequencies.csv") : NULL;
     if (history == NULL || freqs == NULL) {
-        perror(path);
         if (history != NULL) {
             fclose(history);
         }
@@ -339,9 +328,8 @@ int cmd_run(int argc, char **argv)
     fclose(history);
     fclose(freqs);
     free(crossing_block);
-    snprintf(path, sizeof path, "%s/history.csv", out_dir);
-    fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s\n", done, ae->dt, speed,
-            rc == RUN_EXIT_INTERRUPTED ? " (interrupted)" : "", path);
+    fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s/history.csv\n", done, ae->dt, speed,
+            rc == RUN_EXIT_INTERRUPTED ? " (interrupted)" : "", out_dir);
     if (want_plot && plot(out_dir, ae->m) != 0) {
         fprintf(stderr, "wingsim run: gnuplot failed: no PNGs (the CSV files are written)\n");
     }

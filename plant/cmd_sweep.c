@@ -13,13 +13,11 @@
  * of mode 2 against speed).  Prints sweep.csv's rows as they are done.
  * Exit 3 (everything done so far written) when a run diverges.
  */
-#include <errno.h>
 #include <fftw3.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "aeroelastic.h"
 #include "cli.h"
@@ -69,17 +67,7 @@ int cmd_sweep(int argc, char **argv)
         return CLI_EXIT_USAGE;
     }
     double speeds[SWEEP_MAX_SPEEDS];
-    int n_speeds = 0;
-    for (const char *p = speeds_text; p != NULL && *p != '\0' && n_speeds < SWEEP_MAX_SPEEDS;) {
-        char *end;
-        speeds[n_speeds] = strtod(p, &end);
-        if (end == p || !(speeds[n_speeds] > 0.0 && speeds[n_speeds] <= 1000.0) || (*end != ',' && *end != '\0')) {
-            n_speeds = -1;
-            break;
-        }
-        n_speeds++;
-        p = (*end == ',') ? end + 1 : end;
-    }
+    const int n_speeds = cli_parse_list(speeds_text, 0.0, true, 1000.0, speeds, SWEEP_MAX_SPEEDS);
     if (config == NULL || out_dir == NULL || n_speeds <= 0 || steps < 400 || !(alpha >= -45.0 && alpha <= 45.0)) {
         fprintf(stderr, "wingsim sweep: need CONFIG, --speeds V1,V2,... (0 < V <= 1000 m/s, up to %d), --out DIR, "
                         "--steps >= 400\n%s", SWEEP_MAX_SPEEDS, usage);
@@ -91,15 +79,10 @@ int cmd_sweep(int argc, char **argv)
         return rc;
     }
     cfg.alpha_deg = alpha;
-    if (mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
-        perror(out_dir);
+    if (cli_make_dir(out_dir) != 0) {
         return CLI_EXIT_USAGE;
     }
-    char path[4096];
-    snprintf(path, sizeof path, "%s/sweep.csv", out_dir);
-    FILE *sweep = fopen(path, "w");
-    snprintf(path, sizeof path, "%s/fft.csv", out_dir);
-    FILE *fft = fopen(path, "w");
+    FILE *sweep = cli_create_in(out_dir, "sweep.csv"), *fft = cli_create_in(out_dir, "fft.csv");
     const size_t m = (size_t)cfg.modes, n = (size_t)steps, half = n / 2;
     double *y = malloc(n * m * sizeof *y);
     double *in = fftw_malloc(half * sizeof *in);
