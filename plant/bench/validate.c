@@ -165,6 +165,7 @@ static void print_run(const flutter_sample_t *s, void *user)
     (void)user;
     printf("#   %.2f m/s: growth %+.4f 1/s (mode %zu, %.3f Hz), %.0f s\n", s->speed, s->growth, s->mode + 1,
            s->frequency_hz, s->wall_s);
+    fflush(stdout); /* a search takes minutes: show each run as it ends */
 }
 
 /*
