@@ -43,7 +43,7 @@ FW_FLASH_BUDGET := 16384
 FW_RAM_BUDGET   := 1024
 FW_STACK_BUDGET := 512
 ARM_BOARD_SRC := firmware/port/cortex-m/startup_stm32f4.c firmware/port/cortex-m/board_stm32f4.c \
-                 firmware/port/cortex-m/bxcan.c
+                 firmware/port/cortex-m/bxcan.c firmware/port/cortex-m/can_queue.c
 ARM_ELF_OBJ := $(ARM_BOARD_SRC:%.c=$(BUILD)/arm/%.o) $(FW_PORT_SRC:%.c=$(BUILD)/arm/%.o) $(COMMON_CORE_SRC:%.c=$(BUILD)/arm/%.o) \
                $(ARM_FW_CORE_OBJ)
 ARM_ELF := $(BUILD)/arm/satctl.elf

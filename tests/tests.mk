@@ -15,7 +15,7 @@ TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant
                tests/plant/test_aeroelastic tests/plant/test_refctl tests/plant/test_flutter \
                tests/hil/test_uml_numbers
 TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \
-               tests/firmware/test_board_clock
+               tests/firmware/test_board_clock tests/firmware/test_can_queue
 TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl
 
 TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_FW:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%)
@@ -52,7 +52,12 @@ $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CPPFLAGS += 
 # Test code may use the whole C library and doubles freely.
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CFLAGS += -D_GNU_SOURCE
 $(BUILD)/tests/firmware/%.o $(BUILD)/san/tests/firmware/%.o: CPPFLAGS += -Ifirmware/core
-$(BUILD)/tests/firmware/test_board_clock.o $(BUILD)/san/tests/firmware/test_board_clock.o: CPPFLAGS += -Ifirmware/port/cortex-m
+$(BUILD)/tests/firmware/test_board_clock.o $(BUILD)/san/tests/firmware/test_board_clock.o \
+$(BUILD)/tests/firmware/test_can_queue.o $(BUILD)/san/tests/firmware/test_can_queue.o: CPPFLAGS += -Ifirmware/port/cortex-m
+# the board's plain-data CAN queues, built for the host
+$(BUILD)/tests/firmware/test_can_queue: $(BUILD)/firmware/port/cortex-m/can_queue.o
+$(BUILD)/san/tests/firmware/test_can_queue: $(BUILD)/san/firmware/port/cortex-m/can_queue.o
+$(BUILD)/firmware/port/cortex-m/%.o $(BUILD)/san/firmware/port/cortex-m/%.o: CPPFLAGS += -Ifirmware/port/cortex-m
 $(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant
 $(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CFLAGS += $(PLANT_CFLAGS)
 

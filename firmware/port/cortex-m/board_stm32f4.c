@@ -5,9 +5,9 @@
  * watchdog, and a HardFault handler that leaves the bus.  main() brings the
  * board up and runs fw_main forever.
  *
- * CAN bit timing (CiA 301 recommends a sample point of 87.5 % at 500
- * kbit/s): 36 MHz / 3 = 12 MHz quanta, 24 a bit = 1 + 20 + 3, sample point
- * 87.5 %, SJW 3.  The oscillator tolerance this allows (ISO 11898 / CiA
+ * CAN bit timing (board_can_timing.h; CiA 301 recommends a sample point of
+ * 87.5 % at 500 kbit/s): 36 MHz / 3 = 12 MHz quanta, 24 a bit = 1 + 20 + 3,
+ * sample point 87.5 %, SJW 3.  The oscillator tolerance this allows (ISO 11898 / CiA
  * 601: df <= min(PS1, PS2) / (2 (13 N - PS2)) and df <= SJW / (20 N)) is
  * 0.49 %: a crystal (+-50 ppm) is 100 times inside it; the 16 MHz HSI
  * (+-1 % at room temperature, more over temperature) is not.
@@ -19,6 +19,7 @@
  * HSI-clocked node on a bench, not against a crystal-clocked bus) and
  * records it in g_board.clock_fallback, which a debugger reads.
  */
+#include "board_can_timing.h"
 #include "board_clock.h"
 #include "bxcan.h"
 #include "fw_config.h"
@@ -30,10 +31,6 @@
 #define PLL_HZ 144000000u
 /* PLL: 8 MHz / M 4 = 2 MHz, x N 144 = 288 MHz VCO, / P 2 = 144 MHz core, / Q 6 = 48 MHz */
 #define PLLCFGR_144MHZ (4u | (144u << 6) | (0u << 16) | RCC_PLLCFGR_SRC_HSE | (6u << 24))
-#define BTR_OF(brp, ts1, ts2, sjw) \
-    (((brp) - 1u) | (((ts1) - 1u) << 16) | (((ts2) - 1u) << 20) | (((sjw) - 1u) << 24))
-#define CAN_BTR_APB1_36MHZ BTR_OF(3u, 20u, 3u, 3u)
-#define CAN_BTR_HSI_16MHZ BTR_OF(2u, 13u, 2u, 2u)
 #define CLOCK_SPINS 200000u   /* HSE start-up is ~2 ms; this is > 10 ms at 16 MHz */
 #define CAN_INIT_SPINS 100000u
 /* watchdog: LSI ~32 kHz / 32 = 1 kHz, reload 100: a loop that stops turning resets in ~100 ms */
@@ -145,23 +142,23 @@ static uint32_t clock_init(void)
     RCC_CR |= RCC_CR_HSEON;
     if (!wait_set(&RCC_CR, RCC_CR_HSERDY, RCC_CR_HSERDY, CLOCK_SPINS)) {
         RCC_CR &= ~RCC_CR_HSEON;
-        return CAN_BTR_HSI_16MHZ;
+        return board_can_btr(BOARD_CAN_TIMING_HSI);
     }
     RCC_PLLCFGR = PLLCFGR_144MHZ;
     RCC_CR |= RCC_CR_PLLON;
     if (!wait_set(&RCC_CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY, CLOCK_SPINS)) {
         RCC_CR &= ~(RCC_CR_PLLON | RCC_CR_HSEON);
-        return CAN_BTR_HSI_16MHZ;
+        return board_can_btr(BOARD_CAN_TIMING_HSI);
     }
     FLASH_ACR = FLASH_ACR_LATENCY_4WS | FLASH_ACR_PRFTEN | FLASH_ACR_ICEN | FLASH_ACR_DCEN;
     RCC_CFGR = RCC_CFGR_PPRE1_DIV4 | RCC_CFGR_PPRE2_DIV2 | RCC_CFGR_SW_PLL;
     if (!wait_set(&RCC_CFGR, RCC_CFGR_SWS_MASK, RCC_CFGR_SWS_PLL, CLOCK_SPINS)) {
         RCC_CFGR = 0u; /* back to the HSI, undivided */
-        return CAN_BTR_HSI_16MHZ;
+        return board_can_btr(BOARD_CAN_TIMING_HSI);
     }
     g_board.core_hz = PLL_HZ;
     g_board.clock_fallback = false;
-    return CAN_BTR_APB1_36MHZ;
+    return board_can_btr(BOARD_CAN_TIMING_HSE);
 }
 
 static void watchdog_start(void)

@@ -1,17 +1,13 @@
 #include "bxcan.h"
 
-#include <stdatomic.h>
-
+#include "can_queue.h"
 #include "stm32f4_regs.h"
 
 #define BXCAN_MAILBOXES 3u
 
 static struct {
-    sf_frame_t ring[BXCAN_RX_RING];
-    volatile uint8_t head;         /* written by the RX ISR only */
-    volatile uint8_t tail;         /* written by bxcan_recv only */
-    sf_frame_t queue[BXCAN_TX_QUEUE];
-    bool queued[BXCAN_TX_QUEUE];
+    can_rxring_t rx;
+    can_txq_t tx;
     uint32_t urgent_id;
     volatile bxcan_counts_t counts;
 } g_can;
@@ -97,36 +93,23 @@ static void load_mailbox(const sf_frame_t *frame)
     }
 }
 
-/* Queued frames into free mailboxes, lowest identifier first; the last free one only for urgent frames. */
+/* Queued frames into free mailboxes (can_txq_next's order and reservation). */
 static void refill(void)
 {
     for (uint32_t round = 0u; round < BXCAN_MAILBOXES; round++) {
-        const uint32_t free = free_mailboxes();
-        uint32_t best = BXCAN_TX_QUEUE;
-        for (uint32_t i = 0u; i < BXCAN_TX_QUEUE; i++) {
-            if (g_can.queued[i] && (best == BXCAN_TX_QUEUE || g_can.queue[i].id < g_can.queue[best].id)) {
-                best = i;
-            }
-        }
-        if (free == 0u || best == BXCAN_TX_QUEUE || (free == 1u && g_can.queue[best].id > g_can.urgent_id)) {
+        const int next = can_txq_next(&g_can.tx, free_mailboxes(), g_can.urgent_id);
+        if (next < 0) {
             return;
         }
-        load_mailbox(&g_can.queue[best]);
-        g_can.queued[best] = false;
+        const sf_frame_t frame = can_txq_take(&g_can.tx, next);
+        load_mailbox(&frame);
     }
 }
 
 bool bxcan_send(const sf_frame_t *frame)
 {
     NVIC_ICER0 = 1u << IRQ_CAN1_TX; /* the queue is the TX ISR's too */
-    bool taken = false;
-    for (uint32_t i = 0u; i < BXCAN_TX_QUEUE && !taken; i++) {
-        if (!g_can.queued[i]) {
-            g_can.queue[i] = *frame;
-            g_can.queued[i] = true;
-            taken = true;
-        }
-    }
+    const bool taken = can_txq_put(&g_can.tx, frame);
     if (!taken) {
         count(&g_can.counts.tx_queue_full);
     }
@@ -152,35 +135,22 @@ void CAN1_RX0_IRQHandler(void)
         const uint32_t dlc = CAN_RDT0R & 0xFu;
         const uint32_t low = CAN_RDL0R, high = CAN_RDH0R;
         CAN_RF0R = CAN_RF0R_RFOM0; /* release the FIFO slot */
-        const uint8_t head = g_can.head;
-        const uint8_t next = (uint8_t)((head + 1u) & (BXCAN_RX_RING - 1u));
         if ((rir & (CAN_RIR_IDE | CAN_RIR_RTR)) != 0u) {
             count(&g_can.counts.rx_ignored);
-        } else if (next == g_can.tail) {
+            continue;
+        }
+        sf_frame_t frame = {.id = rir >> CAN_ID_SHIFT, .dlc = (uint8_t)((dlc > SF_DLC) ? SF_DLC : dlc)};
+        word_to_bytes(low, &frame.data[0]);
+        word_to_bytes(high, &frame.data[4]);
+        if (!can_rxring_push(&g_can.rx, &frame)) {
             count(&g_can.counts.rx_ring_full);
-        } else {
-            sf_frame_t *frame = &g_can.ring[head];
-            frame->id = rir >> CAN_ID_SHIFT;
-            frame->dlc = (uint8_t)((dlc > SF_DLC) ? SF_DLC : dlc);
-            word_to_bytes(low, &frame->data[0]);
-            word_to_bytes(high, &frame->data[4]);
-            atomic_signal_fence(memory_order_release); /* the frame is written before it is published */
-            g_can.head = next;
         }
     }
 }
 
 bool bxcan_recv(sf_frame_t *frame)
 {
-    const uint8_t tail = g_can.tail;
-    if (tail == g_can.head) {
-        return false;
-    }
-    atomic_signal_fence(memory_order_acquire); /* read the frame only after seeing it published */
-    *frame = g_can.ring[tail];
-    atomic_signal_fence(memory_order_release); /* and before handing its slot back */
-    g_can.tail = (uint8_t)((tail + 1u) & (BXCAN_RX_RING - 1u));
-    return true;
+    return can_rxring_pop(&g_can.rx, frame);
 }
 
 bxcan_counts_t bxcan_counts(void)

@@ -3,10 +3,10 @@
  * standard IDs).  Register-level, no allocation; every call is bounded.
  *
  * Receive: the FIFO 0 interrupt moves every frame into a static ring of
- * BXCAN_RX_RING frames; bxcan_recv takes them in order.  A full FIFO
+ * CAN_RXRING_LEN frames (can_queue.h); bxcan_recv takes them in order.  A full FIFO
  * (hardware) or a full ring (the loop fell behind) loses frames, counted.
  *
- * Transmit: frames wait in a static queue of BXCAN_TX_QUEUE and go to the
+ * Transmit: frames wait in a static queue of CAN_TXQ_LEN (can_queue.h) and go to the
  * three mailboxes lowest identifier first, the mailboxes themselves in
  * identifier priority (TXFP = 0), refilled from the mailbox-empty
  * interrupt.  The last free mailbox is kept for frames with an identifier
@@ -25,8 +25,6 @@
 
 #include "sf_proto.h"
 
-#define BXCAN_RX_RING 8u      /* a power of two: 8 control periods of WING_SENSE and CTRL_MODE */
-#define BXCAN_TX_QUEUE 8u
 
 typedef struct {
     uint32_t rx_overruns;      /* FIFO 0 overflowed: frames lost in hardware */
