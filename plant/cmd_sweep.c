@@ -27,32 +27,6 @@ static const char usage[] = "usage: wingsim sweep CONFIG --speeds V1,V2,... --ou
 
 #define SWEEP_MAX_SPEEDS 32
 
-/* Run one speed; y gets steps x m samples (mode-major).  0 or the failing step. */
-static long run_speed(const wing_config_t *cfg, double speed, long steps, double *y, size_t m, double *dt,
-                      char *err, size_t err_size)
-{
-    ae_t *ae;
-    if (ae_create(cfg, speed, cfg->alpha_deg, &ae, err, err_size) != 0) {
-        return -1;
-    }
-    *dt = ae->dt;
-    for (size_t j = 0; j < m; j++) {
-        (void)ae_disturb(ae, j, FLUTTER_KICK);
-    }
-    for (long k = 0; k < steps; k++) {
-        if (ae_step(ae, 0.0) != 0) {
-            snprintf(err, err_size, "%.4g m/s: step %ld: the state is no longer finite", speed, k + 1);
-            ae_destroy(ae);
-            return k + 1;
-        }
-        for (size_t j = 0; j < m; j++) {
-            y[j * (size_t)steps + (size_t)k] = ae_q(ae)[j];
-        }
-    }
-    ae_destroy(ae);
-    return 0;
-}
-
 int cmd_sweep(int argc, char **argv)
 {
     const char *config = NULL, *speeds_text = NULL, *out_dir = NULL;
@@ -87,7 +61,9 @@ int cmd_sweep(int argc, char **argv)
     double *y = malloc(n * m * sizeof *y);
     double *in = fftw_malloc(half * sizeof *in);
     fftw_complex *spec = fftw_malloc((half / 2 + 1) * sizeof *spec);
-    if (sweep == NULL || fft == NULL || y == NULL || in == NULL || spec == NULL) {
+    const size_t bins = half / 2 + 1;
+    double *mod = malloc(bins * m * sizeof *mod);
+    if (sweep == NULL || fft == NULL || y == NULL || in == NULL || spec == NULL || mod == NULL) {
         fprintf(stderr, "wingsim sweep: cannot write in %s or out of memory\n", out_dir);
         rc = CLI_EXIT_USAGE;
         goto done;
@@ -105,16 +81,10 @@ int cmd_sweep(int argc, char **argv)
     for (int s = 0; s < n_speeds; s++) {
         char err[1024];
         double dt = 0.0;
-        const long failed = run_speed(&cfg, speeds[s], steps, y, m, &dt, err, sizeof err);
+        const long failed = flutter_record(&cfg, speeds[s], steps, m, y, &dt, err, sizeof err);
         if (failed != 0) {
             fprintf(stderr, "wingsim sweep: %s\n", err);
             rc = (failed < 0) ? CLI_EXIT_USAGE : CLI_EXIT_NUMERIC;
-            break;
-        }
-        const size_t bins = half / 2 + 1;
-        double *mod = malloc(bins * m * sizeof *mod);
-        if (mod == NULL) {
-            rc = CLI_EXIT_USAGE;
             break;
         }
         fprintf(sweep, "%.4g", speeds[s]);
@@ -157,7 +127,6 @@ int cmd_sweep(int argc, char **argv)
         fprintf(fft, "\n"); /* a blank line between speeds: gnuplot's data blocks */
         fflush(sweep);
         fflush(fft);
-        free(mod);
         printf("%.4g,%.6e,%.4f\n", speeds[s], amp2, f2);
         fflush(stdout);
         fprintf(stderr, "wingsim sweep: %.4g m/s done (mode 2: LCO %.4g at %.3f Hz)\n", speeds[s], amp2, f2);
@@ -192,6 +161,7 @@ done:
         fclose(fft);
     }
     free(y);
+    free(mod);
     fftw_free(in);
     fftw_free(spec);
     return rc;

@@ -62,45 +62,53 @@ static int fit_cycles(const double *y, size_t from, size_t to, double dt, double
     return 0;
 }
 
+long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m, double *y, double *dt, char *err,
+                    size_t err_size)
+{
+    ae_t *ae;
+    if (ae_create(cfg, speed, cfg->alpha_deg, &ae, err, err_size) != 0) {
+        return -1;
+    }
+    *dt = ae->dt;
+    for (size_t j = 0; j < ae->m; j++) {
+        (void)ae_disturb(ae, j, FLUTTER_KICK);
+    }
+    for (long k = 0; k < steps; k++) {
+        const int rc = ae_step(ae, 0.0);
+        if (rc != 0) {
+            snprintf(err, err_size, "%.4g m/s: step %ld: %s", speed, k + 1,
+                     rc == -1 ? "the influence matrix is singular" : "the state is no longer finite (diverged)");
+            ae_destroy(ae);
+            return k + 1;
+        }
+        for (size_t j = 0; j < m && j < ae->m; j++) {
+            y[j * (size_t)steps + (size_t)k] = ae_q(ae)[j];
+        }
+    }
+    ae_destroy(ae);
+    return 0;
+}
+
 int flutter_growth(const wing_config_t *cfg, double speed, long steps, flutter_sample_t *out, char *err,
                    size_t err_size)
 {
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    ae_t *ae;
     if (steps < 100) {
         snprintf(err, err_size, "%.4g m/s: %ld steps are too few to fit cycles", speed, steps);
         return -1;
     }
-    if (ae_create(cfg, speed, cfg->alpha_deg, &ae, err, err_size) != 0) {
-        return -1;
-    }
-    size_t m = ae->m;
+    size_t m = (size_t)cfg->modes;
     if (m > FLUTTER_MAX_MODES) {
         m = FLUTTER_MAX_MODES; /* the rest are run, not fitted */
     }
     double *y = malloc(((size_t)steps * m + (size_t)steps) * sizeof *y);
     if (y == NULL) {
         snprintf(err, err_size, "out of memory");
-        ae_destroy(ae);
         return -1;
     }
-    for (size_t j = 0; j < m; j++) {
-        (void)ae_disturb(ae, j, FLUTTER_KICK);
-    }
-    int rc = 0;
-    for (long k = 0; k < steps && rc == 0; k++) {
-        rc = ae_step(ae, 0.0);
-        for (size_t j = 0; j < m && rc == 0; j++) {
-            y[(size_t)j * (size_t)steps + (size_t)k] = ae_q(ae)[j];
-        }
-        if (rc != 0) {
-            snprintf(err, err_size, "%.4g m/s: step %ld: %s", speed, k + 1,
-                     rc == -1 ? "the influence matrix is singular" : "the state is no longer finite (diverged)");
-        }
-    }
-    const double dt = ae->dt;
-    ae_destroy(ae);
+    double dt = 0.0;
+    int rc = (flutter_record(cfg, speed, steps, m, y, &dt, err, err_size) == 0) ? 0 : -1;
     out->speed = speed;
     out->growth = -INFINITY;
     out->mode = 0;

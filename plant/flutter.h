@@ -48,6 +48,16 @@ typedef struct {
     bool closed;                   /* the bracket narrowed below tol */
 } flutter_result_t;
 
+/*
+ * The wing from rest at `speed`, every mode kicked by FLUTTER_KICK, `steps`
+ * steps with V = 0: the first m modal coordinates into y, mode-major
+ * (y[j steps + k]), the step into *dt.  0; -1 when the wing cannot be set
+ * up, or the 1-based step where the state stopped being finite; the reason
+ * in err either way.  The run of flutter_growth and of wingsim sweep.
+ */
+long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m, double *y, double *dt, char *err,
+                    size_t err_size);
+
 /* One speed.  0, or -1 with the reason in err (the run failed, or too few cycles to fit). */
 int flutter_growth(const wing_config_t *cfg, double speed, long steps, flutter_sample_t *out, char *err,
                    size_t err_size);
