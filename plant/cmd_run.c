@@ -205,6 +205,9 @@ int cmd_run(int argc, char **argv)
             disturb_text[n_disturb++] = argv[++i];
         } else if (n_rest < 256) {
             rest[n_rest++] = argv[i];
+        } else {
+            fprintf(stderr, "wingsim run: too many arguments\n%s", usage);
+            return CLI_EXIT_USAGE;
         }
     }
     if (cli_parse("run", usage, n_rest, rest, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
