@@ -24,18 +24,20 @@
  *
  * Formats: V in Q31 of the configured V_max (full scale = V_max, so
  * |V| <= V_max is the Q31 range itself and clamping is saturation, which is
- * reported, not a fault); u in Q30 of V_max (range +-2 V_max): an
- * oscillation that reaches the clamp has |u| up to ~V_max, and u must not
- * saturate there or the clamped motion would depart from the law; theta in
- * Q31 (0 < theta < 1: wc T < 1 rad); g in Q31 (|g| < 1).  The caller forms
- * theta and g (fw_osc does not know gains or units).
+ * reported, not a fault); u in Q28 of V_max (range +-8 V_max): while V sits
+ * on its clamp the law keeps driving u, and a strong coupling pumps it far
+ * past V_max (4.4 V_max measured in the HIL loop at K3 2/rad on the
+ * wing's limit cycle; Q30's +-2 saturated there and the firmware left the
+ * law, hil/README.md); theta in Q31 (0 < theta < 1: wc T < 1 rad); g in Q31
+ * (|g| < 1).  The caller forms theta and g (fw_osc does not know gains or
+ * units).
  *
  * Scaling and overflow: u[n+1] = (u - theta V) + g u.  theta V is a Q62
- * product, brought to u's Q30 by a rounded shift of 32; g u is a Q61
- * product brought to Q30 by a rounded shift of 31; each sum is saturated
- * to the Q30 range (|u| < 2).  V[n+1] = V + theta u' is one sum in Q61
- * (V << 30 plus the Q61 product theta u', both below 2^62, so the sum and
- * the rounding offset stay below 2^63), rounded once to Q31; saturation
+ * product, brought to u's Q28 by a rounded shift of 34; g u is a Q59
+ * product brought to Q28 by a rounded shift of 31; each sum is saturated
+ * to the Q28 range (|u| < 8).  V[n+1] = V + theta u' is one sum in Q59
+ * (V << 28 below 2^59 plus the Q59 product theta u' below 2^62, so the sum
+ * and the rounding offset stay below 2^63), rounded once to Q31; saturation
  * there is the V_max clamp and sets `clamped`.
  *
  * No heap, no recursion, constant time: 3 multiplies, a few adds.
@@ -50,7 +52,7 @@
 
 typedef struct {
     fw_q31_t v_q31;   /* V / V_max */
-    int32_t u_q30;    /* (dV/dt) / (wc V_max), Q30: range +-2 */
+    int32_t u_q28;    /* (dV/dt) / (wc V_max), Q28: range +-8 */
     bool clamped;     /* the last step saturated V */
 } fw_osc_t;
 

@@ -473,8 +473,8 @@ static void test_lost_frames_one_step_error_and_bound(void **state)
             }
             (void)fw_ctl_step(&gapped, 0, 0, (uint32_t)ds[i], now);
             const double dv = (gapped.osc.v_q31 - every.osc.v_q31) / Q31_ONE;
-            const double du = 2.0 * (gapped.osc.u_q30 - every.osc.u_q30) / Q31_ONE;
-            const double size = hypot(every.osc.v_q31 / Q31_ONE, 2.0 * every.osc.u_q30 / Q31_ONE);
+            const double du = 8.0 * (gapped.osc.u_q28 - every.osc.u_q28) / Q31_ONE;
+            const double size = hypot(every.osc.v_q31 / Q31_ONE, 8.0 * every.osc.u_q28 / Q31_ONE);
             worst = fmax(worst, hypot(dv, du) / size);
         }
         const double d = ds[i], predicted = (d * d - d) * theta * theta / 2.0;
@@ -495,7 +495,7 @@ static void test_lost_frames_one_step_error_and_bound(void **state)
     double lo = 1.0, hi = 1.0;
     for (int gap = 0; gap < 300; gap++) {
         (void)fw_ctl_step(&ctl, 0, 0, 15, (uint32_t)gap * 15u * ctl.dt_us);
-        const double size = hypot(v_fs(&ctl), 2.0 * ctl.osc.u_q30 / Q31_ONE) / seed;
+        const double size = hypot(v_fs(&ctl), 8.0 * ctl.osc.u_q28 / Q31_ONE) / seed;
         lo = fmin(lo, size);
         hi = fmax(hi, size);
     }

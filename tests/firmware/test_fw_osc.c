@@ -183,11 +183,34 @@ static void test_damped_residual_is_bounded(void **state)
         const int v = abs(fw_osc_step(&osc, q31(0.1), q31(-0.01)));
         worst = v > worst ? v : worst;
     }
-    /* Rounding's dead band: once |g u| < 1/2 LSB the damping product rounds
-     * away, so the decay stops near |u| ~ 1/(2|g|) LSB.  Bound it by 1/|g|
-     * (100 LSB here, 5e-8 of full scale; Q15 states leave per cent). */
+    /* Rounding's dead band: once |g u| < 1/2 of u's LSB the damping product
+     * rounds away, so the decay stops near |u| ~ 1/(2|g|) of u's LSB, which is
+     * 8 of V's (u is Q28).  Bound it by 1/|g| u-LSB: 800 V-LSB here, 3.7e-7 of
+     * full scale (Q15 states leave per cent). */
     print_message("osc: zero-input residual %d LSB (%.1e of full scale)\n", worst, worst / Q31_ONE);
-    assert_true(worst <= 100);
+    assert_true(worst <= 800);
+}
+
+/* While V sits on its clamp the law keeps driving u: a strong coupling (g = 0.2 a step, K3 y2dot T on the
+ * wing's limit cycle at K3 2/rad) carries u past twice full scale, and the firmware must follow the law there
+ * (Q30 saturated u at 2 and left it: hil/README.md). */
+static void test_u_follows_a_strong_pump_past_twice_full_scale(void **state)
+{
+    (void)state;
+    fw_osc_t osc;
+    fw_osc_init(&osc, q31(0.9));
+    const double theta = 0.057, g = 0.2;
+    double v = 0.9, u = 0.0, u_peak = 0.0, worst = 0.0;
+    for (int n = 0; n < 16; n++) {
+        (void)fw_osc_step(&osc, q31(theta), q31(g));
+        u = u - theta * v + g * u; /* the same scheme in double, clamp on V alone */
+        v = fmax(-1.0, fmin(1.0, v + theta * u));
+        u_peak = fmax(u_peak, fabs(u));
+        worst = fmax(worst, fmax(fabs(osc.v_q31 / Q31_ONE - v), fabs(8.0 * osc.u_q28 / Q31_ONE - u)));
+    }
+    print_message("osc: pumped u peaks at %.2f of full scale; worst difference from double %.1e\n", u_peak, worst);
+    assert_true(u_peak > 2.0 && u_peak < 8.0);
+    assert_true(worst < 1e-7);
 }
 
 static void test_full_scale_drive_saturates_without_wrapping(void **state)
@@ -201,8 +224,8 @@ static void test_full_scale_drive_saturates_without_wrapping(void **state)
     for (int n = 0; n < 20000; n++) {
         const int32_t v = fw_osc_step(&osc, theta, q31(0.05)); /* negative damping */
         clamped += osc.clamped;
-        /* a step moves V by at most theta |u| <= 2 theta full scale: no wrap from +max to -max */
-        assert_true(llabs((long long)v - (long long)prev) <= 2 * (long long)theta + 2);
+        /* a step moves V by at most theta |u| <= 8 theta full scale: no wrap from +max to -max */
+        assert_true(llabs((long long)v - (long long)prev) <= 8 * (long long)theta + 8);
         prev = v;
     }
     assert_true(clamped > 0);
@@ -262,7 +285,7 @@ static void test_two_half_runs_equal_one_run(void **state)
         (void)fw_osc_step(&resumed, q31(0.15), q31(0.001 * sin(n * 0.01)));
     }
     assert_int_equal(resumed.v_q31, whole.v_q31);
-    assert_int_equal(resumed.u_q30, whole.u_q30);
+    assert_int_equal(resumed.u_q28, whole.u_q28);
 }
 
 int main(void)
@@ -276,6 +299,7 @@ int main(void)
         cmocka_unit_test(test_frequency_matches_the_scheme),
         cmocka_unit_test(test_undamped_amplitude_bounded_over_a_million_steps),
         cmocka_unit_test(test_damped_residual_is_bounded),
+        cmocka_unit_test(test_u_follows_a_strong_pump_past_twice_full_scale),
         cmocka_unit_test(test_full_scale_drive_saturates_without_wrapping),
         cmocka_unit_test(test_golden_330_hz),
         cmocka_unit_test(test_golden_1_khz),
