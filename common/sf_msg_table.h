@@ -26,10 +26,14 @@
  *   min..max bound the field (not the raw value): pack saturates to them,
  *   unpack rejects values outside them.
  *
- * Resolution (the HALE reference wing, Sec. V of the paper): the flutter LCO
- * of the torsion-dominated mode 2 is expected at >= 5 mrad amplitude and
- * ~11 Hz, i.e. y2 peak-to-peak >= 10 mrad (5000 LSB of 2 urad) and y2dot
- * peak-to-peak >= 0.69 rad/s (13800 LSB of 50 urad/s): both above 12 bits.
+ * Resolution and range (the reference wing, plant/configs/hale.ini): its
+ * mode-2 limit cycle is 0.56-1.42 rad (y2 reads as tip twist: mode shapes
+ * scaled to unit peak) at 4.9 Hz between 60 and 75 m/s, so y2 spans +-2 rad
+ * in 4 urad and y2dot +-52 rad/s in 100 urad/s; the smallest oscillation
+ * that matters, the suppressed flutter (1/20 of the smallest LCO, 28 mrad),
+ * keeps 14,000 LSB peak to peak in y2 and 8,600 in y2dot: above 12 bits.
+ * (The first table, 2 urad and 50 urad/s for the paper's 5 mrad at 11 Hz,
+ * clipped y2dot at 26 rad/s on this wing's 29 rad/s limit cycle.)
  * tests/common/test_proto.c checks these figures against the table.
  */
 #ifndef SF_MSG_TABLE_H
@@ -71,9 +75,9 @@
 
 #define SF_SIGNALS_WING_SENSE(S, T)                                                                \
     S(T, step, step, 12, 12, 0, 1, 0, "", 0, 4095, "Plant step counter, modulo 4096")                    \
-    S(T, y2_urad, y2, 24, 20, 1, 2, -6, "rad", -1000000, 1000000,                                      \
+    S(T, y2_urad, y2, 24, 20, 1, 4, -6, "rad", -2000000, 2000000,                                      \
       "Mode-2 coordinate (reads as tip twist: mode shapes scaled to unit peak)")               \
-    S(T, y2dot_urad_s, y2dot, 44, 20, 1, 50, -6, "rad/s", -26000000, 26000000, "Mode-2 coordinate rate")
+    S(T, y2dot_urad_s, y2dot, 44, 20, 1, 100, -6, "rad/s", -52000000, 52000000, "Mode-2 coordinate rate")
 
 #define SF_SIGNALS_CTRL_CMD(S, T)                                                                  \
     S(T, mode, mode, 12, 4, 0, 1, 0, "", 0, 3, "Controller mode that produced V")                        \

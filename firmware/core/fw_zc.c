@@ -3,7 +3,7 @@
 #include <stddef.h>
 #include <string.h>
 
-#define FW_ZC_Y_MAX_URAD 1000000
+#define FW_ZC_Y_MAX_URAD 2000000
 #define FW_ZC_D_MAX 4095u
 #define FW_ZC_ONE_Q16 (UINT32_C(1) << 16)
 #define FW_ZC_PERIOD_MIN_SAMPLES 4u
@@ -235,7 +235,7 @@ bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)
         } else {
             /* the first crossing: nothing to measure from yet */
         }
-        const int32_t rise = x - self->prev_q8; /* > 0, < 2^30 */
+        const int32_t rise = x - self->prev_q8; /* > 0, < 2^31 */
         const uint32_t rise_q8 = (uint32_t)rise;
         const int32_t slope_q8 = (int32_t)((d == 1u) ? rise_q8 : rise_q8 / d);
         self->cross_slope_q8 = (slope_q8 < 1) ? 1 : slope_q8;

@@ -33,11 +33,11 @@
  * controller frequency wc = half the flutter angular frequency: the
  * tracker works in sample time and needs no physical units at run time.
  *
- * Formats: y in micro-radians (int32_t, |y| <= 1e6 as on the bus), held
+ * Formats: y in micro-radians (int32_t, |y| <= 2e6 as on the bus), held
  * internally in Q8 (y * 256, |.| < 2^29).  Times and periods in samples,
  * Q16.16 (uint32_t): periods up to 65535 samples.
  *
- * Scaling and overflow: offset-removed values differ by < 2^30, so the
+ * Scaling and overflow: offset-removed values differ by < 2^31, so the
  * interpolation's numerator and denominator fit uint32_t; both are halved
  * together until the denominator is below 2^16 (<= 14 halvings), so the
  * numerator shifted by 16 still fits.  The elapsed time saturates at

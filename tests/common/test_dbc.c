@@ -59,7 +59,7 @@ static void test_dbc_names_every_message(void **state)
     size_t len = 0;
     char *dbc = generate(&len);
     assert_non_null(strstr(dbc, "BO_ 256 WING_SENSE: 8 PLANT"));
-    assert_non_null(strstr(dbc, " SG_ y2 : 24|20@1- (2e-06,0) [-1|1] \"rad\" FW"));
+    assert_non_null(strstr(dbc, " SG_ y2 : 24|20@1- (4e-06,0) [-2|2] \"rad\" FW"));
     assert_non_null(strstr(dbc, " SG_ V : 32|32@1- (1e-06,0) [-100|100] \"V\" PLANT"));
     assert_non_null(strstr(dbc, "BO_ 1793 FW_HB: 8 FW"));
     free(dbc);

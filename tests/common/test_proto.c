@@ -52,7 +52,7 @@ static void test_every_message_round_trips(void **state)
 static void test_typed_wrappers_and_rounding(void **state)
 {
     (void)state;
-    const sf_wing_sense_t in = {.step = 4095, .y2_urad = 3, .y2dot_urad_s = -74};
+    const sf_wing_sense_t in = {.step = 4095, .y2_urad = 6, .y2dot_urad_s = -148};
     sf_frame_t f;
     assert_int_equal(sf_wing_sense_pack(&in, 5, &f), SF_OK);
     sf_wing_sense_t out;
@@ -60,14 +60,14 @@ static void test_typed_wrappers_and_rounding(void **state)
     assert_int_equal(sf_seq_init(&seq, 1), SF_OK);
     assert_int_equal(sf_wing_sense_unpack(&f, &seq, &out), SF_OK);
     assert_int_equal(out.step, 4095);
-    assert_int_equal(out.y2_urad, 4);        /* 3 urad / 2 = 1.5 LSB: ties away from zero */
-    assert_int_equal(out.y2dot_urad_s, -50); /* -74 / 50 = -1.48 LSB -> -1 */
+    assert_int_equal(out.y2_urad, 8);         /* 6 urad / 4 = 1.5 LSB: ties away from zero */
+    assert_int_equal(out.y2dot_urad_s, -100); /* -148 / 100 = -1.48 LSB -> -1 */
 }
 
 static void test_out_of_range_fields_saturate(void **state)
 {
     (void)state;
-    const sf_wing_sense_t in = {.step = 5000, .y2_urad = -2000000, .y2dot_urad_s = INT32_MAX};
+    const sf_wing_sense_t in = {.step = 5000, .y2_urad = -3000000, .y2dot_urad_s = INT32_MAX};
     sf_frame_t f;
     assert_int_equal(sf_wing_sense_pack(&in, 0, &f), SF_SATURATED);
     sf_wing_sense_t out;
@@ -75,8 +75,8 @@ static void test_out_of_range_fields_saturate(void **state)
     assert_int_equal(sf_seq_init(&seq, 1), SF_OK);
     assert_int_equal(sf_wing_sense_unpack(&f, &seq, &out), SF_OK);
     assert_int_equal(out.step, 4095);
-    assert_int_equal(out.y2_urad, -1000000);
-    assert_int_equal(out.y2dot_urad_s, 26000000);
+    assert_int_equal(out.y2_urad, -2000000);
+    assert_int_equal(out.y2dot_urad_s, 52000000);
 }
 
 /* A packed CTRL_MODE frame and a sentinel output that must never change. */
@@ -217,15 +217,15 @@ static void test_rejects_out_of_range_values(void **state)
     sf_frame_t f = raw_frame(SF_ID_CTRL_MODE, (uint64_t)3u << 12);
     assert_int_equal(sf_ctrl_mode_unpack(&f, &seq, &out), SF_ERR_RANGE);
     assert_memory_equal(&out, &sentinel, sizeof out);
-    /* WING_SENSE.y2 raw -524288 is below -1 rad. */
+    /* WING_SENSE.y2 raw -524288 (x 4 urad) is below -2 rad. */
     sf_wing_sense_t ws;
     assert_int_equal(sf_seq_init(&seq, 1), SF_OK);
     f = raw_frame(SF_ID_WING_SENSE, (uint64_t)0x80000u << 24);
     assert_int_equal(sf_wing_sense_unpack(&f, &seq, &ws), SF_ERR_RANGE);
-    /* The same frame with y2 = -1 rad exactly is accepted. */
+    /* The same frame with y2 = -2 rad exactly is accepted. */
     f = raw_frame(SF_ID_WING_SENSE, ((uint64_t)(0x100000u - 500000u) << 24) | (1u << 8));
     assert_int_equal(sf_wing_sense_unpack(&f, &seq, &ws), SF_OK);
-    assert_int_equal(ws.y2_urad, -1000000);
+    assert_int_equal(ws.y2_urad, -2000000);
 }
 
 /* The 32-bit fields (CTRL_CMD.V, the heartbeats' uptime) are range-checked on both sides too. */
@@ -332,20 +332,21 @@ static const sf_signal_t *find_signal(sf_msg_t msg, const char *name)
     return NULL;
 }
 
-/* The HALE wing's mode-2 LCO (>= 5 mrad at ~11 Hz) keeps >= 12 bits. */
+/* The reference wing's suppressed flutter (1/20 of its smallest LCO, 0.56 rad at 4.9 Hz) keeps >= 12 bits,
+ * and the largest LCO of its sweep (1.42 rad at 75 m/s) fits the range (common/sf_msg_table.h). */
 static void test_sensor_resolution_at_least_12_bits(void **state)
 {
     (void)state;
-    const double amplitude_rad = 5e-3;
-    const double omega = 2.0 * M_PI * 11.0;
+    const double amplitude_rad = 0.56 / 20.0, largest_rad = 1.42;
+    const double omega = 2.0 * M_PI * 4.9;
     const sf_signal_t *y2 = find_signal(SF_MSG_WING_SENSE, "y2_urad");
     const sf_signal_t *y2dot = find_signal(SF_MSG_WING_SENSE, "y2dot_urad_s");
     const double lsb_y2 = y2->scale * pow(10.0, y2->unit_exp);
     const double lsb_y2dot = y2dot->scale * pow(10.0, y2dot->unit_exp);
     assert_true(2.0 * amplitude_rad / lsb_y2 >= 4096.0);
     assert_true(2.0 * amplitude_rad * omega / lsb_y2dot >= 4096.0);
-    /* and the range holds a large LCO: 0.3 rad at 11 Hz */
-    assert_true(y2dot->max * pow(10.0, y2dot->unit_exp) >= 0.3 * omega);
+    assert_true(y2->max * pow(10.0, y2->unit_exp) >= largest_rad);
+    assert_true(y2dot->max * pow(10.0, y2dot->unit_exp) >= largest_rad * omega);
 }
 
 static void test_names(void **state)

@@ -461,7 +461,7 @@ static void test_init_rejects_bad_configurations(void **state)
     bad[2].f_default_mhz = 40000;       /* above the band */
     bad[3].f_default_mhz = 1000;        /* below it */
     bad[4].hyst_min_urad = 0;
-    bad[5].hyst_min_urad = 1000001;
+    bad[5].hyst_min_urad = 2000001;
     bad[6].hyst_shift = 0;
     bad[7].hyst_shift = 7;
     bad[8].dt_us = 99;

@@ -107,7 +107,7 @@ static void test_lockstep_telemetry_failsafe_and_clean_stop(void **state)
     for (int n = 0; n < steps; n++) {
         const double t = n * DT_US * 1e-6, w = 2 * M_PI * 11.0;
         const sf_wing_sense_t sense = {.step = n % 4096, .y2_urad = (int32_t)lround(1000 + 5000 * sin(w * t)),
-                                       .y2dot_urad_s = 50 * (int32_t)lround(5000 * w * cos(w * t) / 50)};
+                                       .y2dot_urad_s = 100 * (int32_t)lround(5000 * w * cos(w * t) / 100)};
         struct timespec t0, t1;
         clock_gettime(CLOCK_MONOTONIC, &t0);
         send_msg(&bus, SF_MSG_WING_SENSE, &sense, &sense_alive);
