@@ -1,8 +1,11 @@
 /*
  * The Linux port: the firmware as a process on a SocketCAN interface.
  *
- *   build/satctl --can IFACE [--dt-us N] [--k3-sign any|positive|negative]
+ *   build/satctl --can IFACE [--dt-us N] [--k3-sign any|positive|negative] [--stale-periods N]
  *
+ * --stale-periods widens the input timeout (2..255 nominal periods, 20 by
+ * default as on the board): a lockstep bench whose plant computes slower
+ * than real time would otherwise look stale to the firmware's wall clock.
  * SIGINT and SIGTERM stop it cleanly: the loop ends within a millisecond,
  * the counters go to stderr, the socket is closed, exit status 0.  Exit 2
  * on a usage error, 1 when the interface cannot be opened.
@@ -70,25 +73,25 @@ void fw_port_loop_alive(void)
 
 static int usage(const char *why)
 {
-    fprintf(stderr, "satctl: %s\nusage: satctl --can IFACE [--dt-us N] [--k3-sign any|positive|negative]\n", why);
+    fprintf(stderr,
+            "satctl: %s\nusage: satctl --can IFACE [--dt-us N] [--k3-sign any|positive|negative] [--stale-periods N]\n",
+            why);
     return 2;
 }
 
-static int parse_dt(const char *text, uint16_t *dt_us)
+/* An integer from lo to hi, or -1. */
+static long parse_int(const char *text, long lo, long hi)
 {
     char *end = NULL;
     const long value = strtol(text, &end, 10);
-    if (end == text || *end != '\0' || value < 100 || value > 65535) {
-        return -1;
-    }
-    *dt_us = (uint16_t)value;
-    return 0;
+    return (end == text || *end != '\0' || value < lo || value > hi) ? -1 : value;
 }
 
 int main(int argc, char **argv)
 {
     const char *iface = NULL;
     uint16_t dt_us = FW_CONFIG_DT_US;
+    long stale_periods = 0;
     fw_config_k3_sign_t k3_sign = FW_CONFIG_K3_REFERENCE;
     for (int i = 1; i < argc; i++) {
         const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -98,8 +101,15 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--can") == 0 && value != NULL) {
             iface = value;
         } else if (strcmp(argv[i], "--dt-us") == 0 && value != NULL) {
-            if (parse_dt(value, &dt_us) != 0) {
+            const long dt = parse_int(value, 100, 65535);
+            if (dt < 0) {
                 return usage("--dt-us takes an integer from 100 to 65535 (us)");
+            }
+            dt_us = (uint16_t)dt;
+        } else if (strcmp(argv[i], "--stale-periods") == 0 && value != NULL) {
+            stale_periods = parse_int(value, 2, 255);
+            if (stale_periods < 0) {
+                return usage("--stale-periods takes an integer from 2 to 255");
             }
         } else if (strcmp(argv[i], "--k3-sign") == 0 && value != NULL) {
             if (strcmp(value, "any") == 0) {
@@ -124,6 +134,9 @@ int main(int argc, char **argv)
                         "of alpha_2 K1 K2) the coupling pumps the flutter instead of absorbing it\n");
     }
     fw_config_reference(dt_us, k3_sign, &g_cfg);
+    if (stale_periods > 0) {
+        g_cfg.stale_periods = (uint8_t)stale_periods;
+    }
 
     struct sigaction action;
     memset(&action, 0, sizeof action);
