@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -106,4 +107,16 @@ FILE *cli_create_in(const char *dir, const char *name)
         perror(path);
     }
     return f;
+}
+
+refctl_cfg_t cli_controller_cfg(const wing_config_t *cfg, double dt)
+{
+    const refctl_cfg_t c = {
+        .dt_s = dt, .mu_c = cfg->ctl_mu_c, .k3 = cfg->ctl_k3,
+        .wc_fixed = (cfg->ctl_wc_fixed > 0.0) ? cfg->ctl_wc_fixed : M_PI * cfg->ctl_f_default,
+        .v_max = cfg->ctl_v_max, .v0 = cfg->ctl_v0, .wc_rate = cfg->ctl_wc_rate,
+        .f_min_hz = cfg->ctl_f_min, .f_max_hz = cfg->ctl_f_max, .f_default_hz = cfg->ctl_f_default,
+        .hyst_min = cfg->ctl_hyst_min, .hyst_shift = cfg->ctl_hyst_shift,
+    };
+    return c;
 }

@@ -8,6 +8,7 @@
 #include <stdbool.h>
 #include <stdio.h>
 
+#include "refctl.h"
 #include "wing_config.h"
 
 enum {
@@ -52,12 +53,16 @@ int cli_load_config(const char *path, wing_config_t *cfg);
 /* cli_load_config, then the root angle: the command line's when given (have_alpha), else CONFIG's. */
 int cli_load_flight(const char *path, wing_config_t *cfg, int have_alpha, double *alpha_deg);
 
+/* The reference controller's configuration from [controller] at the plant's step dt. */
+refctl_cfg_t cli_controller_cfg(const wing_config_t *cfg, double dt);
+
 /* Pipe a gnuplot script; 0 when gnuplot ran and succeeded. */
 int cli_gnuplot(const char *script);
 
 int cmd_modes(int argc, char **argv);
 int cmd_steady(int argc, char **argv);
 int cmd_run(int argc, char **argv);
+int cmd_replay(int argc, char **argv);
 int cmd_flutter(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_lift(int argc, char **argv);

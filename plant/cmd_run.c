@@ -1,12 +1,15 @@
 /*
  * wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG]
  *             [--controller none|fixed|tracking] [--controller-on STEP]
+ *             [--mu-c PER_S] [--k3 PER_RAD] [--wc-fixed RAD_S]
  *             [--disturb STEP:MODE:AMP]...
+ *             [--can IFACE [--lockstep | --realtime] [--cmd-timeout-ms N] [--deadline-us N]
+ *              [--on-miss hold|zero]]
  *
  * The flexible wing in the time domain (aeroelastic.h), from rest and an
  * impulsive start, with the actuator (Eq. 10) driven by the built-in
  * reference controller (refctl.h, gains from [controller]) from step
- * --controller-on.  Each step the sample (y2, y2dot) goes to the
+ * --controller-on (--mu-c, --k3 and --wc-fixed override its gains).  Each step the sample (y2, y2dot) goes to the
  * controller and the V it returns is held over the next step: the seam the
  * firmware will use over CAN.  --disturb adds AMP to modal coordinate MODE
  * (1-based; m or rad, the modes' scaling) before step STEP.
@@ -16,7 +19,13 @@
  * diverges or is interrupted keeps everything it computed, and
  * DIR/frequencies.csv (t_s,mode,frequency_hz): each mode's frequency from
  * the time between its successive upward crossings of its moving mean, as
- * the paper measures it (Fig. 5b).  --plot draws DIR/modes.png (modal
+ * the paper measures it (Fig. 5b).
+ *
+ * --can IFACE puts the controller on the bus instead (can_node.h): each
+ * step's sample goes out as WING_SENSE and the V of CTRL_CMD comes back,
+ * in lockstep (the default) or paced by the wall clock (--realtime).  The
+ * node's counters (missing, late, duplicate and bad commands, deadline
+ * misses, round trips) end the run on stderr and in DIR/plant_can.txt.  --plot draws DIR/modes.png (modal
  * amplitudes and V against step: Figs. 5a, 6a) and DIR/frequencies.png
  * (modes 2 and 3 and the controller's wc / pi: Fig. 5b) with gnuplot.  Exit 0; 2 bad
  * usage or configuration; 3 when the state stops being finite (the step and
@@ -31,11 +40,13 @@
 
 #include "aeroelastic.h"
 #include "cli.h"
+#include "can_node.h"
 #include "refctl.h"
 
 static const char usage[] =
     "usage: wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking]\n"
-    "                   [--controller-on STEP] [--disturb STEP:MODE:AMP]... [--plot]\n";
+    "                   [--controller-on STEP] [--mu-c X] [--k3 X] [--wc-fixed X] [--disturb STEP:MODE:AMP]... [--plot]\n"
+    "                   [--can IFACE [--lockstep|--realtime] [--cmd-timeout-ms N] [--deadline-us N] [--on-miss hold|zero]]\n";
 
 #define RUN_MAX_DISTURBANCES 16
 #define RUN_EXIT_INTERRUPTED 130
@@ -74,19 +85,6 @@ static int parse_disturbance(const char *text, size_t m, disturbance_t *d)
     d->mode = (size_t)(mode - 1);
     d->amp = amp;
     return 0;
-}
-
-/* The reference controller's configuration from [controller] at the plant's step. */
-static refctl_cfg_t controller_cfg(const wing_config_t *cfg, double dt)
-{
-    const refctl_cfg_t c = {
-        .dt_s = dt, .mu_c = cfg->ctl_mu_c, .k3 = cfg->ctl_k3,
-        .wc_fixed = (cfg->ctl_wc_fixed > 0.0) ? cfg->ctl_wc_fixed : M_PI * cfg->ctl_f_default,
-        .v_max = cfg->ctl_v_max, .v0 = cfg->ctl_v0, .wc_rate = cfg->ctl_wc_rate,
-        .f_min_hz = cfg->ctl_f_min, .f_max_hz = cfg->ctl_f_max, .f_default_hz = cfg->ctl_f_default,
-        .hyst_min = cfg->ctl_hyst_min, .hyst_shift = cfg->ctl_hyst_shift,
-    };
-    return c;
 }
 
 /* Upward crossings of each mode's moving mean (time constant ~0.2 s): the paper's frequency measure. */
@@ -167,6 +165,38 @@ static void write_row(FILE *f, long step, const ae_t *ae, double v, double wc)
             wc);
 }
 
+/* The bus's account of the run: stderr, and DIR/plant_can.txt as key=value lines for the harness. */
+static void report_can(const can_node_t *node, const char *dir, double simulated_s)
+{
+    const can_node_stats_t *s = &node->stats;
+    const double factor = (s->wall_s > 0.0) ? simulated_s / s->wall_s : 0.0;
+    char text[1024];
+    snprintf(text, sizeof text,
+             "clock=%s\nsensed=%lu\nanswered=%lu\nmissing=%lu\nlate=%lu\nduplicates=%lu\nbad=%lu\n"
+             "saturated=%lu\nfailsafe_steps=%lu\nsend_errors=%lu\ndeadline_misses=%lu\nwall_s=%.3f\n"
+             "realtime_factor=%.3f\nrtt_median_us=%.0f\nrtt_p99_us=%.0f\nrtt_max_us=%.0f\n",
+             node->cfg.clock == CAN_NODE_REALTIME ? "realtime" : "lockstep", s->sensed, s->answered, s->missing,
+             s->late, s->duplicates, s->bad, s->saturated, s->failsafe, s->send_errors, s->deadline_misses, s->wall_s,
+             factor, can_node_rtt_percentile(node, 50.0), can_node_rtt_percentile(node, 99.0),
+             can_node_rtt_percentile(node, 100.0));
+    FILE *f = cli_create_in(dir, "plant_can.txt");
+    if (f != NULL) {
+        fputs(text, f);
+        fclose(f);
+    }
+    fprintf(stderr,
+            "wingsim run: on %s (%s): %lu commands of %lu steps, %lu missing, %lu late, %lu duplicate, %lu bad, "
+            "%lu from FAILSAFE; round trip median %.0f us, 99th %.0f us; real-time factor %.3f",
+            node->cfg.iface, node->cfg.clock == CAN_NODE_REALTIME ? "realtime" : "lockstep", s->answered, s->sensed,
+            s->missing, s->late, s->duplicates, s->bad, s->failsafe, can_node_rtt_percentile(node, 50.0),
+            can_node_rtt_percentile(node, 99.0), factor);
+    if (node->cfg.clock == CAN_NODE_REALTIME && s->deadline_misses > 0) {
+        fprintf(stderr, "; CANNOT KEEP UP: %lu of %lu steps overran their %.0f us period", s->deadline_misses,
+                s->sensed, node->cfg.dt_s * 1e6);
+    }
+    fprintf(stderr, "\n");
+}
+
 /* The mode of --controller; -1 for a name it does not know. */
 static int controller_mode(const char *name)
 {
@@ -184,6 +214,11 @@ int cmd_run(int argc, char **argv)
     double speed = -1.0, alpha = 0.0;
     long steps = -1, controller_on = 0;
     int have_alpha = 0, want_plot = 0;
+    const char *can_iface = NULL, *on_miss = "hold";
+    int lockstep = 0, realtime = 0, have_deadline = 0;
+    long cmd_timeout_ms = 100, deadline_us = 0;
+    double gain_mu_c = 0.0, gain_k3 = 0.0, gain_wc = 0.0;
+    int have_mu_c = 0, have_k3 = 0, have_wc = 0;
     const cli_opt_t opts[] = {
         {"--speed", CLI_DOUBLE, &speed, NULL},
         {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
@@ -192,6 +227,15 @@ int cmd_run(int argc, char **argv)
         {"--controller", CLI_STRING, &controller, NULL},
         {"--controller-on", CLI_LONG, &controller_on, NULL},
         {"--plot", CLI_FLAG, &want_plot, NULL},
+        {"--mu-c", CLI_DOUBLE, &gain_mu_c, &have_mu_c},
+        {"--k3", CLI_DOUBLE, &gain_k3, &have_k3},
+        {"--wc-fixed", CLI_DOUBLE, &gain_wc, &have_wc},
+        {"--can", CLI_STRING, &can_iface, NULL},
+        {"--lockstep", CLI_FLAG, &lockstep, NULL},
+        {"--realtime", CLI_FLAG, &realtime, NULL},
+        {"--cmd-timeout-ms", CLI_LONG, &cmd_timeout_ms, NULL},
+        {"--deadline-us", CLI_LONG, &deadline_us, &have_deadline},
+        {"--on-miss", CLI_STRING, &on_miss, NULL},
     };
     /* --disturb repeats: taken out before the common parser sees the rest */
     char *rest[256];
@@ -220,11 +264,25 @@ int cmd_run(int argc, char **argv)
                         "--controller none|fixed|tracking, --controller-on >= 0\n%s", usage);
         return CLI_EXIT_USAGE;
     }
+    if (can_iface != NULL && (mode != (int)REFCTL_OFF || (lockstep && realtime) ||
+                              (strcmp(on_miss, "hold") != 0 && strcmp(on_miss, "zero") != 0) ||
+                              cmd_timeout_ms < 1 || cmd_timeout_ms > 10000 || (have_deadline && deadline_us < 100))) {
+        fprintf(stderr, "wingsim run: --can takes V from the bus (no --controller), --lockstep or --realtime, "
+                        "--cmd-timeout-ms 1..10000, --deadline-us >= 100, --on-miss hold|zero\n%s", usage);
+        return CLI_EXIT_USAGE;
+    }
+    if (can_iface == NULL && (lockstep || realtime || have_deadline)) {
+        fprintf(stderr, "wingsim run: --lockstep, --realtime and --deadline-us need --can IFACE\n%s", usage);
+        return CLI_EXIT_USAGE;
+    }
     wing_config_t cfg;
     int rc = cli_load_flight(config, &cfg, have_alpha, &alpha);
     if (rc != CLI_EXIT_OK) {
         return rc;
     }
+    cfg.ctl_mu_c = have_mu_c ? gain_mu_c : cfg.ctl_mu_c;
+    cfg.ctl_k3 = have_k3 ? gain_k3 : cfg.ctl_k3;
+    cfg.ctl_wc_fixed = have_wc ? gain_wc : cfg.ctl_wc_fixed;
     ae_t *ae;
     char err[1024];
     if (ae_create(&cfg, speed, alpha, &ae, err, sizeof err) != 0) {
@@ -241,7 +299,7 @@ int cmd_run(int argc, char **argv)
         }
     }
     refctl_t ctl;
-    const refctl_cfg_t ctl_cfg = controller_cfg(&cfg, ae->dt);
+    const refctl_cfg_t ctl_cfg = cli_controller_cfg(&cfg, ae->dt);
     if (refctl_init(&ctl, &ctl_cfg, err, sizeof err) != 0) {
         fprintf(stderr, "wingsim run: %s: [controller] %s\n", config, err);
         ae_destroy(ae);
@@ -262,11 +320,29 @@ int cmd_run(int argc, char **argv)
         ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
+    can_node_t node;
+    if (can_iface != NULL) {
+        const can_node_cfg_t node_cfg = {
+            .iface = can_iface, .clock = realtime ? CAN_NODE_REALTIME : CAN_NODE_LOCKSTEP,
+            .on_miss = (strcmp(on_miss, "zero") == 0) ? CAN_NODE_MISS_ZERO : CAN_NODE_MISS_HOLD,
+            .dt_s = ae->dt, .timeout_ms = (int)cmd_timeout_ms,
+            /* by default half the period for the controller, half for the plant's own step */
+            .deadline_us = have_deadline ? (int)deadline_us : (int)fmax(100.0, 0.5e6 * ae->dt), .steps = steps,
+        };
+        if (can_node_open(&node, &node_cfg, err, sizeof err) != 0) {
+            fprintf(stderr, "wingsim run: %s\n", err);
+            ae_destroy(ae);
+            return CLI_EXIT_USAGE;
+        }
+    }
     FILE *history = (cli_make_dir(out_dir) == 0) ? cli_create_in(out_dir, "history.csv") : NULL;
     FILE *freqs = (history != NULL) ? cli_create_in(out_dir, "frequencies.csv") : NULL;
     if (history == NULL || freqs == NULL) {
         if (history != NULL) {
             fclose(history);
+        }
+        if (can_iface != NULL) {
+            can_node_close(&node);
         }
         ae_destroy(ae);
         return CLI_EXIT_USAGE;
@@ -277,6 +353,9 @@ int cmd_run(int argc, char **argv)
         fprintf(stderr, "wingsim run: out of memory\n");
         fclose(history);
         fclose(freqs);
+        if (can_iface != NULL) {
+            can_node_close(&node);
+        }
         ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
@@ -312,7 +391,8 @@ int cmd_run(int argc, char **argv)
         /* this step's sample to the controller; its V acts over the next step */
         const double *q = ae_q(ae), *qdot = ae_qdot(ae);
         const size_t j2 = (ae->m > 1) ? 1 : 0;
-        v = refctl_step(&ctl, q[j2], qdot[j2]);
+        v = (can_iface != NULL) ? can_node_exchange(&node, k, ae_time(ae), q[j2], qdot[j2])
+                                : refctl_step(&ctl, q[j2], qdot[j2]);
         write_row(history, k, ae, v, (ctl.mode == REFCTL_OFF) ? 0.0 : ctl.wc);
         fflush(history);
         note_crossings(&crossings, freqs, ae);
@@ -333,6 +413,10 @@ int cmd_run(int argc, char **argv)
     free(crossing_block);
     fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s/history.csv\n", done, ae->dt, speed,
             rc == RUN_EXIT_INTERRUPTED ? " (interrupted)" : "", out_dir);
+    if (can_iface != NULL) {
+        report_can(&node, out_dir, (double)done * ae->dt);
+        can_node_close(&node);
+    }
     if (want_plot && plot(out_dir, ae->m) != 0) {
         fprintf(stderr, "wingsim run: gnuplot failed: no PNGs (the CSV files are written)\n");
     }

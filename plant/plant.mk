@@ -6,12 +6,14 @@ PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 # The library part (everything but main), linked by wingsim and the tests.
 PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c plant/vortex.c plant/uvlm.c \
                  plant/hamming.c plant/transfer.c plant/aeroelastic.c plant/flutter.c plant/refctl.c \
-                 plant/steady.c plant/vtk.c plant/cli.c plant/classics.c
-PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/cmd_run.c plant/cmd_flutter.c plant/cmd_sweep.c plant/cmd_lift.c \
+                 plant/steady.c plant/vtk.c plant/cli.c plant/classics.c plant/can_node.c
+PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/cmd_run.c plant/cmd_flutter.c plant/cmd_sweep.c plant/cmd_lift.c plant/cmd_replay.c \
                  plant/wingsim.c
 
-PLANT_LIB_OBJ     := $(PLANT_LIB_SRC:%.c=$(BUILD)/%.o)
-PLANT_LIB_SAN_OBJ := $(PLANT_LIB_SRC:%.c=$(BUILD)/san/%.o)
+# The protocol, the SocketCAN socket and the candump log: the plant's CAN node (can_node.c) and replay.
+PLANT_COMMON_SRC  := common/sf_crc8.c common/sf_proto.c common/sf_socketcan.c common/sf_canlog.c
+PLANT_LIB_OBJ     := $(PLANT_LIB_SRC:%.c=$(BUILD)/%.o) $(PLANT_COMMON_SRC:%.c=$(BUILD)/%.o)
+PLANT_LIB_SAN_OBJ := $(PLANT_LIB_SRC:%.c=$(BUILD)/san/%.o) $(PLANT_COMMON_SRC:%.c=$(BUILD)/san/%.o)
 WINGSIM := $(BUILD)/wingsim
 PLANT_ALL := $(WINGSIM)
 

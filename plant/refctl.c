@@ -50,6 +50,12 @@ void refctl_set_mode(refctl_t *c, refctl_mode_t mode)
     c->mode = mode;
 }
 
+void refctl_set_state(refctl_t *c, double v, double vdot)
+{
+    c->v = v;
+    c->vdot = vdot;
+}
+
 double refctl_flutter_hz(const refctl_t *c)
 {
     return 1.0 / (c->period * c->cfg.dt_s);

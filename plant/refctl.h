@@ -68,6 +68,9 @@ void refctl_set_mode(refctl_t *c, refctl_mode_t mode);
 /* The sample of this step in, V for the next step out (0 in OFF; the tracker runs in every mode). */
 double refctl_step(refctl_t *c, double y2, double y2dot);
 
+/* Put the law's state (V, Vdot) where another controller's is: a one-step check of that controller. */
+void refctl_set_state(refctl_t *c, double v, double vdot);
+
 /* The tracked flutter frequency [Hz] (the default until valid). */
 double refctl_flutter_hz(const refctl_t *c);
 

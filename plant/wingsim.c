@@ -11,11 +11,14 @@
 static const char usage[] =
     "usage: wingsim SUBCOMMAND CONFIG [options]\n"
     "  modes CONFIG [--shapes FILE [--plot]]   natural modes: mode,frequency_hz,kind\n"
-    "  steady CONFIG --speed V [--alpha DEG] --rigid [--history FILE]\n"
-    "                                          impulsive start to steady state (rigid wing for now)\n"
+    "  steady CONFIG --speed V [--alpha DEG] [--rigid] [--steps N] [--history FILE]\n"
+    "                                          impulsive start to steady state, rigid or flexible\n"
     "  run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking]\n"
-    "      [--controller-on STEP] [--disturb STEP:MODE:AMP]...\n"
+    "      [--controller-on STEP] [--mu-c X] [--k3 X] [--wc-fixed X] [--disturb STEP:MODE:AMP]... [--plot]\n"
+    "      [--can IFACE [--lockstep|--realtime] [--cmd-timeout-ms N] [--deadline-us N] [--on-miss hold|zero]]\n"
     "                                          the flexible wing in time: DIR/history.csv\n"
+    "  replay CONFIG --log CAN_LOG --speed V [--out FILE]\n"
+    "                                          a recorded sensor stream through the reference controller\n"
     "  flutter CONFIG --vmin A --vmax B [--steps N] [--alpha DEG] [--tol DV] [--runs R]\n"
     "                                          flutter speed from time-domain growth rates\n"
     "  sweep CONFIG --speeds V1,V2,... --out DIR [--steps N] [--alpha DEG]\n"
@@ -37,6 +40,9 @@ int main(int argc, char **argv)
     }
     if (strcmp(argv[1], "run") == 0) {
         return cmd_run(argc - 2, argv + 2);
+    }
+    if (strcmp(argv[1], "replay") == 0) {
+        return cmd_replay(argc - 2, argv + 2);
     }
     if (strcmp(argv[1], "flutter") == 0) {
         return cmd_flutter(argc - 2, argv + 2);

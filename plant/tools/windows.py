@@ -15,6 +15,43 @@ import math
 import statistics
 
 
+def envelope(y, t, on, end):
+    """Each cycle's half peak-to-peak about the 500-step moving mean after step `on` (cycles found by upward
+    crossings, at least 8 steps apart so noise is not a cycle), the modulation depth (max - min) / (max + min)
+    from the third cycle on, and the period between the envelope's successive maxima (beating), in seconds.
+    ([], nan, nan) with fewer than 7 cycles."""
+    amps, times = [], []
+    lo = hi = None
+    last_up = None
+    m = 0.0
+    for k in range(max(on, 250) + 1, end):
+        if k % 25 == 0 or last_up is None:
+            seg = y[max(0, k - 250):k + 250]
+            m = sum(seg) / len(seg)
+        x0, x1 = y[k - 1] - m, y[k] - m
+        lo = x1 if lo is None else min(lo, x1)
+        hi = x1 if hi is None else max(hi, x1)
+        if x0 < 0.0 <= x1 and (last_up is None or k - last_up >= 8):
+            if last_up is not None:
+                amps.append(0.5 * (hi - lo))
+                times.append(t[k])
+            last_up = k
+            lo = hi = None
+    if len(amps) <= 6:
+        return [], float("nan"), float("nan")
+    peaks = [i for i in range(1, len(amps) - 1) if amps[i] > amps[i - 1] and amps[i] >= amps[i + 1]
+             and amps[i] == max(amps[max(0, i - 5):i + 6])]
+    depth = (max(amps[2:]) - min(amps[2:])) / (max(amps[2:]) + min(amps[2:]))
+    period = (times[peaks[-1]] - times[peaks[0]]) / (len(peaks) - 1) if len(peaks) > 1 else float("nan")
+    return amps, depth, period
+
+
+def ac_rms(y, lo, hi):
+    """RMS of y[lo:hi] about its own mean: the oscillation without the static shift."""
+    seg = y[lo:hi]
+    mean = sum(seg) / len(seg)
+    return math.sqrt(sum((x - mean) ** 2 for x in seg) / len(seg))
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("history")
@@ -40,9 +77,10 @@ def main():
         return ac, raw, mean
 
     ref_ac, ref_raw, ref_mean = stats(a.on - a.window, a.on)
-    seg = y[a.on - 2000:a.on]
+    first = max(0, a.on - 2000)
+    seg = y[first:a.on]
     mean = sum(seg) / len(seg)
-    ups = [t[a.on - 2000 + k] for k in range(1, len(seg)) if seg[k - 1] < mean <= seg[k]]
+    ups = [t[first + k] for k in range(1, len(seg)) if seg[k - 1] < mean <= seg[k]]
     freq = (len(ups) - 1) / (ups[-1] - ups[0]) if len(ups) > 2 else float("nan")
     print(f"reference {a.on - a.window}-{a.on}: {a.column} AC RMS {ref_ac:.4e}, raw RMS {ref_raw:.4e}, "
           f"mean {ref_mean:+.4e}; frequency before {freq:.3f} Hz")
@@ -58,30 +96,10 @@ def main():
     print(f"windows {a.start}-{end}: worst AC RMS {worst[0]:.4e} at {worst[3]} (1/{ref_ac / worst[0]:.1f} of the "
           f"reference), median {med:.4e} (1/{ref_ac / med:.1f}); raw RMS there {worst[1]:.4e}, mean {worst[2]:+.4e}")
     print("per window (AC RMS / reference): " + " ".join(f"{w[3]}:{w[0] / ref_ac:.3f}" for w in wins))
-    # the envelope after activation: each cycle's half peak-to-peak about its mean (upward crossings of the
-    # 500-step moving mean), its extremes, and the period between the envelope's successive maxima (beating)
-    amps, times = [], []
-    lo = hi = None
-    last_up = None
-    for k in range(max(a.on, 250) + 1, end):
-        lo_k = max(0, k - 250)
-        m = sum(y[lo_k:k + 250]) / len(y[lo_k:k + 250]) if k % 25 == 0 or last_up is None else m
-        x0, x1 = y[k - 1] - m, y[k] - m
-        lo = x1 if lo is None else min(lo, x1)
-        hi = x1 if hi is None else max(hi, x1)
-        if x0 < 0.0 <= x1 and (last_up is None or k - last_up >= 8):  # a cycle of at least 8 steps, not noise
-            if last_up is not None:
-                amps.append(0.5 * (hi - lo))
-                times.append(t[k])
-            last_up = k
-            lo = hi = None
-    if len(amps) > 6:
-        peaks = [i for i in range(1, len(amps) - 1) if amps[i] > amps[i - 1] and amps[i] >= amps[i + 1]
-                 and amps[i] == max(amps[max(0, i - 5):i + 6])]
-        depth = (max(amps[2:]) - min(amps[2:])) / (max(amps[2:]) + min(amps[2:]))
-        period = (times[peaks[-1]] - times[peaks[0]]) / (len(peaks) - 1) if len(peaks) > 1 else float("nan")
+    amps, depth, period = envelope(y, t, a.on, end)
+    if amps:
         print(f"envelope after {a.on}: cycle amplitude {min(amps[2:]):.4e}..{max(amps[2:]):.4e}, modulation depth "
-              f"{depth:.2f}, envelope maxima {len(peaks)}, beating period {period:.2f} s")
+              f"{depth:.2f}, beating period {period:.2f} s")
     after = slice(a.on, end)
     print(f"after {a.on}: peak |V| {max(abs(x) for x in v[after]):.4f} V, peak torque "
           f"{max(torque[after]):.1f} N m/m, mean torque {sum(torque[after]) / max(1, end - a.on):.1f} N m/m")

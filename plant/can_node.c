@@ -1,0 +1,230 @@
+#include "can_node.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/time.h>
+#include <time.h>
+
+#define CAN_NODE_HB_PERIOD_S 0.1
+#define CAN_NODE_STEP_MODULO 4096L
+
+static int64_t mono_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+/* The clock the kernel stamps received frames with (SO_TIMESTAMP). */
+static int64_t wall_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static void sleep_until_us(int64_t when_us)
+{
+    const struct timespec ts = {.tv_sec = (time_t)(when_us / 1000000), .tv_nsec = (long)(when_us % 1000000) * 1000};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
+        /* a signal (SIGINT ends the run after this step): sleep the rest */
+    }
+}
+
+static void send_or_count(can_node_t *node, const sf_frame_t *frame)
+{
+    if (sf_sock_send(&node->sock, frame) != SF_SOCK_OK) {
+        node->stats.send_errors++;
+    }
+}
+
+int can_node_open(can_node_t *node, const can_node_cfg_t *cfg, char *err, size_t err_size)
+{
+    memset(node, 0, sizeof *node);
+    if (cfg->iface == NULL || !(cfg->dt_s > 0.0) || cfg->timeout_ms < 1 || cfg->timeout_ms > 10000 ||
+        cfg->deadline_us < 100 || cfg->steps < 1) {
+        snprintf(err, err_size, "the CAN node needs an interface, dt > 0, a timeout of 1..10000 ms, a deadline "
+                                ">= 100 us and the step count");
+        return -1;
+    }
+    node->cfg = *cfg;
+    node->rtt_cap = (size_t)cfg->steps;
+    node->rtt_us = malloc(node->rtt_cap * sizeof *node->rtt_us);
+    if (node->rtt_us == NULL) {
+        snprintf(err, err_size, "out of memory for %zu round trips", node->rtt_cap);
+        return -1;
+    }
+    const sf_sock_status_t opened = sf_sock_open(&node->sock, cfg->iface);
+    if (opened != SF_SOCK_OK) {
+        snprintf(err, err_size, "cannot open CAN interface %s: %s%s", cfg->iface, sf_sock_status_name(opened),
+                 opened == SF_SOCK_ERR_IFACE ? " (is it up? hil/uml-run brings up vcan0 where the host has no CAN)"
+                                             : "");
+        free(node->rtt_us);
+        node->rtt_us = NULL;
+        return -1;
+    }
+    node->is_open = true;
+    const uint32_t ids[] = {SF_ID_CTRL_CMD};
+    /* every advance of the firmware's counter is taken (a restarted firmware starts anywhere); a repeat is a duplicate */
+    if (sf_sock_set_filter(&node->sock, ids, 1) != SF_SOCK_OK || sf_seq_init(&node->cmd_seq, 15u) != SF_OK) {
+        snprintf(err, err_size, "cannot set the receive filter on %s", cfg->iface);
+        can_node_close(node);
+        return -1;
+    }
+    node->cmd_mode = -1;
+    return 0;
+}
+
+static void heartbeat(can_node_t *node, double t_s, int state)
+{
+    const sf_plant_hb_t hb = {.state = state, .uptime_ms = (int32_t)fmin(t_s * 1000.0, 2147483647.0)};
+    sf_frame_t frame;
+    if (sf_plant_hb_pack(&hb, node->alive_hb++, &frame) >= SF_OK) {
+        send_or_count(node, &frame);
+    }
+}
+
+/* x in millionths, rounded, held inside int32 (pack then saturates it to the signal's range) */
+static int32_t micro(double x)
+{
+    return (int32_t)lrint(fmax(-2e9, fmin(2e9, x * 1e6)));
+}
+
+/* REALTIME: wait for the period of this step to start; a period already gone is a deadline miss. */
+static void pace(can_node_t *node, long step)
+{
+    const int64_t now = mono_us();
+    if (step <= 1 || node->next_tick_us == 0) {
+        node->next_tick_us = now;
+        return;
+    }
+    node->next_tick_us += (int64_t)llround(node->cfg.dt_s * 1e6);
+    if (now > node->next_tick_us) {
+        node->stats.deadline_misses++;
+        node->next_tick_us = now;
+        return;
+    }
+    sleep_until_us(node->next_tick_us);
+}
+
+/* 1 when `frame` is the command for `step` (V and the mode taken), 0 when it is something else (counted). */
+static int take_command(can_node_t *node, const sf_frame_t *frame, long step, int64_t sent_us, int64_t rx_us)
+{
+    sf_ctrl_cmd_t cmd;
+    const sf_status_t st = sf_ctrl_cmd_unpack(frame, &node->cmd_seq, &cmd);
+    if (st == SF_ERR_REPEAT) {
+        node->stats.duplicates++;
+        return 0;
+    }
+    if (st != SF_OK) {
+        node->stats.bad++;
+        return 0;
+    }
+    if (cmd.step != (int32_t)(step % CAN_NODE_STEP_MODULO)) {
+        node->stats.late++;
+        return 0;
+    }
+    node->v = 1e-6 * (double)cmd.v_uv;
+    node->cmd_mode = cmd.mode;
+    if (cmd.mode == SF_MODE_FAILSAFE) {
+        node->stats.failsafe++;
+    }
+    if (node->n_rtt < node->rtt_cap) {
+        node->rtt_us[node->n_rtt++] = (int32_t)((rx_us - sent_us > INT32_MAX) ? INT32_MAX : rx_us - sent_us);
+    }
+    return 1;
+}
+
+double can_node_exchange(can_node_t *node, long step, double t_s, double y2, double y2dot)
+{
+    if (node->cfg.clock == CAN_NODE_REALTIME) {
+        pace(node, step);
+    }
+    node->last_t_s = t_s;
+    if (t_s >= node->next_hb_s) {
+        heartbeat(node, t_s, SF_NODE_RUNNING);
+        node->next_hb_s = t_s + CAN_NODE_HB_PERIOD_S;
+    }
+    const sf_wing_sense_t sense = {
+        .step = (int32_t)(step % CAN_NODE_STEP_MODULO),
+        .y2_urad = micro(y2),
+        .y2dot_urad_s = micro(y2dot),
+    };
+    sf_frame_t frame;
+    const sf_status_t packed = sf_wing_sense_pack(&sense, node->alive_sense++, &frame);
+    if (packed == SF_SATURATED) {
+        node->stats.saturated++;
+    }
+    const int64_t sent_mono = mono_us(), sent_wall = wall_us();
+    if (node->stats.sensed == 0) {
+        node->first_us = sent_mono;
+    }
+    send_or_count(node, &frame);
+    node->stats.sensed++;
+
+    const int64_t wait_us = (node->cfg.clock == CAN_NODE_REALTIME) ? node->cfg.deadline_us
+                                                                   : (int64_t)node->cfg.timeout_ms * 1000;
+    const int64_t give_up = sent_mono + wait_us;
+    int answered = 0;
+    /* bounded: every pass either takes a frame or ends at the deadline */
+    for (int64_t now = sent_mono; !answered && now < give_up; now = mono_us()) {
+        sf_frame_t in;
+        int64_t sec = 0;
+        int32_t usec = 0;
+        const int timeout_ms = (int)((give_up - now + 999) / 1000);
+        const sf_sock_status_t st = sf_sock_recv(&node->sock, &in, timeout_ms, &sec, &usec);
+        if (st == SF_SOCK_OK) {
+            answered = take_command(node, &in, step, sent_wall, sec * 1000000 + usec);
+        } else if (st != SF_SOCK_TIMEOUT) {
+            node->stats.bad++;
+        }
+    }
+    if (answered) {
+        node->stats.answered++;
+    } else {
+        node->stats.missing++;
+        if (node->cfg.on_miss == CAN_NODE_MISS_ZERO) {
+            node->v = 0.0;
+        }
+    }
+    node->last_us = mono_us();
+    node->stats.wall_s = 1e-6 * (double)(node->last_us - node->first_us);
+    return node->v;
+}
+
+static int by_value(const void *a, const void *b)
+{
+    const int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
+    return (x > y) - (x < y);
+}
+
+double can_node_rtt_percentile(const can_node_t *node, double p)
+{
+    if (node->n_rtt == 0 || !(p >= 0.0 && p <= 100.0)) {
+        return -1.0;
+    }
+    int32_t *sorted = malloc(node->n_rtt * sizeof *sorted);
+    if (sorted == NULL) {
+        return -1.0;
+    }
+    memcpy(sorted, node->rtt_us, node->n_rtt * sizeof *sorted);
+    qsort(sorted, node->n_rtt, sizeof *sorted, by_value);
+    const size_t i = (size_t)llround(p / 100.0 * (double)(node->n_rtt - 1));
+    const double value = sorted[i];
+    free(sorted);
+    return value;
+}
+
+void can_node_close(can_node_t *node)
+{
+    if (node->is_open) {
+        heartbeat(node, node->last_t_s, SF_NODE_STOPPING);
+        sf_sock_close(&node->sock);
+        node->is_open = false;
+    }
+    free(node->rtt_us);
+    node->rtt_us = NULL;
+}

@@ -1,0 +1,172 @@
+/*
+ * wingsim replay CONFIG --log CAN_LOG --speed V [--out FILE]
+ *
+ * The bus adds nothing but delay: the WING_SENSE stream recorded in a
+ * candump -l log (hil/run's can.log) is fed, frame by frame and in the
+ * log's order, to the plant's double-precision reference controller
+ * (refctl.h, [controller] of CONFIG at the step of V m/s), with the
+ * CTRL_MODE frames applied where they sit in the log, and each CTRL_CMD
+ * that answers the latest sensor frame is compared with the reference.
+ * Two comparisons (hil/README.md says why there are two):
+ *
+ *   one step   before each sample the reference is put where the firmware
+ *              was: V from its last command, Vdot from its last three
+ *              (second-order backward difference); one step of the law
+ *              later the two V's must agree.  A scale, sign or unit error,
+ *              a sample taken a step late or a command applied to the
+ *              wrong step shows as theta V ~ 6 % of V; the law's own
+ *              discretisations differ by ~1e-5.  Steps within three of a
+ *              clamped command are left out (V pinned says nothing of Vdot).
+ *              replay_max_error= (V) and replay_max_error_rel= (of V_max).
+ *   free run   the reference runs on its own from the same samples.  Eq.
+ *              (18) driven by a recorded y2dot is not contracting: its
+ *              coupling pumps V parametrically and amplifies any
+ *              difference while it pumps, so this is reported
+ *              (replay_free_error_rel=), not a bar.
+ *
+ * --out writes step,v_firmware,v_one_step,v_free_run.  Exit 0; 2 usage,
+ * configuration or an unreadable log; 3 when the log holds no command to
+ * compare.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "refctl.h"
+#include "sf_canlog.h"
+#include "sf_proto.h"
+
+static const char usage[] = "usage: wingsim replay CONFIG --log CAN_LOG --speed V [--out FILE]\n";
+
+/* One frame at a time, any order of alive counters: the log is checked frame by frame, not as a stream. */
+static sf_seq_t any_order(void)
+{
+    sf_seq_t seq = {0};
+    (void)!sf_seq_init(&seq, SF_ALIVE_MODULO - 1u);
+    return seq;
+}
+
+int cmd_replay(int argc, char **argv)
+{
+    const char *config = NULL, *log_path = NULL, *out_path = NULL;
+    double speed = -1.0;
+    const cli_opt_t opts[] = {
+        {"--log", CLI_STRING, &log_path, NULL},
+        {"--speed", CLI_DOUBLE, &speed, NULL},
+        {"--out", CLI_STRING, &out_path, NULL},
+    };
+    if (cli_parse("replay", usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
+        return CLI_EXIT_USAGE;
+    }
+    if (config == NULL || log_path == NULL || !(speed > 0.0 && speed <= 1000.0)) {
+        fprintf(stderr, "wingsim replay: need CONFIG, --log CAN_LOG and 0 < --speed <= 1000 m/s\n%s", usage);
+        return CLI_EXIT_USAGE;
+    }
+    wing_config_t cfg;
+    if (cli_load_config(config, &cfg) != CLI_EXIT_OK) {
+        return CLI_EXIT_USAGE;
+    }
+    /* the plant's step: one chordwise panel of the root chord (uvlm.c) */
+    const double dt = cfg.root_chord_m / (double)cfg.chordwise_panels / speed;
+    refctl_t ctl;
+    char err[512];
+    const refctl_cfg_t ctl_cfg = cli_controller_cfg(&cfg, dt);
+    if (refctl_init(&ctl, &ctl_cfg, err, sizeof err) != 0) {
+        fprintf(stderr, "wingsim replay: %s: [controller] %s\n", config, err);
+        return CLI_EXIT_USAGE;
+    }
+    FILE *log = fopen(log_path, "r");
+    if (log == NULL) {
+        fprintf(stderr, "wingsim replay: %s: %s\n", log_path, strerror(errno));
+        return CLI_EXIT_USAGE;
+    }
+    FILE *out = NULL;
+    if (out_path != NULL) {
+        out = fopen(out_path, "w");
+        if (out == NULL) {
+            fprintf(stderr, "wingsim replay: %s: %s\n", out_path, strerror(errno));
+            fclose(log);
+            return CLI_EXIT_USAGE;
+        }
+        fprintf(out, "step,v_firmware,v_one_step,v_free_run\n");
+    }
+    refctl_t anchored = ctl;
+    char line[256];
+    long lineno = 0, compared = 0, unreadable = 0, modes = 0, worst_line = -1;
+    int32_t sense_step = -1;
+    double v_free = 0.0, v_step = 0.0, worst = 0.0, worst_free = 0.0;
+    double v_fw[3] = {0.0, 0.0, 0.0}; /* the firmware's last three commands, newest first */
+    int usable = 0;                   /* how many of them are active and unclamped, in a row */
+    bool anchored_now = false;
+    while (fgets(line, sizeof line, log) != NULL) {
+        lineno++;
+        int64_t sec;
+        int32_t usec;
+        char iface[SF_CANLOG_IFNAME_MAX];
+        sf_frame_t frame;
+        if (sf_canlog_parse(line, &sec, &usec, iface, &frame) != 0) {
+            unreadable++;
+            continue;
+        }
+        sf_seq_t seq = any_order();
+        sf_wing_sense_t sense;
+        sf_ctrl_mode_t mode;
+        sf_ctrl_cmd_t cmd;
+        if (frame.id == SF_ID_WING_SENSE && sf_wing_sense_unpack(&frame, &seq, &sense) == SF_OK) {
+            const double y2 = 1e-6 * (double)sense.y2_urad, y2dot = 1e-6 * (double)sense.y2dot_urad_s;
+            v_free = refctl_step(&ctl, y2, y2dot);
+            anchored_now = usable >= 3;
+            if (anchored_now) {
+                refctl_set_state(&anchored, v_fw[0], (3.0 * v_fw[0] - 4.0 * v_fw[1] + v_fw[2]) / (2.0 * dt));
+            }
+            v_step = refctl_step(&anchored, y2, y2dot);
+            sense_step = sense.step;
+        } else if (frame.id == SF_ID_CTRL_MODE && sf_ctrl_mode_unpack(&frame, &seq, &mode) == SF_OK) {
+            refctl_t *both[2] = {&ctl, &anchored};
+            for (int i = 0; i < 2; i++) {
+                both[i]->cfg.mu_c = 1e-3 * (double)mode.mu_c_milli_s;
+                both[i]->cfg.k3 = 1e-2 * (double)mode.k3_centi_rad;
+                both[i]->cfg.wc_fixed = 1e-3 * (double)mode.wc_fixed_mrad_s;
+                refctl_set_mode(both[i], (refctl_mode_t)mode.mode);
+            }
+            modes++;
+        } else if (frame.id == SF_ID_CTRL_CMD && sf_ctrl_cmd_unpack(&frame, &seq, &cmd) == SF_OK &&
+                   cmd.step == sense_step) {
+            sense_step = -1; /* one comparison per sensor frame: a duplicate command is not a second one */
+            const double v = 1e-6 * (double)cmd.v_uv;
+            const bool active = cmd.mode == SF_MODE_FIXED || cmd.mode == SF_MODE_TRACKING;
+            if (active && anchored_now) {
+                const double e = fabs(v - v_step);
+                if (e > worst || worst_line < 0) {
+                    worst = e;
+                    worst_line = lineno;
+                }
+                worst_free = fmax(worst_free, fabs(v - v_free));
+                compared++;
+                if (out != NULL) {
+                    fprintf(out, "%d,%.7f,%.7f,%.7f\n", cmd.step, v, v_step, v_free);
+                }
+            }
+            v_fw[2] = v_fw[1];
+            v_fw[1] = v_fw[0];
+            v_fw[0] = v;
+            usable = (active && !cmd.clamped) ? usable + 1 : 0;
+        }
+    }
+    fclose(log);
+    if (out != NULL) {
+        fclose(out);
+    }
+    if (compared == 0) {
+        fprintf(stderr, "wingsim replay: %s: no CTRL_CMD answers a WING_SENSE (%ld lines, %ld unreadable)\n",
+                log_path, lineno, unreadable);
+        return CLI_EXIT_NUMERIC;
+    }
+    printf("replay_steps=%ld replay_modes=%ld replay_max_error=%.3e replay_max_error_rel=%.3e replay_worst_line=%ld "
+           "replay_free_error_rel=%.3e\n",
+           compared, modes, worst, worst / cfg.ctl_v_max, worst_line, worst_free / cfg.ctl_v_max);
+    return CLI_EXIT_OK;
+}
