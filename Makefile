@@ -45,15 +45,19 @@ test: $(DEPS_STAMP) $(FW_ALL) firmware-proto-check firmware-elf-check $(TEST_HOS
 	                  vcan $(TEST_VCAN_BINS) $(TEST_VCAN_UBSAN_BINS)
 	@$(MAKE) --no-print-directory pil-run
 
-run:
-	@echo "make run: the closed-loop flutter-suppression demo is not built yet (HIL issue); nothing to run"
+# The demo: the firmware flies the wing over vcan (the disturbed scenario, Fig. 7), with plots and the verdict.
+run: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL)
+	@hil/run disturbed
+
+# Every scenario of hil/scenarios, one after the other; each ends with its verdict line.
+HIL_SCENARIOS := uncontrolled fixed tracking disturbed
+hil: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL)
+	@rc=0; for s in $(HIL_SCENARIOS); do hil/run $$s || rc=1; done; exit $$rc
 
 firmware: firmware-proto-check firmware-elf-check
 
 pil: $(DEPS_STAMP) pil-run
 
-hil:
-	@echo "make hil: the hardware-in-the-loop harness does not exist yet (HIL issue)"
 
 bench: $(DEPS_STAMP) $(BENCH_UVLM) $(BENCH_COUPLED) $(PIL_ELF)
 	@echo "# plant: vortex-lattice step (2 threads where the machine has them)"
@@ -109,7 +113,8 @@ help:
 	@echo "make bench      plant step speed, firmware instructions per step"
 	@echo "make coverage   line and branch coverage of firmware/core and the protocol (bar 95 % of branches)"
 	@echo "make mutants    single-point mutations of the core against the host suites: mutants_killed=K/N"
-	@echo "make hil | validate | clean"
+	@echo "make hil        every HIL scenario (hil/scenarios) with its verdict"
+	@echo "make validate | clean"
 
 # ---- make check ---------------------------------------------------------------
 CHECK_SRC := $(COMMON_SRC) common/sf_dbcgen.c $(HIL_SRC) \

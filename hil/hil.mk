@@ -1,4 +1,4 @@
-# hil/: the vcan harness.  For now the two helpers of hil/uml-run.
+# hil/: the vcan harness: hil/run, its helpers, the operator tool.
 HIL_SRC := hil/uml_launch.c hil/uml_insmod.c
 HIL_ALL := $(BUILD)/uml-launch $(BUILD)/uml-insmod
 
@@ -9,3 +9,10 @@ $(BUILD)/uml-launch: hil/uml_launch.c | $(DEPS_STAMP)
 $(BUILD)/uml-insmod: hil/uml_insmod.c | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -o $@ $<
+
+# The operator's node: one CTRL_MODE by hand, a live decoded view, the harness's scenario player and logger.
+SFOP := $(BUILD)/sfop
+HIL_SRC += hil/sfop.c
+HIL_ALL += $(SFOP)
+$(SFOP): $(BUILD)/hil/sfop.o $(COMMON_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ -lm

@@ -17,8 +17,12 @@ TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant
 TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \
                tests/firmware/test_board_clock tests/firmware/test_can_queue
 TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl
+# The closed loop through hil/run (which brings up the bus itself): run once, not under the sanitizers,
+# since the binary only starts and judges the harness.
+TEST_HIL    := tests/hil/test_hil_loop
 
-TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_FW:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%)
+TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_FW:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%) \
+                        $(TEST_HIL:%=$(BUILD)/%)
 TEST_HOST_SAN_BINS   := $(TEST_COMMON:%=$(BUILD)/san/%) $(TEST_FW:%=$(BUILD)/san/%) $(TEST_PLANT:%=$(BUILD)/san/%)
 TEST_VCAN_BINS       := $(TEST_VCAN:%=$(BUILD)/%)
 TEST_VCAN_UBSAN_BINS := $(TEST_VCAN:%=$(BUILD)/ubsan/%)
@@ -31,6 +35,9 @@ $(TEST_COMMON:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(COMMON_SAN_O
 
 $(TEST_VCAN_UBSAN_BINS): $(BUILD)/ubsan/%: $(BUILD)/ubsan/%.o $(COMMON_UBSAN_OBJ)
 	$(CC) $(CFLAGS) $(UBSAN) -o $@ $^ $(TEST_LIBS)
+
+$(TEST_HIL:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o
+	$(CC) $(CFLAGS) -o $@ $^ $(TEST_LIBS)
 
 $(TEST_FW:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o $(FW_CORE_OBJ) $(COMMON_CORE_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(TEST_LIBS)

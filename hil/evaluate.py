@@ -1,0 +1,198 @@
+#!/usr/bin/python3
+"""evaluate.py SCENARIO OUT: the verdict of one hil/run.
+
+Reads OUT/history.csv (the plant over CAN), OUT/reference/history.csv (the
+same scenario with the plant's built-in reference controller, when there is
+one), OUT/can.log, OUT/plant_can.txt and OUT/replay.txt, draws OUT/hil.png,
+prints the figures and ends with one line
+
+  verdict: scenario=NAME suppression_ratio=X ... pass=yes|no
+
+Definitions (hil/README.md):
+  LCO level          mode 2's RMS about its mean over the 500 steps (the window) before the
+                     controller came on (the first 'at STEP mode fixed|tracking');
+  suppression_ratio  the LCO level over the RMS of the run's last 500 steps;
+  worst_window_ratio the LCO level over the worst 500-step window from two
+                     windows after activation to the end;
+  steps_to_suppress  steps from activation until the two-cycle (110-step)
+                     RMS first falls below 1/5 of the LCO level;
+  reference_*        the same for the reference run.
+Exit 0 when every bar of the scenario holds, 1 otherwise.
+"""
+import csv
+import math
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plant", "tools"))
+from windows import ac_rms, envelope  # noqa: E402
+
+# SF_HIL_WINDOW shortens the windows for the short runs of make test (tests/hil/test_hil_loop.c).
+WINDOW = int(os.environ.get("SF_HIL_WINDOW", "500"))
+TRANSIENT = 2 * WINDOW
+TWO_CYCLES = 110
+
+
+def read_history(path):
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in ("step", "t_s", "y2", "V", "torque")}
+
+
+def scenario_lines(path):
+    with open(path) as f:
+        for line in f:
+            words = line.split("#", 1)[0].split()
+            if words:
+                yield words
+
+
+def activation(path):
+    for w in scenario_lines(path):
+        if len(w) >= 4 and w[0] == "at" and w[2] == "mode" and w[3] in ("fixed", "tracking"):
+            return int(w[1]), w[3]
+    return None, None
+
+
+def suppression(h, on):
+    y = h["y2"]
+    n = len(y)
+    lco = ac_rms(y, on - WINDOW, on)
+    last = ac_rms(y, n - WINDOW, n)
+    wins = [ac_rms(y, lo, lo + WINDOW) for lo in range(on + TRANSIENT, n - WINDOW + 1, WINDOW)]
+    steps = None
+    for k in range(on, n - TWO_CYCLES):
+        if ac_rms(y, k, k + TWO_CYCLES) < lco / 5.0:
+            steps = k - on
+            break
+    return {"lco_rms": lco, "suppression_ratio": lco / last if last > 0 else math.inf,
+            "worst_window_ratio": lco / max(wins) if wins else math.nan,
+            "steps_to_suppress": steps if steps is not None else -1,
+            "peak_V": max(abs(v) for v in h["V"][on:]), "peak_torque": max(abs(q) for q in h["torque"][on:])}
+
+
+def key_values(path):
+    out = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            for tok in f.read().split():
+                if "=" in tok:
+                    k, v = tok.split("=", 1)
+                    out[k] = v
+    return out
+
+
+def log_consistency(dbc, log, h):
+    """Decode can.log through the DBC (python-can + canmatrix) and compare WING_SENSE's y2 with history.csv."""
+    import logging
+    import warnings
+    logging.basicConfig(level=logging.ERROR)  # canmatrix announces each optional format it lacks
+    warnings.simplefilter("ignore")
+    import can
+    import canmatrix.formats
+    db = canmatrix.formats.loadp_flat(dbc)
+    sense = db.frame_by_name("WING_SENSE")
+    y_hist = {int(s): y for s, y in zip(h["step"], h["y2"])}
+    n = worst = 0
+    step = last_raw = None
+    for msg in can.CanutilsLogReader(log):
+        if msg.arbitration_id != sense.arbitration_id.id:
+            continue
+        sig = sense.decode(bytes(msg.data))
+        raw = int(sig["step"].raw_value)
+        # the counter wraps at 4096: follow its advance through the log
+        step = raw if step is None else step + (raw - last_raw) % 4096
+        last_raw = raw
+        if step in y_hist:
+            n += 1
+            worst = max(worst, abs(float(sig["y2"].phys_value) - y_hist[step]))
+    return n, worst
+
+
+def plot(out, h, ref, on):
+    lines = [
+        "set terminal pngcairo size 1100,800",
+        f"set output '{out}/hil.png'",
+        "set datafile separator ','",
+        "set multiplot layout 2,1",
+        "set xlabel 'step'",
+        "set ylabel 'y2 (tip twist, rad)'",
+        f"set arrow from {on}, graph 0 to {on}, graph 1 nohead dt 2" if on else "",
+        f"plot '{out}/history.csv' using 1:4 with lines title 'firmware over CAN'"
+        + (f", '{out}/reference/history.csv' using 1:4 with lines title 'reference controller'" if ref else ""),
+        "set ylabel 'V [V]'",
+        f"plot '{out}/history.csv' using 1:'V' with lines title 'V (CTRL_CMD)'",
+        "unset multiplot",
+    ]
+    try:
+        subprocess.run(["gnuplot"], input="\n".join(lines), text=True, check=True, capture_output=True)
+        return True
+    except (OSError, subprocess.CalledProcessError):
+        return False
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit("usage: evaluate.py SCENARIO OUT")
+    scenario, out = sys.argv[1], sys.argv[2]
+    name = os.path.basename(scenario)
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    h = read_history(os.path.join(out, "history.csv"))
+    ref_path = os.path.join(out, "reference", "history.csv")
+    ref = read_history(ref_path) if os.path.exists(ref_path) else None
+    on, mode = activation(scenario)
+    can_kv = key_values(os.path.join(out, "plant_can.txt"))
+    rep = key_values(os.path.join(out, "replay.txt"))
+    fields = [("scenario", name), ("steps", len(h["y2"]) - 1)]
+    bars = []
+
+    n_dec, y_err = log_consistency(os.path.join(root, "common", "satflutter.dbc"), os.path.join(out, "can.log"), h)
+    fields.append(("log_frames_checked", n_dec))
+    fields.append(("log_y2_max_error", f"{y_err:.1e}"))
+    bars.append(("can.log decodes through the DBC and matches history.csv (the field rounds to 1 urad, the wire to 4: 2.5 urad)",
+                 n_dec >= 0.99 * (len(h["y2"]) - 1) and y_err <= 2.5e-6 + 1e-9))
+
+    if on is None:
+        lco = ac_rms(h["y2"], len(h["y2"]) - WINDOW, len(h["y2"]))
+        amps, _, _ = envelope(h["y2"], h["t_s"], len(h["y2"]) - 2000, len(h["y2"]))
+        fields += [("lco_rms", f"{lco:.4f}"), ("lco_amplitude", f"{max(amps) if amps else math.nan:.4f}")]
+    elif mode == "fixed":
+        amps, depth, period = envelope(h["y2"], h["t_s"], on, len(h["y2"]))
+        fields += [("modulation_depth", f"{depth:.2f}"), ("beating_period_s", f"{period:.2f}")]
+        bars.append(("FIXED beats: modulation depth >= 0.1 with a measured period", depth >= 0.1 and period == period))
+    else:
+        s = suppression(h, on)
+        fields += [("suppression_ratio", f"{s['suppression_ratio']:.2f}"),
+                   ("steps_to_suppress", s["steps_to_suppress"]),
+                   ("worst_window_ratio", f"{s['worst_window_ratio']:.2f}"),
+                   ("peak_V", f"{s['peak_V']:.3f}"), ("peak_torque", f"{s['peak_torque']:.0f}")]
+        bars.append(("suppression_ratio >= 5", s["suppression_ratio"] >= 5.0))
+        if ref is not None:
+            r = suppression(ref, on)
+            agree = s["suppression_ratio"] / r["suppression_ratio"] - 1.0
+            fields += [("reference_suppression_ratio", f"{r['suppression_ratio']:.2f}"),
+                       ("reference_steps_to_suppress", r["steps_to_suppress"]),
+                       ("ratio_vs_reference", f"{agree:+.3f}")]
+            bars.append(("within 20 % of the reference's suppression ratio", abs(agree) <= 0.2))
+        if "replay_max_error_rel" in rep:
+            e = float(rep["replay_max_error_rel"])
+            fields.append(("replay_max_error", f"{e:.1e}"))
+            bars.append(("replay: the firmware's V within 1e-3 of V_max of the reference's", e <= 1e-3))
+        else:
+            bars.append(("replay ran", False))
+    for k in ("missing", "late", "duplicates", "bad", "failsafe_steps", "deadline_misses", "rtt_median_us",
+              "rtt_p99_us", "realtime_factor", "fw_starts"):
+        if k in can_kv:
+            fields.append((k, can_kv[k]))
+    if not plot(out, h, ref is not None, on):
+        print("evaluate: gnuplot failed: no hil.png")
+    ok = all(b for _, b in bars)
+    for text, b in bars:
+        print(f"  {'ok  ' if b else 'FAIL'} {text}")
+    print("verdict: " + " ".join(f"{k}={v}" for k, v in fields) + f" pass={'yes' if ok else 'no'}")
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()

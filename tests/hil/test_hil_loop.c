@@ -1,0 +1,112 @@
+/*
+ * The closed loop, short: hil/run flies build/satctl against the plant over
+ * a real vcan0 (the UML guest where the host has no CAN) on a coarse lattice
+ * (5 x 8 panels, 4 chords of wake: the paper's chordwise panels keep its
+ * step, 3.7 ms, and so the law's per-step coupling), 1100 steps, TRACKING from
+ * step 300 after a mode-2 kick that starts the limit cycle (the plant alone
+ * with its reference controller: 0.11 of the level in the last 100 steps).
+ * What must hold:
+ *   - every sensor frame got its command, none late, duplicated or bad;
+ *   - can.log decodes through the DBC to the plant's history (2.5 urad);
+ *   - the firmware's V agrees with the reference law one step at a time to
+ *     1e-3 of V_max (wingsim replay);
+ *   - the flutter comes down by 5x over the run's last 100 steps, within 20 %
+ *     of what the reference controller does in the same scenario;
+ *   - the verdict line says pass=yes and hil/run exits 0.
+ */
+#include "sf_test.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define OUT SF_BUILD_DIR "/test-out/hil-loop"
+
+static char g_verdict[4096];
+
+/* The value of key= in the verdict line, or NaN. */
+static double field(const char *key)
+{
+    char pattern[64];
+    snprintf(pattern, sizeof pattern, " %s=", key);
+    const char *at = strstr(g_verdict, pattern);
+    return (at != NULL) ? strtod(at + strlen(pattern), NULL) : (double)NAN;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    if (system("rm -rf " OUT " && mkdir -p " OUT) != 0) {
+        return -1;
+    }
+    /* the shipped wing on a coarse lattice, written here so the test needs nothing but the tree */
+    const char *sed = "sed -e 's|file:../data/fx60126.dat|file:" SF_SOURCE_DIR "/plant/data/fx60126.dat|' "
+                      "-e 's|^chordwise_panels = .*|chordwise_panels = 5|' "
+                      "-e 's|^spanwise_panels = .*|spanwise_panels = 8|' "
+                      "-e 's|^wake_chords = .*|wake_chords = 4|' " SF_SOURCE_DIR "/plant/configs/hale.ini > " OUT
+                      "/coarse.ini";
+    if (system(sed) != 0) {
+        return -1;
+    }
+    const int rc = system("cd " SF_SOURCE_DIR " && SF_HIL_CONFIG=" OUT "/coarse.ini SF_HIL_WINDOW=100 "
+                          "SF_HIL_TIMEOUT=300 hil/run tests/hil/scenarios/short-tracking --out " OUT
+                          "/run > " OUT "/hil-run.log 2>&1");
+    FILE *f = fopen(OUT "/hil-run.log", "r");
+    if (f == NULL) {
+        return -1;
+    }
+    char line[4096];
+    while (fgets(line, sizeof line, f) != NULL) {
+        fputs(line, stdout);
+        if (strncmp(line, "verdict:", 8) == 0) {
+            snprintf(g_verdict, sizeof g_verdict, "%s", line);
+        }
+    }
+    fclose(f);
+    printf("hil/run exit status %d\n", rc);
+    return (rc == -1) ? -1 : 0;
+}
+
+static void test_every_sensor_frame_got_its_command(void **state)
+{
+    (void)state;
+    assert_true(field("steps") == 1100.0);
+    assert_true(field("missing") == 0.0);
+    assert_true(field("late") == 0.0);
+    assert_true(field("duplicates") == 0.0);
+    assert_true(field("bad") == 0.0);
+    assert_true(field("failsafe_steps") == 0.0);
+}
+
+static void test_the_log_decodes_to_the_history(void **state)
+{
+    (void)state;
+    assert_true(field("log_frames_checked") >= 1100.0);
+    assert_true(field("log_y2_max_error") <= 2.5e-6 + 1e-9);
+}
+
+static void test_the_firmware_follows_the_reference_law(void **state)
+{
+    (void)state;
+    assert_true(field("replay_max_error") <= 1e-3);
+}
+
+static void test_the_flutter_is_suppressed_as_by_the_reference(void **state)
+{
+    (void)state;
+    assert_true(field("suppression_ratio") >= 5.0);
+    assert_true(fabs(field("ratio_vs_reference")) <= 0.2);
+    assert_non_null(strstr(g_verdict, " pass=yes"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_sensor_frame_got_its_command),
+        cmocka_unit_test(test_the_log_decodes_to_the_history),
+        cmocka_unit_test(test_the_firmware_follows_the_reference_law),
+        cmocka_unit_test(test_the_flutter_is_suppressed_as_by_the_reference),
+    };
+    return cmocka_run_group_tests_name("hil/loop", tests, setup, NULL);
+}
