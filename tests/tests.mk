@@ -16,7 +16,7 @@ TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant
                tests/hil/test_uml_numbers
 TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \
                tests/firmware/test_board_clock tests/firmware/test_can_queue
-TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl
+TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/test_can_node
 # The closed loop through hil/run (which brings up the bus itself): run once, not under the sanitizers,
 # since the binary only starts and judges the harness.
 TEST_HIL    := tests/hil/test_hil_loop
@@ -44,6 +44,11 @@ $(TEST_FW:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o $(FW_CORE_OBJ) $(COMMON_CORE_O
 
 $(TEST_FW:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(FW_CORE_SAN_OBJ) $(COMMON_CORE_SAN_OBJ)
 	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(TEST_LIBS)
+
+# The plant's CAN node against a scripted firmware on vcan0.
+$(BUILD)/tests/plant/test_can_node: $(BUILD)/plant/can_node.o
+$(BUILD)/ubsan/tests/plant/test_can_node: $(BUILD)/ubsan/plant/can_node.o
+$(BUILD)/ubsan/tests/plant/%.o: CPPFLAGS += -Iplant
 
 # The double-precision reference of the tracker and law (golden tests).
 $(BUILD)/tests/firmware/test_fw_ctl: $(BUILD)/tests/firmware/fw_ref.o

@@ -1,0 +1,196 @@
+/*
+ * The plant's CAN node on a real vcan0 (run through hil/uml-run) against a
+ * scripted firmware in a child process: the command of each step taken,
+ * late, duplicate and corrupted commands counted and ignored, a missing one
+ * held or zeroed, the wait bounded, and the real-time clock paced and its
+ * overruns counted.
+ */
+#include "sf_test.h"
+
+#include <math.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "can_node.h"
+#include "sf_socketcan.h"
+
+#define IFACE "vcan0"
+
+typedef enum { ANSWER, LATE_FIRST, CORRUPT_FIRST, TWICE, SILENT } script_t;
+
+static void send_cmd(sf_sock_t *bus, int32_t step, double v, uint8_t alive, bool corrupt)
+{
+    const sf_ctrl_cmd_t cmd = {.mode = SF_MODE_TRACKING, .step = step, .v_uv = (int32_t)lround(v * 1e6)};
+    sf_frame_t f;
+    assert_int_equal(sf_ctrl_cmd_pack(&cmd, alive, &f), SF_OK);
+    if (corrupt) {
+        f.data[3] ^= 0x10u;
+    }
+    assert_int_equal(sf_sock_send(bus, &f), SF_SOCK_OK);
+}
+
+/* The child: answers the first n WING_SENSE frames as script[] says, with V = values[]. */
+static void fake_firmware(const script_t *script, const double *values, int n)
+{
+    sf_sock_t bus;
+    if (sf_sock_open(&bus, IFACE) != SF_SOCK_OK) {
+        _exit(3);
+    }
+    const uint32_t ids[] = {SF_ID_WING_SENSE};
+    if (sf_sock_set_filter(&bus, ids, 1) != SF_SOCK_OK) {
+        _exit(3);
+    }
+    uint8_t alive = 0;
+    for (int k = 0; k < n;) {
+        sf_frame_t f;
+        if (sf_sock_recv(&bus, &f, 2000, NULL, NULL) != SF_SOCK_OK) {
+            _exit(4);
+        }
+        sf_seq_t seq;
+        sf_wing_sense_t sense;
+        if (sf_seq_init(&seq, 15) != SF_OK || sf_wing_sense_unpack(&f, &seq, &sense) != SF_OK) {
+            continue;
+        }
+        switch (script[k]) {
+        case ANSWER: send_cmd(&bus, sense.step, values[k], alive++, false); break;
+        case LATE_FIRST:
+            send_cmd(&bus, (sense.step + 4095) % 4096, 9.0, alive++, false);
+            send_cmd(&bus, sense.step, values[k], alive++, false);
+            break;
+        case CORRUPT_FIRST:
+            send_cmd(&bus, sense.step, 9.0, alive, true);
+            send_cmd(&bus, sense.step, values[k], alive++, false);
+            break;
+        case TWICE:
+            send_cmd(&bus, sense.step, values[k], alive, false);
+            send_cmd(&bus, sense.step, values[k], alive++, false);
+            break;
+        case SILENT: break;
+        }
+        k++;
+    }
+    sf_sock_close(&bus);
+    _exit(0);
+}
+
+static pid_t start_firmware(const script_t *script, const double *values, int n)
+{
+    const pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        fake_firmware(script, values, n);
+    }
+    usleep(100000); /* its socket is open before the first frame */
+    return pid;
+}
+
+static void open_node(can_node_t *node, can_node_clock_t clock, can_node_miss_t on_miss, double dt_s)
+{
+    const can_node_cfg_t cfg = {.iface = IFACE, .clock = clock, .on_miss = on_miss, .dt_s = dt_s,
+                                .timeout_ms = 50, .deadline_us = 4000, .steps = 100};
+    char err[256];
+    assert_int_equal(can_node_open(node, &cfg, err, sizeof err), 0);
+}
+
+static double seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void test_each_step_takes_its_own_command_and_counts_the_rest(void **state)
+{
+    (void)state;
+    const script_t script[] = {ANSWER, LATE_FIRST, CORRUPT_FIRST, TWICE, SILENT, ANSWER};
+    const double values[] = {0.5, 0.6, 0.7, 0.8, 0.0, -0.3};
+    const double expect[] = {0.5, 0.6, 0.7, 0.8, 0.8, -0.3}; /* step 5's is missing: the last V holds */
+    const pid_t pid = start_firmware(script, values, 6);
+    can_node_t node;
+    open_node(&node, CAN_NODE_LOCKSTEP, CAN_NODE_MISS_HOLD, 0.004);
+    double silent_wait = 0.0;
+    for (int k = 0; k < 6; k++) {
+        const double t0 = seconds();
+        const double v = can_node_exchange(&node, k + 1, 0.004 * (k + 1), 0.01, 0.1);
+        if (script[k] == SILENT) {
+            silent_wait = seconds() - t0;
+        }
+        assert_float_equal(v, expect[k], 1e-9);
+    }
+    int status = 0;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    const can_node_stats_t *s = &node.stats;
+    print_message("can_node: answered %lu, missing %lu, late %lu, duplicates %lu, bad %lu; silent step waited %.0f ms\n",
+                  s->answered, s->missing, s->late, s->duplicates, s->bad, 1e3 * silent_wait);
+    assert_int_equal(s->sensed, 6);
+    assert_int_equal(s->answered, 5);
+    assert_int_equal(s->missing, 1);
+    assert_int_equal(s->late, 1);
+    assert_int_equal(s->bad, 1);
+    assert_int_equal(s->duplicates, 1);
+    assert_true(silent_wait >= 0.045 && silent_wait < 0.5); /* the 50 ms timeout, then on */
+    assert_true(can_node_rtt_percentile(&node, 50.0) > 0.0);
+    can_node_close(&node);
+}
+
+static void test_a_missing_command_zeroes_v_when_asked(void **state)
+{
+    (void)state;
+    const script_t script[] = {ANSWER, SILENT};
+    const double values[] = {0.5, 0.0};
+    const pid_t pid = start_firmware(script, values, 2);
+    can_node_t node;
+    open_node(&node, CAN_NODE_LOCKSTEP, CAN_NODE_MISS_ZERO, 0.004);
+    assert_float_equal(can_node_exchange(&node, 1, 0.004, 0.0, 0.0), 0.5, 1e-9);
+    assert_float_equal(can_node_exchange(&node, 2, 0.008, 0.0, 0.0), 0.0, 0.0);
+    assert_int_equal(waitpid(pid, NULL, 0), pid);
+    can_node_close(&node);
+}
+
+static void test_realtime_paces_steps_and_counts_overruns(void **state)
+{
+    (void)state;
+    enum { STEPS = 20 };
+    script_t script[STEPS];
+    double values[STEPS];
+    for (int k = 0; k < STEPS; k++) {
+        script[k] = ANSWER;
+        values[k] = 0.01 * k;
+    }
+    const pid_t pid = start_firmware(script, values, STEPS);
+    can_node_t node;
+    const double dt = 0.005;
+    open_node(&node, CAN_NODE_REALTIME, CAN_NODE_MISS_HOLD, dt);
+    const double t0 = seconds();
+    for (int k = 0; k < STEPS; k++) {
+        (void)can_node_exchange(&node, k + 1, dt * (k + 1), 0.0, 0.0);
+        if (k == 10) {
+            usleep(12000); /* one step of plant work longer than two periods */
+        }
+    }
+    const double wall = seconds() - t0;
+    assert_int_equal(waitpid(pid, NULL, 0), pid);
+    print_message("can_node: %d steps of %.0f ms in %.1f ms, %lu deadline misses, %lu answered\n", STEPS, 1e3 * dt,
+                  1e3 * wall, node.stats.deadline_misses, node.stats.answered);
+    assert_true(wall >= (STEPS - 1) * dt * 0.98);  /* paced, not run flat out */
+    /* the long step, and at most one more where the guest's single CPU was busy elsewhere */
+    assert_true(node.stats.deadline_misses >= 1 && node.stats.deadline_misses <= 2);
+    /* a command later than the 4 ms deadline counts missing: the guest's scheduler allows two */
+    assert_int_equal(node.stats.answered + node.stats.missing, STEPS);
+    assert_true(node.stats.answered >= STEPS - 2);
+    can_node_close(&node);
+}
+
+int main(void)
+{
+    signal(SIGPIPE, SIG_IGN);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_step_takes_its_own_command_and_counts_the_rest),
+        cmocka_unit_test(test_a_missing_command_zeroes_v_when_asked),
+        cmocka_unit_test(test_realtime_paces_steps_and_counts_overruns),
+    };
+    return cmocka_run_group_tests_name("plant/can_node", tests, NULL, NULL);
+}
