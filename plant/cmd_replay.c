@@ -10,12 +10,12 @@
  * Two comparisons (hil/README.md says why there are two):
  *
  *   one step   before each sample the reference is put where the firmware
- *              was: V from its last command, Vdot from its last three
- *              (second-order backward difference); one step of the law
+ *              was: V from its last command, Vdot from its last four
+ *              (third-order backward difference); one step of the law
  *              later the two V's must agree.  A scale, sign or unit error,
  *              a sample taken a step late or a command applied to the
  *              wrong step shows as theta V ~ 6 % of V; the law's own
- *              discretisations differ by ~1e-5.  Steps within three of a
+ *              discretisations differ by ~1e-4.  Steps within four of a
  *              clamped command are left out (V pinned says nothing of Vdot).
  *              replay_max_error= (V) and replay_max_error_rel= (of V_max).
  *   free run   the reference runs on its own from the same samples.  Eq.
@@ -98,7 +98,7 @@ int cmd_replay(int argc, char **argv)
     long lineno = 0, compared = 0, unreadable = 0, modes = 0, worst_line = -1;
     int32_t sense_step = -1;
     double v_free = 0.0, v_step = 0.0, worst = 0.0, worst_free = 0.0;
-    double v_fw[3] = {0.0, 0.0, 0.0}; /* the firmware's last three commands, newest first */
+    double v_fw[4] = {0.0, 0.0, 0.0, 0.0}; /* the firmware's last four commands, newest first */
     int usable = 0;                   /* how many of them are active and unclamped, in a row */
     bool anchored_now = false;
     while (fgets(line, sizeof line, log) != NULL) {
@@ -118,9 +118,12 @@ int cmd_replay(int argc, char **argv)
         if (frame.id == SF_ID_WING_SENSE && sf_wing_sense_unpack(&frame, &seq, &sense) == SF_OK) {
             const double y2 = 1e-6 * (double)sense.y2_urad, y2dot = 1e-6 * (double)sense.y2dot_urad_s;
             v_free = refctl_step(&ctl, y2, y2dot);
-            anchored_now = usable >= 3;
+            anchored_now = usable >= 4;
             if (anchored_now) {
-                refctl_set_state(&anchored, v_fw[0], (3.0 * v_fw[0] - 4.0 * v_fw[1] + v_fw[2]) / (2.0 * dt));
+                /* Vdot by the third-order backward difference: the second-order one's error, dt^2 V'''/3,
+                 * is ~ theta g^2 / 3 of V after the step (4e-4 at the coupling g = K3 y2dot T ~ 0.14) */
+                const double vdot = (11.0 * v_fw[0] - 18.0 * v_fw[1] + 9.0 * v_fw[2] - 2.0 * v_fw[3]) / (6.0 * dt);
+                refctl_set_state(&anchored, v_fw[0], vdot);
             }
             v_step = refctl_step(&anchored, y2, y2dot);
             sense_step = sense.step;
@@ -150,6 +153,7 @@ int cmd_replay(int argc, char **argv)
                     fprintf(out, "%d,%.7f,%.7f,%.7f\n", cmd.step, v, v_step, v_free);
                 }
             }
+            v_fw[3] = v_fw[2];
             v_fw[2] = v_fw[1];
             v_fw[1] = v_fw[0];
             v_fw[0] = v;
