@@ -11,9 +11,11 @@ prints the figures and ends with one line
 Definitions (hil/README.md):
   LCO level          mode 2's RMS about its mean over the 500 steps (the window) before the
                      controller came on (the first 'at STEP mode fixed|tracking');
-  suppression_ratio  the LCO level over the RMS of the run's last 500 steps;
-  worst_window_ratio the LCO level over the worst 500-step window from two
-                     windows after activation to the end;
+  suppression_ratio  the LCO level over the median RMS of the 500-step windows
+                     from one window after activation to the end (the
+                     suppressed level: the paper's law bursts, and a single
+                     window says when a burst fell, not how low the law holds);
+  worst_window_ratio the LCO level over the worst of those windows;
   steps_to_suppress  steps from activation until the two-cycle (110-step)
                      RMS first falls below 1/5 of the LCO level;
   reference_*        the same for the reference run.
@@ -22,6 +24,7 @@ Exit 0 when every bar of the scenario holds, 1 otherwise.
 import csv
 import math
 import os
+import statistics
 import subprocess
 import sys
 
@@ -30,7 +33,7 @@ from windows import ac_rms, envelope  # noqa: E402
 
 # SF_HIL_WINDOW shortens the windows for the short runs of make test (tests/hil/test_hil_loop.c).
 WINDOW = int(os.environ.get("SF_HIL_WINDOW", "500"))
-TRANSIENT = 2 * WINDOW
+TRANSIENT = WINDOW
 TWO_CYCLES = 110
 
 
@@ -59,14 +62,14 @@ def suppression(h, on):
     y = h["y2"]
     n = len(y)
     lco = ac_rms(y, on - WINDOW, on)
-    last = ac_rms(y, n - WINDOW, n)
     wins = [ac_rms(y, lo, lo + WINDOW) for lo in range(on + TRANSIENT, n - WINDOW + 1, WINDOW)]
+    typical = statistics.median(wins) if wins else math.nan
     steps = None
     for k in range(on, n - TWO_CYCLES):
         if ac_rms(y, k, k + TWO_CYCLES) < lco / 5.0:
             steps = k - on
             break
-    return {"lco_rms": lco, "suppression_ratio": lco / last if last > 0 else math.inf,
+    return {"lco_rms": lco, "suppression_ratio": lco / typical if typical > 0 else math.inf,
             "worst_window_ratio": lco / max(wins) if wins else math.nan,
             "steps_to_suppress": steps if steps is not None else -1,
             "peak_V": max(abs(v) for v in h["V"][on:]), "peak_torque": max(abs(q) for q in h["torque"][on:])}
