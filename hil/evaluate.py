@@ -86,8 +86,10 @@ def key_values(path):
     return out
 
 
-def log_consistency(dbc, log, h):
-    """Decode can.log through the DBC (python-can + canmatrix) and compare WING_SENSE's y2 with history.csv."""
+def read_log(dbc, log, h):
+    """Decode can.log through the DBC (python-can + canmatrix): WING_SENSE's y2 against history.csv step by
+    step (frames checked, worst difference), and the firmware's CTRL_STATUS as (step, wc, f_flutter) at the
+    latest sensor step before each."""
     import logging
     import warnings
     logging.basicConfig(level=logging.ERROR)  # canmatrix announces each optional format it lacks
@@ -96,10 +98,15 @@ def log_consistency(dbc, log, h):
     import canmatrix.formats
     db = canmatrix.formats.loadp_flat(dbc)
     sense = db.frame_by_name("WING_SENSE")
+    status = db.frame_by_name("CTRL_STATUS")
     y_hist = {int(s): y for s, y in zip(h["step"], h["y2"])}
     n = worst = 0
     step = last_raw = None
+    telemetry = []
     for msg in can.CanutilsLogReader(log):
+        if msg.arbitration_id == status.arbitration_id.id and step is not None:
+            sig = status.decode(bytes(msg.data))
+            telemetry.append((step, float(sig["wc"].phys_value), float(sig["f_flutter"].phys_value)))
         if msg.arbitration_id != sense.arbitration_id.id:
             continue
         sig = sense.decode(bytes(msg.data))
@@ -110,22 +117,68 @@ def log_consistency(dbc, log, h):
         if step in y_hist:
             n += 1
             worst = max(worst, abs(float(sig["y2"].phys_value) - y_hist[step]))
-    return n, worst
+    return n, worst, telemetry
 
 
-def plot(out, h, ref, on):
+def spectra(root, out, on, n):
+    """FFT moduli of every mode before (the 2000 steps up to activation) and after (one window after it to the
+    end), by wingsim fft (FFTW): Figs. 6b/6c.  The mode-2 peaks (modulus, Hz) before and after, or None."""
+    wingsim = os.path.join(root, "build", "wingsim")
+    peaks = []
+    for name, lo, hi in (("before", max(0, on - 2000), on), ("after", on + TRANSIENT, n)):
+        path = os.path.join(out, f"fft_{name}.csv")
+        r = subprocess.run([wingsim, "fft", os.path.join(out, "history.csv"), "--from", str(lo), "--to", str(hi),
+                            "--out", path], capture_output=True, text=True)
+        if r.returncode != 0:
+            print(f"evaluate: wingsim fft: {r.stderr.strip()}")
+            return None
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+        best = max(rows[1:], key=lambda row: float(row["modulus2"]))
+        peaks.append((float(best["modulus2"]), float(best["frequency_hz"])))
     lines = [
-        "set terminal pngcairo size 1100,800",
+        "set terminal pngcairo size 1100,500",
+        f"set output '{out}/fft.png'",
+        "set datafile separator ','",
+        "set multiplot layout 1,2",
+        "set xlabel 'frequency [Hz]'",
+        "set ylabel 'FFT modulus'",
+        "set title 'before the controller (Fig. 6b)'",
+        f"plot for [j=2:4] '{out}/fft_before.csv' using 1:j with lines lw 2 title sprintf('mode %d', j - 1)",
+        "set title 'after (Fig. 6c)'",
+        f"plot for [j=2:4] '{out}/fft_after.csv' using 1:j with lines lw 2 title sprintf('mode %d', j - 1)",
+        "unset multiplot",
+    ]
+    subprocess.run(["gnuplot"], input="\n".join(lines), text=True, capture_output=True)
+    return peaks
+
+
+def plot(out, h, ref, on, telemetry):
+    """OUT/hil.png: mode 2 over CAN and with the reference (Figs. 5a/6a), V, and the frequencies (Fig. 5b):
+    mode 2's from its upward crossings, the firmware's tracked flutter frequency and its wc / pi."""
+    with open(os.path.join(out, "telemetry.csv"), "w") as f:
+        f.write("step,wc_rad_s,f_flutter_hz\n")
+        for step, wc, ff in telemetry:
+            f.write(f"{step},{wc},{ff}\n")
+    dt = (h["t_s"][-1] - h["t_s"][0]) / max(1, len(h["t_s"]) - 1)
+    lines = [
+        "set terminal pngcairo size 1100,1000",
         f"set output '{out}/hil.png'",
         "set datafile separator ','",
-        "set multiplot layout 2,1",
+        "set multiplot layout 3,1",
         "set xlabel 'step'",
         "set ylabel 'y2 (tip twist, rad)'",
         f"set arrow from {on}, graph 0 to {on}, graph 1 nohead dt 2" if on else "",
         f"plot '{out}/history.csv' using 1:4 with lines title 'firmware over CAN'"
         + (f", '{out}/reference/history.csv' using 1:4 with lines title 'reference controller'" if ref else ""),
         "set ylabel 'V [V]'",
-        f"plot '{out}/history.csv' using 1:'V' with lines title 'V (CTRL_CMD)'",
+        f"plot '{out}/history.csv' using 1:'V' with lines title 'V (CTRL\\_CMD)'",
+        "set ylabel 'frequency [Hz]'",
+        "set yrange [0:10]",
+        f"plot '{out}/frequencies.csv' using ($1 / {dt}):($2 == 2 ? $3 : 1/0) with points pt 7 ps 0.4 "
+        "title 'mode 2 (zero crossings)', "
+        f"'{out}/telemetry.csv' using 1:3 with lines lw 2 title 'firmware: tracked flutter frequency', "
+        f"'' using 1:($2 > 0 ? $2 / pi : 1/0) with lines lw 2 dt 2 title 'firmware: wc / pi'",
         "unset multiplot",
     ]
     try:
@@ -150,7 +203,7 @@ def main():
     fields = [("scenario", name), ("steps", len(h["y2"]) - 1)]
     bars = []
 
-    n_dec, y_err = log_consistency(os.path.join(root, "common", "satflutter.dbc"), os.path.join(out, "can.log"), h)
+    n_dec, y_err, telemetry = read_log(os.path.join(root, "common", "satflutter.dbc"), os.path.join(out, "can.log"), h)
     fields.append(("log_frames_checked", n_dec))
     fields.append(("log_y2_max_error", f"{y_err:.1e}"))
     bars.append(("can.log decodes through the DBC and matches history.csv (the field rounds to 1 urad, the wire to 4: 2.5 urad)",
@@ -171,6 +224,10 @@ def main():
                    ("worst_window_ratio", f"{s['worst_window_ratio']:.2f}"),
                    ("peak_V", f"{s['peak_V']:.3f}"), ("peak_torque", f"{s['peak_torque']:.0f}")]
         bars.append(("suppression_ratio >= 5", s["suppression_ratio"] >= 5.0))
+        peaks = spectra(root, out, on, len(h["y2"]))
+        if peaks is not None:
+            fields += [("fft2_before", f"{peaks[0][0]:.4f}@{peaks[0][1]:.3f}Hz"),
+                       ("fft2_after", f"{peaks[1][0]:.4f}@{peaks[1][1]:.3f}Hz")]
         if ref is not None:
             r = suppression(ref, on)
             agree = s["suppression_ratio"] / r["suppression_ratio"] - 1.0
@@ -188,7 +245,7 @@ def main():
               "rtt_p99_us", "realtime_factor", "fw_starts"):
         if k in can_kv:
             fields.append((k, can_kv[k]))
-    if not plot(out, h, ref is not None, on):
+    if not plot(out, h, ref is not None, on, telemetry):
         print("evaluate: gnuplot failed: no hil.png")
     ok = all(b for _, b in bars)
     for text, b in bars:

@@ -63,6 +63,7 @@ int cmd_modes(int argc, char **argv);
 int cmd_steady(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_replay(int argc, char **argv);
+int cmd_fft(int argc, char **argv);
 int cmd_flutter(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_lift(int argc, char **argv);

@@ -13,7 +13,6 @@
  * of mode 2 against speed).  Prints sweep.csv's rows as they are done.
  * Exit 3 (everything done so far written) when a run diverges.
  */
-#include <fftw3.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,6 +21,7 @@
 #include "aeroelastic.h"
 #include "cli.h"
 #include "flutter.h"
+#include "spectrum.h"
 
 static const char usage[] = "usage: wingsim sweep CONFIG --speeds V1,V2,... --out DIR [--steps N] [--alpha DEG]\n";
 
@@ -59,16 +59,15 @@ int cmd_sweep(int argc, char **argv)
     FILE *sweep = cli_create_in(out_dir, "sweep.csv"), *fft = cli_create_in(out_dir, "fft.csv");
     const size_t m = (size_t)cfg.modes, n = (size_t)steps, half = n / 2;
     double *y = malloc(n * m * sizeof *y);
-    double *in = fftw_malloc(half * sizeof *in);
-    fftw_complex *spec = fftw_malloc((half / 2 + 1) * sizeof *spec);
     const size_t bins = half / 2 + 1;
     double *mod = malloc(bins * m * sizeof *mod);
-    if (sweep == NULL || fft == NULL || y == NULL || in == NULL || spec == NULL || mod == NULL) {
+    spectrum_t spectrum;
+    const int have_spectrum = (half >= 4) ? spectrum_init(&spectrum, half) == 0 : 0;
+    if (sweep == NULL || fft == NULL || y == NULL || mod == NULL || !have_spectrum) {
         fprintf(stderr, "wingsim sweep: cannot write in %s or out of memory\n", out_dir);
         rc = CLI_EXIT_USAGE;
         goto done;
     }
-    fftw_plan plan = fftw_plan_dft_r2c_1d((int)half, in, spec, FFTW_ESTIMATE);
     fprintf(sweep, "speed_m_s");
     fprintf(fft, "speed_m_s,frequency_hz");
     for (size_t j = 0; j < m; j++) {
@@ -91,24 +90,12 @@ int cmd_sweep(int argc, char **argv)
         double amp2 = 0.0, f2 = 0.0;
         for (size_t j = 0; j < m; j++) {
             const double *x = y + j * n + (n - half);
-            double mean = 0.0, lo = x[0], hi = x[0];
+            double lo = x[0], hi = x[0];
             for (size_t k = 0; k < half; k++) {
-                mean += x[k];
                 lo = fmin(lo, x[k]);
                 hi = fmax(hi, x[k]);
             }
-            mean /= (double)half;
-            for (size_t k = 0; k < half; k++) { /* Hann window: side lobes of a short record stay low */
-                in[k] = (x[k] - mean) * 0.5 * (1.0 - cos(2.0 * M_PI * (double)k / (double)(half - 1)));
-            }
-            fftw_execute(plan);
-            size_t peak = 1;
-            for (size_t b = 0; b < bins; b++) {
-                mod[j * bins + b] = 4.0 * hypot(spec[b][0], spec[b][1]) / (double)half; /* Hann: amplitude */
-                if (b > 0 && mod[j * bins + b] > mod[j * bins + peak]) {
-                    peak = b;
-                }
-            }
+            const size_t peak = spectrum_moduli(&spectrum, x, mod + j * bins);
             const double f_peak = (double)peak / ((double)half * dt);
             fprintf(sweep, ",%.6e,%.4f", 0.5 * (hi - lo), f_peak);
             if (j == 1 || m == 1) {
@@ -131,7 +118,6 @@ int cmd_sweep(int argc, char **argv)
         fflush(stdout);
         fprintf(stderr, "wingsim sweep: %.4g m/s done (mode 2: LCO %.4g at %.3f Hz)\n", speeds[s], amp2, f2);
     }
-    fftw_destroy_plan(plan);
     fclose(sweep);
     fclose(fft);
     sweep = fft = NULL;
@@ -154,6 +140,9 @@ int cmd_sweep(int argc, char **argv)
         }
     }
 done:
+    if (have_spectrum) {
+        spectrum_free(&spectrum);
+    }
     if (sweep != NULL) {
         fclose(sweep);
     }
@@ -162,7 +151,5 @@ done:
     }
     free(y);
     free(mod);
-    fftw_free(in);
-    fftw_free(spec);
     return rc;
 }

@@ -6,8 +6,8 @@ PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 # The library part (everything but main), linked by wingsim and the tests.
 PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c plant/vortex.c plant/uvlm.c \
                  plant/hamming.c plant/transfer.c plant/aeroelastic.c plant/flutter.c plant/refctl.c \
-                 plant/steady.c plant/vtk.c plant/cli.c plant/classics.c plant/can_node.c
-PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/cmd_run.c plant/cmd_flutter.c plant/cmd_sweep.c plant/cmd_lift.c plant/cmd_replay.c \
+                 plant/steady.c plant/vtk.c plant/cli.c plant/classics.c plant/can_node.c plant/spectrum.c
+PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/cmd_run.c plant/cmd_flutter.c plant/cmd_sweep.c plant/cmd_lift.c plant/cmd_replay.c plant/cmd_fft.c \
                  plant/wingsim.c
 
 # The protocol, the SocketCAN socket and the candump log: the plant's CAN node (can_node.c) and replay.

@@ -17,6 +17,8 @@ static const char usage[] =
     "      [--controller-on STEP] [--mu-c X] [--k3 X] [--wc-fixed X] [--disturb STEP:MODE:AMP]... [--plot]\n"
     "      [--can IFACE [--lockstep|--realtime] [--cmd-timeout-ms N] [--deadline-us N] [--on-miss hold|zero]]\n"
     "                                          the flexible wing in time: DIR/history.csv\n"
+    "  fft HISTORY --from A --to B [--out FILE] [--fmax HZ]\n"
+    "                                          FFT moduli of every mode over steps A..B-1 (Figs. 6b/6c)\n"
     "  replay CONFIG --log CAN_LOG --speed V [--out FILE]\n"
     "                                          a recorded sensor stream through the reference controller\n"
     "  flutter CONFIG --vmin A --vmax B [--steps N] [--alpha DEG] [--tol DV] [--runs R]\n"
@@ -40,6 +42,9 @@ int main(int argc, char **argv)
     }
     if (strcmp(argv[1], "run") == 0) {
         return cmd_run(argc - 2, argv + 2);
+    }
+    if (strcmp(argv[1], "fft") == 0) {
+        return cmd_fft(argc - 2, argv + 2);
     }
     if (strcmp(argv[1], "replay") == 0) {
         return cmd_replay(argc - 2, argv + 2);

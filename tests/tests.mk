@@ -13,7 +13,7 @@ TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_
 TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
                tests/plant/test_uvlm tests/plant/test_wingsim tests/plant/test_hamming tests/plant/test_transfer \
                tests/plant/test_aeroelastic tests/plant/test_refctl tests/plant/test_flutter \
-               tests/plant/test_replay tests/hil/test_uml_numbers
+               tests/plant/test_replay tests/plant/test_spectrum tests/hil/test_uml_numbers
 TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \
                tests/firmware/test_board_clock tests/firmware/test_can_queue
 TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/test_can_node

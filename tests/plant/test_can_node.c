@@ -117,7 +117,7 @@ static void test_each_step_takes_its_own_command_and_counts_the_rest(void **stat
         if (script[k] == SILENT) {
             silent_wait = seconds() - t0;
         }
-        assert_float_equal(v, expect[k], 1e-9);
+        assert_double_near(v, expect[k], 1e-9);
     }
     int status = 0;
     assert_int_equal(waitpid(pid, &status, 0), pid);
@@ -144,8 +144,8 @@ static void test_a_missing_command_zeroes_v_when_asked(void **state)
     const pid_t pid = start_firmware(script, values, 2);
     can_node_t node;
     open_node(&node, CAN_NODE_LOCKSTEP, CAN_NODE_MISS_ZERO, 0.004);
-    assert_float_equal(can_node_exchange(&node, 1, 0.004, 0.0, 0.0), 0.5, 1e-9);
-    assert_float_equal(can_node_exchange(&node, 2, 0.008, 0.0, 0.0), 0.0, 0.0);
+    assert_double_near(can_node_exchange(&node, 1, 0.004, 0.0, 0.0), 0.5, 1e-9);
+    assert_double_near(can_node_exchange(&node, 2, 0.008, 0.0, 0.0), 0.0, 0.0);
     assert_int_equal(waitpid(pid, NULL, 0), pid);
     can_node_close(&node);
 }
