@@ -51,6 +51,11 @@ def scenario_lines(path):
                 yield words
 
 
+def events(path):
+    """The scenario's "at STEP ACTION..." lines as (step, [words])."""
+    return [(int(w[1]), w[2:]) for w in scenario_lines(path) if len(w) >= 3 and w[0] == "at"]
+
+
 def activation(path):
     for w in scenario_lines(path):
         if len(w) >= 4 and w[0] == "at" and w[2] == "mode" and w[3] in ("fixed", "tracking"):
@@ -86,6 +91,17 @@ def key_values(path):
     return out
 
 
+def crc_ok(can_id, data):
+    """CRC-8/SAE-J1850 (poly 0x1D, init and xorout 0xFF) over the ID's two bytes and data[1..7], as the
+    message table says: frames the injector corrupted, or a third node's garbage, fail it."""
+    crc = 0xFF
+    for byte in [can_id & 0xFF, (can_id >> 8) & 0xFF] + list(data[1:8]):
+        crc ^= byte
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return len(data) == 8 and (crc ^ 0xFF) == data[0]
+
+
 def read_log(dbc, log, h):
     """Decode can.log through the DBC (python-can + canmatrix): WING_SENSE's y2 against history.csv step by
     step (frames checked, worst difference), and the firmware's CTRL_STATUS as (step, wc, f_flutter) at the
@@ -102,22 +118,77 @@ def read_log(dbc, log, h):
     y_hist = {int(s): y for s, y in zip(h["step"], h["y2"])}
     n = worst = 0
     step = last_raw = None
+    cmd = db.frame_by_name("CTRL_CMD")
+    faults = db.frame_by_name("CTRL_FAULTS")
     telemetry = []
+    timeline = {"sense": [], "cmd": [], "status": [], "faults": []}  # (time, ...) for the fault analysis
     for msg in can.CanutilsLogReader(log):
+        if not crc_ok(msg.arbitration_id, msg.data):
+            continue
         if msg.arbitration_id == status.arbitration_id.id and step is not None:
             sig = status.decode(bytes(msg.data))
             telemetry.append((step, float(sig["wc"].phys_value), float(sig["f_flutter"].phys_value)))
+            timeline["status"].append((msg.timestamp, int(sig["mode"].raw_value), step))
+        elif msg.arbitration_id == cmd.arbitration_id.id:
+            sig = cmd.decode(bytes(msg.data))
+            timeline["cmd"].append((msg.timestamp, int(sig["mode"].raw_value), float(sig["V"].phys_value), step))
+        elif msg.arbitration_id == faults.arbitration_id.id:
+            counts = {k: int(v.raw_value) for k, v in faults.decode(bytes(msg.data)).items()}
+            timeline["faults"].append((msg.timestamp, step, counts))
         if msg.arbitration_id != sense.arbitration_id.id:
             continue
         sig = sense.decode(bytes(msg.data))
         raw = int(sig["step"].raw_value)
-        # the counter wraps at 4096: follow its advance through the log
+        # the counter wraps at 4096: follow its advance through the log (a duplicate advances by 0)
         step = raw if step is None else step + (raw - last_raw) % 4096
         last_raw = raw
+        timeline["sense"].append((msg.timestamp, step))
         if step in y_hist:
             n += 1
             worst = max(worst, abs(float(sig["y2"].phys_value) - y_hist[step]))
-    return n, worst, telemetry
+    return n, worst, telemetry, timeline
+
+
+def faults(h, ev, on, timeline, fields, bars):
+    """The fault scenario: suppression under each sensor-frame loss, FAILSAFE's timing when the input is cut,
+    re-arming after it and after the firmware's restart, and every fault counted."""
+    y = h["y2"]
+    lco = ac_rms(y, on - WINDOW, on)
+    for i, (step, words) in enumerate(ev):
+        if words[0] == "netem" and "loss" in words and words[words.index("loss") + 1] != "100%":
+            pct = words[words.index("loss") + 1]
+            end = ev[i + 1][0] if i + 1 < len(ev) else len(y)
+            ratio = lco / ac_rms(y, step + 100, end)
+            fields.append((f"suppression_ratio_loss_{pct.rstrip('%')}pct", f"{ratio:.2f}"))
+            if pct == "5%":
+                bars.append(("suppression_ratio >= 3 with 5 % of the sensor frames lost", ratio >= 3.0))
+    cut = next((st for st, w in ev if w[0] == "netem" and "100%" in w), None)
+    if cut is not None:
+        sense = timeline["sense"]
+        # the last sensor frame before the cut's gap, then the firmware's FAILSAFE and V = 0
+        t_cut = next((t0 for (t0, s0), (t1, _) in zip(sense, sense[1:]) if s0 >= cut - 50 and t1 - t0 > 0.05), None)
+        if t_cut is None:
+            bars.append(("the sensor stream was cut", False))
+        else:
+            t_fs = min([t for t, mode, _ in timeline["status"] + [(c[0], c[1], c[3]) for c in timeline["cmd"]]
+                        if t > t_cut and mode == 3], default=math.inf)
+            t_zero = min([t for t, mode, v, _ in timeline["cmd"] if t > t_cut and mode == 3 and v == 0.0],
+                         default=math.inf)
+            fields += [("failsafe_after_ms", f"{1e3 * (t_fs - t_cut):.0f}"), ("v_zero_after_ms", f"{1e3 * (t_zero - t_cut):.0f}")]
+            bars.append(("FAILSAFE within 100 ms of the input cut", t_fs - t_cut <= 0.1))
+            bars.append(("V at 0 within 300 ms of the input cut", t_zero - t_cut <= 0.3))
+    rearm = [st for st, w in ev if w[:2] == ["mode", "tracking"]][1:]
+    for k, at in enumerate(rearm):
+        back = any(mode == 2 and st is not None and st > at for _, mode, _, st in timeline["cmd"])
+        bars.append((f"TRACKING again after the CTRL_MODE at step {at}", back))
+    kill = next((st for st, w in ev if w[0] == "fw-kill"), None)
+    before = [c for _, st, c in timeline["faults"] if kill is None or (st is not None and st < kill)]
+    if before:
+        c = before[-1]
+        for key in ("crc_errors", "seq_errors", "stale_events", "format_errors"):
+            fields.append((f"fw_{key}", c[key]))
+        bars.append(("the firmware counted the corrupted, lost and stale frames (CTRL_FAULTS)",
+                     c["crc_errors"] > 0 and c["seq_errors"] > 0 and c["stale_events"] >= 1))
 
 
 def spectra(root, out, on, n):
@@ -153,7 +224,7 @@ def spectra(root, out, on, n):
     return peaks
 
 
-def plot(out, h, ref, on, telemetry):
+def plot(out, h, ref, on, telemetry, marks=()):
     """OUT/hil.png: mode 2 over CAN and with the reference (Figs. 5a/6a), V, and the frequencies (Fig. 5b):
     mode 2's from its upward crossings, the firmware's tracked flutter frequency and its wc / pi."""
     with open(os.path.join(out, "telemetry.csv"), "w") as f:
@@ -169,6 +240,8 @@ def plot(out, h, ref, on, telemetry):
         "set xlabel 'step'",
         "set ylabel 'y2 (tip twist, rad)'",
         f"set arrow from {on}, graph 0 to {on}, graph 1 nohead dt 2" if on else "",
+        *[f"set arrow from {st}, graph 0 to {st}, graph 1 nohead dt 3 lc 'gray'; "
+          f"set label '{text}' at {st}, graph 0.97 rotate by 90 right font ',8' tc 'gray'" for st, text in marks],
         f"plot '{out}/history.csv' using 1:4 with lines title 'firmware over CAN'"
         + (f", '{out}/reference/history.csv' using 1:4 with lines title 'reference controller'" if ref else ""),
         "set ylabel 'V [V]'",
@@ -203,16 +276,19 @@ def main():
     fields = [("scenario", name), ("steps", len(h["y2"]) - 1)]
     bars = []
 
-    n_dec, y_err, telemetry = read_log(os.path.join(root, "common", "satflutter.dbc"), os.path.join(out, "can.log"), h)
+    n_dec, y_err, telemetry, timeline = read_log(os.path.join(root, "common", "satflutter.dbc"), os.path.join(out, "can.log"), h)
     fields.append(("log_frames_checked", n_dec))
     fields.append(("log_y2_max_error", f"{y_err:.1e}"))
+    injected = any(w[0] == "netem" for _, w in events(scenario))  # the frames it drops are in no log
     bars.append(("can.log decodes through the DBC and matches history.csv (the field rounds to 1 urad, the wire to 4: 2.5 urad)",
-                 n_dec >= 0.99 * (len(h["y2"]) - 1) and y_err <= 2.5e-6 + 1e-9))
+                 (injected or n_dec >= 0.99 * (len(h["y2"]) - 1)) and y_err <= 2.5e-6 + 1e-9))
 
     if on is None:
         lco = ac_rms(h["y2"], len(h["y2"]) - WINDOW, len(h["y2"]))
         amps, _, _ = envelope(h["y2"], h["t_s"], len(h["y2"]) - 2000, len(h["y2"]))
         fields += [("lco_rms", f"{lco:.4f}"), ("lco_amplitude", f"{max(amps) if amps else math.nan:.4f}")]
+    elif any(w[0] in ("netem", "fw-kill") for _, w in events(scenario)):
+        faults(h, events(scenario), on, timeline, fields, bars)
     elif mode == "fixed":
         amps, depth, period = envelope(h["y2"], h["t_s"], on, len(h["y2"]))
         fields += [("modulation_depth", f"{depth:.2f}"), ("beating_period_s", f"{period:.2f}")]
@@ -245,7 +321,8 @@ def main():
               "rtt_p99_us", "realtime_factor", "fw_starts"):
         if k in can_kv:
             fields.append((k, can_kv[k]))
-    if not plot(out, h, ref is not None, on, telemetry):
+    marks = [(st, " ".join(w).replace("'", "")) for st, w in events(scenario) if w[0] != "mode"]
+    if not plot(out, h, ref is not None, on, telemetry, marks):
         print("evaluate: gnuplot failed: no hil.png")
     ok = all(b for _, b in bars)
     for text, b in bars:

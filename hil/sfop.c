@@ -12,12 +12,15 @@
  *       WING_SENSE and CTRL_CMD only every Nth (27: ~10 a second at the
  *       wing's 3.7 ms step).  A frame that fails its checks is shown with
  *       the reason.
- *   sfop scenario --can IFACE FILE --log CAN_LOG
+ *   sfop scenario --can IFACE FILE --log CAN_LOG [--dt-us DT]
  *       The harness's operator and logger: every frame on the bus, ours
  *       included, to CAN_LOG in candump -l format with the kernel's receive
- *       time; the scenario's "at STEP mode ..." lines sent when WING_SENSE
+ *       time; the scenario's "at STEP mode ..." lines sent when the plant
  *       reaches STEP; its other "at STEP ..." lines printed to stdout as
  *       "event STEP ACTION..." for the harness to carry out (hil/loop).
+ *       The step is WING_SENSE's, or with --dt-us the simulated time of
+ *       PLANT_HB over DT when that is further on: a scenario that cuts the
+ *       sensor frames must still reach the step that restores them.
  *       Ends when the plant says STOPPING, or on SIGINT/SIGTERM.
  *
  * Exit 0; 1 the bus or a file cannot be used, or `send` saw no reply; 2 usage.
@@ -58,7 +61,7 @@ static int usage(const char *why)
     fprintf(stderr,
             "sfop: %s\nusage: sfop send --can IFACE off|fixed|tracking [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]\n"
             "       sfop monitor --can IFACE [--seconds S] [--every N]\n"
-            "       sfop scenario --can IFACE FILE --log CAN_LOG\n",
+            "       sfop scenario --can IFACE FILE --log CAN_LOG [--dt-us DT]\n",
             why);
     return 2;
 }
@@ -398,9 +401,15 @@ static int load_actions(const char *path, action_t *actions, int max)
 static int cmd_scenario(int argc, char **argv)
 {
     const char *iface = NULL, *file = NULL, *log_path = NULL;
+    long dt_us = 0;
     for (int i = 0; i < argc; i++) {
         if (strcmp(argv[i], "--can") == 0 && i + 1 < argc) {
             iface = argv[++i];
+        } else if (strcmp(argv[i], "--dt-us") == 0 && i + 1 < argc) {
+            dt_us = atol(argv[++i]);
+            if (dt_us < 1) {
+                return usage("--dt-us takes the plant's step in microseconds");
+            }
         } else if (strcmp(argv[i], "--log") == 0 && i + 1 < argc) {
             log_path = argv[++i];
         } else if (file == NULL && argv[i][0] != '-') {
@@ -431,7 +440,7 @@ static int cmd_scenario(int argc, char **argv)
     fflush(stdout);
     int next = 0, rc = 0;
     uint8_t alive = 0;
-    long step = 0, last_raw = -1;
+    long step = 0, sensed_step = 0, last_raw = -1; /* step: the further of WING_SENSE's and PLANT_HB's */
     unsigned long frames = 0;
     while (!g_stop) {
         sf_frame_t frame;
@@ -457,14 +466,18 @@ static int cmd_scenario(int argc, char **argv)
             sf_wing_sense_t sense;
             if (sf_wing_sense_unpack(&frame, &any, &sense) == SF_OK) {
                 /* the step counter wraps at 4096: count its advance */
-                step += (last_raw < 0) ? sense.step : (sense.step - last_raw + SFOP_STEP_MODULO) % SFOP_STEP_MODULO;
+                sensed_step += (last_raw < 0) ? sense.step
+                                              : (sense.step - last_raw + SFOP_STEP_MODULO) % SFOP_STEP_MODULO;
                 last_raw = sense.step;
+                step = (sensed_step > step) ? sensed_step : step;
             }
         } else if (frame.id == SF_ID_PLANT_HB) {
             sf_plant_hb_t hb;
             if (sf_plant_hb_unpack(&frame, &any, &hb) == SF_OK && hb.state == SF_NODE_STOPPING) {
                 break;
             }
+            const long hb_step = (dt_us > 0) ? (long)((int64_t)hb.uptime_ms * 1000 / dt_us) : 0;
+            step = (hb_step > step) ? hb_step : step;
         }
         for (; next < n_actions && actions[next].step <= step; next++) {
             if (actions[next].is_mode) {

@@ -125,6 +125,12 @@ static int take_command(can_node_t *node, const sf_frame_t *frame, long step, in
     }
     if (cmd.step != (int32_t)(step % CAN_NODE_STEP_MODULO)) {
         node->stats.late++;
+        if (cmd.mode == SF_MODE_FAILSAFE) {
+            /* the firmware fading V out while its input is gone names the last step it saw:
+             * the actuator follows the fade all the same */
+            node->v = 1e-6 * (double)cmd.v_uv;
+            node->cmd_mode = cmd.mode;
+        }
         return 0;
     }
     node->v = 1e-6 * (double)cmd.v_uv;

@@ -18,7 +18,9 @@
  * A command that does not come in time is counted (missing) and V holds
  * its last value or drops to 0 (on_miss).  A command for an earlier step is
  * late; a repeated alive counter is a duplicate; a wrong CRC, DLC or range
- * is bad: each is counted and ignored.  PLANT_HB goes out every 100 ms of
+ * is bad: each is counted and ignored, except that a late command from
+ * FAILSAFE still sets V (the firmware fades V out naming the last step it
+ * saw, and the actuator must follow the fade).  PLANT_HB goes out every 100 ms of
  * simulated time.
  *
  * Round trip: kernel receive time of CTRL_CMD k minus the time WING_SENSE k

@@ -1,7 +1,7 @@
 /*
  * wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG]
  *             [--controller none|fixed|tracking] [--controller-on STEP]
- *             [--mu-c PER_S] [--k3 PER_RAD] [--wc-fixed RAD_S]
+ *             [--mu-c PER_S] [--k3 PER_RAD] [--wc-fixed RAD_S] [--scheme continuous|firmware]
  *             [--disturb STEP:MODE:AMP]...
  *             [--can IFACE [--lockstep | --realtime] [--cmd-timeout-ms N] [--deadline-us N]
  *              [--on-miss hold|zero]]
@@ -9,7 +9,8 @@
  * The flexible wing in the time domain (aeroelastic.h), from rest and an
  * impulsive start, with the actuator (Eq. 10) driven by the built-in
  * reference controller (refctl.h, gains from [controller]) from step
- * --controller-on (--mu-c, --k3 and --wc-fixed override its gains).  Each step the sample (y2, y2dot) goes to the
+ * --controller-on (--mu-c, --k3 and --wc-fixed override its gains; --scheme
+ * firmware advances it by the firmware's discrete map, refctl.h).  Each step the sample (y2, y2dot) goes to the
  * controller and the V it returns is held over the next step: the seam the
  * firmware will use over CAN.  --disturb adds AMP to modal coordinate MODE
  * (1-based; m or rad, the modes' scaling) before step STEP.
@@ -45,7 +46,8 @@
 
 static const char usage[] =
     "usage: wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking]\n"
-    "                   [--controller-on STEP] [--mu-c X] [--k3 X] [--wc-fixed X] [--disturb STEP:MODE:AMP]... [--plot]\n"
+    "                   [--controller-on STEP] [--mu-c X] [--k3 X] [--wc-fixed X] [--scheme continuous|firmware]\n"
+    "                   [--disturb STEP:MODE:AMP]... [--plot]\n"
     "                   [--can IFACE [--lockstep|--realtime] [--cmd-timeout-ms N] [--deadline-us N] [--on-miss hold|zero]]\n";
 
 #define RUN_MAX_DISTURBANCES 16
@@ -214,7 +216,7 @@ int cmd_run(int argc, char **argv)
     double speed = -1.0, alpha = 0.0;
     long steps = -1, controller_on = 0;
     int have_alpha = 0, want_plot = 0;
-    const char *can_iface = NULL, *on_miss = "hold";
+    const char *can_iface = NULL, *on_miss = "hold", *scheme = "continuous";
     int lockstep = 0, realtime = 0, have_deadline = 0;
     long cmd_timeout_ms = 100, deadline_us = 0;
     double gain_mu_c = 0.0, gain_k3 = 0.0, gain_wc = 0.0;
@@ -230,6 +232,7 @@ int cmd_run(int argc, char **argv)
         {"--mu-c", CLI_DOUBLE, &gain_mu_c, &have_mu_c},
         {"--k3", CLI_DOUBLE, &gain_k3, &have_k3},
         {"--wc-fixed", CLI_DOUBLE, &gain_wc, &have_wc},
+        {"--scheme", CLI_STRING, &scheme, NULL},
         {"--can", CLI_STRING, &can_iface, NULL},
         {"--lockstep", CLI_FLAG, &lockstep, NULL},
         {"--realtime", CLI_FLAG, &realtime, NULL},
@@ -271,6 +274,10 @@ int cmd_run(int argc, char **argv)
                         "--cmd-timeout-ms 1..10000, --deadline-us >= 100, --on-miss hold|zero\n%s", usage);
         return CLI_EXIT_USAGE;
     }
+    if (strcmp(scheme, "continuous") != 0 && strcmp(scheme, "firmware") != 0) {
+        fprintf(stderr, "wingsim run: --scheme continuous|firmware\n%s", usage);
+        return CLI_EXIT_USAGE;
+    }
     if (can_iface == NULL && (lockstep || realtime || have_deadline)) {
         fprintf(stderr, "wingsim run: --lockstep, --realtime and --deadline-us need --can IFACE\n%s", usage);
         return CLI_EXIT_USAGE;
@@ -299,7 +306,8 @@ int cmd_run(int argc, char **argv)
         }
     }
     refctl_t ctl;
-    const refctl_cfg_t ctl_cfg = cli_controller_cfg(&cfg, ae->dt);
+    refctl_cfg_t ctl_cfg = cli_controller_cfg(&cfg, ae->dt);
+    ctl_cfg.firmware_scheme = strcmp(scheme, "firmware") == 0;
     if (refctl_init(&ctl, &ctl_cfg, err, sizeof err) != 0) {
         fprintf(stderr, "wingsim run: %s: [controller] %s\n", config, err);
         ae_destroy(ae);

@@ -41,11 +41,13 @@ void refctl_set_mode(refctl_t *c, refctl_mode_t mode)
     if (mode != REFCTL_OFF && c->mode == REFCTL_OFF) {
         c->v = c->cfg.v0;
         c->vdot = 0.0;
+        c->u = 0.0;
         c->wc = (mode == REFCTL_FIXED) ? c->cfg.wc_fixed : M_PI / (c->period * c->cfg.dt_s);
     }
     if (mode == REFCTL_OFF) {
         c->v = 0.0;
         c->vdot = 0.0;
+        c->u = 0.0;
     }
     c->mode = mode;
 }
@@ -54,6 +56,7 @@ void refctl_set_state(refctl_t *c, double v, double vdot)
 {
     c->v = v;
     c->vdot = vdot;
+    c->u = (c->wc > 0.0) ? vdot / c->wc : 0.0;
 }
 
 double refctl_flutter_hz(const refctl_t *c)
@@ -144,6 +147,18 @@ double refctl_step(refctl_t *c, double y2, double y2dot)
     const double target = (c->mode == REFCTL_FIXED) ? c->cfg.wc_fixed : M_PI / (c->period * c->cfg.dt_s);
     const double slew = c->cfg.wc_rate * c->cfg.dt_s;
     c->wc += fmax(-slew, fmin(slew, target - c->wc));
+    if (c->cfg.firmware_scheme) {
+        const double t = c->cfg.dt_s;
+        const double theta = 2.0 * sin(0.5 * c->wc * t) * (1.0 - 0.25 * c->cfg.mu_c * t);
+        c->u = c->u - theta * c->v + t * (c->cfg.k3 * y2dot - c->cfg.mu_c) * c->u;
+        c->v += theta * c->u;
+        c->vdot = c->u * c->wc;
+        if (fabs(c->v) > c->cfg.v_max) {
+            c->v = copysign(c->cfg.v_max, c->v);
+            c->clamped = true;
+        }
+        return c->v;
+    }
     const double h = c->cfg.dt_s / REFCTL_SUBSTEPS;
     for (int i = 0; i < REFCTL_SUBSTEPS; i++) {
         double s[2] = {c->v, c->vdot}, k[4][2], t[2];

@@ -20,7 +20,13 @@
  * sample (y2, y2dot) of step k in, V for step k+1 out, held over the step.
  * Over the step Eq. (18) is advanced by four RK4 sub-steps with y2dot held
  * (the controller only knows the sample); the clamp acts on V after each
- * and leaves Vdot to the law, as the firmware's does.
+ * and leaves Vdot to the law, as the firmware's does.  Or, with
+ * firmware_scheme, by the firmware's own map of the step (firmware/README.md:
+ * symplectic Euler on (V, u = Vdot/wc) with the coefficient 2 sin(wc T/2)
+ * (1 - mu_c T/4) and the coupling g = T (K3 y2dot - mu_c) taken to first
+ * order), in double precision: the same orbit as the firmware where the
+ * continuous law takes another (hil/README.md: at g ~ 0.2 a step the
+ * paper's law ends its transient on a different orbit of its slow flow).
  * No allocation; constant work a step.
  */
 #ifndef REFCTL_H
@@ -42,12 +48,14 @@ typedef struct {
     double f_min_hz, f_max_hz, f_default_hz; /* the tracker's band and its value before the first estimate */
     double hyst_min;          /* rad: the crossings' re-arm floor, above the signal's noise */
     int hyst_shift;           /* re-arm below -(peak / 2^hyst_shift) */
+    bool firmware_scheme;     /* the firmware's discrete map of a step instead of RK4 on Eq. (18) */
 } refctl_cfg_t;
 
 typedef struct {
     refctl_cfg_t cfg;
     refctl_mode_t mode;
     double v, vdot;           /* the law's state */
+    double u;                 /* firmware_scheme: Vdot / wc, staggered half a step as the firmware's */
     double wc;                /* in use, rad/s (slewed) */
     bool clamped;             /* the last step clamped V */
     /* tracker (samples as the time unit) */
