@@ -59,13 +59,16 @@ firmware: firmware-proto-check firmware-elf-check
 pil: $(DEPS_STAMP) pil-run
 
 
-bench: $(DEPS_STAMP) $(BENCH_UVLM) $(BENCH_COUPLED) $(PIL_ELF)
+bench: $(DEPS_STAMP) $(BENCH_UVLM) $(BENCH_COUPLED) $(PIL_ELF) $(HIL_JITTER)
 	@echo "# plant: vortex-lattice step (2 threads where the machine has them)"
 	@$(BENCH_UVLM) plant/configs/hale.ini
 	@echo "# plant: the coupled step on the paper's wing at 65 m/s (full wake, modes, sub-steps, iterated coupling)"
 	@$(BENCH_COUPLED) plant/configs/hale.ini
 	@$(MAKE) --no-print-directory fw-bench
-	@echo "# loop latency comes with the HIL issue"
+	@echo "# the loop: wake-up lateness of a 3.7 ms sleeper where the HIL runs (the UML guest here), and on the host"
+	@hil/uml-run $(HIL_JITTER)
+	@$(HIL_JITTER)
+	@echo "# the loop's round trips and real-time factor come from the runs: hil/run tracking --realtime (hil/README.md)"
 
 validate: $(DEPS_STAMP) $(VALIDATE)
 	@$(VALIDATE)

@@ -139,6 +139,8 @@ def read_log(dbc, log, h):
             continue
         sig = sense.decode(bytes(msg.data))
         raw = int(sig["step"].raw_value)
+        if (raw - 1 - int(sig["alive"].raw_value)) % 16 != 0:
+            continue  # the plant sends step k with alive k - 1: a garbage frame that passed the CRC by chance
         # the counter wraps at 4096: follow its advance through the log (a duplicate advances by 0)
         step = raw if step is None else step + (raw - last_raw) % 4096
         last_raw = raw

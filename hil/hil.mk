@@ -16,3 +16,11 @@ HIL_SRC += hil/sfop.c
 HIL_ALL += $(SFOP)
 $(SFOP): $(BUILD)/hil/sfop.o $(COMMON_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ -lm
+
+# How late a sleeper wakes (make bench, in the guest): the floor under the real-time plant's figures.
+HIL_JITTER := $(BUILD)/hil-jitter
+HIL_SRC += hil/jitter.c
+HIL_ALL += $(HIL_JITTER)
+$(HIL_JITTER): hil/jitter.c | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -o $@ $<

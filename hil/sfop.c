@@ -42,6 +42,7 @@
 #define SFOP_MAX_ACTIONS 64
 #define SFOP_LINE_MAX 256
 #define SFOP_STEP_MODULO 4096L
+#define SFOP_MAX_ADVANCE 64L /* steps between two sensor frames the loop can lose (netem's 20 %: a few) */
 
 /* The reference wing's gains (plant/configs/hale.ini, firmware/port/fw_config.c). */
 #define SFOP_DEFAULT_WC 15.394 /* rad/s: pi x 4.9 Hz */
@@ -440,7 +441,7 @@ static int cmd_scenario(int argc, char **argv)
     fflush(stdout);
     int next = 0, rc = 0;
     uint8_t alive = 0;
-    long step = 0, sensed_step = 0, last_raw = -1; /* step: the further of WING_SENSE's and PLANT_HB's */
+    long step = 0, sensed_step = 0, last_raw = -1, pending_raw = -1; /* step: the further of WING_SENSE's and PLANT_HB's */
     unsigned long frames = 0;
     while (!g_stop) {
         sf_frame_t frame;
@@ -465,11 +466,22 @@ static int cmd_scenario(int argc, char **argv)
         if (frame.id == SF_ID_WING_SENSE) {
             sf_wing_sense_t sense;
             if (sf_wing_sense_unpack(&frame, &any, &sense) == SF_OK) {
-                /* the step counter wraps at 4096: count its advance */
-                sensed_step += (last_raw < 0) ? sense.step
-                                              : (sense.step - last_raw + SFOP_STEP_MODULO) % SFOP_STEP_MODULO;
-                last_raw = sense.step;
-                step = (sensed_step > step) ? sensed_step : step;
+                /* the step counter wraps at 4096: count its advance.  A jump of more than
+                 * SFOP_MAX_ADVANCE is taken only when the next frame follows it (a third node's
+                 * garbage passes the CRC once in 256 frames and must not move the scenario on) */
+                const long advance = (last_raw < 0) ? sense.step
+                                                    : (sense.step - last_raw + SFOP_STEP_MODULO) % SFOP_STEP_MODULO;
+                const bool follows = pending_raw >= 0 && (sense.step - pending_raw + SFOP_STEP_MODULO) %
+                                                                 SFOP_STEP_MODULO == 1;
+                if (last_raw < 0 || advance <= SFOP_MAX_ADVANCE || follows) {
+                    sensed_step += follows ? (pending_raw - last_raw + SFOP_STEP_MODULO) % SFOP_STEP_MODULO + 1
+                                           : advance;
+                    last_raw = sense.step;
+                    pending_raw = -1;
+                    step = (sensed_step > step) ? sensed_step : step;
+                } else {
+                    pending_raw = sense.step;
+                }
             }
         } else if (frame.id == SF_ID_PLANT_HB) {
             sf_plant_hb_t hb;

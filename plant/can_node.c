@@ -10,6 +10,7 @@
 
 #define CAN_NODE_HB_PERIOD_S 0.1
 #define CAN_NODE_STEP_MODULO 4096L
+#define CAN_NODE_MAX_BEHIND 10 /* periods behind the wall clock before the schedule starts again */
 
 static int64_t mono_us(void)
 {
@@ -93,21 +94,37 @@ static int32_t micro(double x)
     return (int32_t)lrint(fmax(-2e9, fmin(2e9, x * 1e6)));
 }
 
-/* REALTIME: wait for the period of this step to start; a period already gone is a deadline miss. */
+/*
+ * REALTIME: wait for this step's tick, t0 + k dt.  The schedule is absolute: after a stall the
+ * steps run back to back until the plant is on time again (the guest's own timer wakes a sleeper
+ * up to ~10 ms late now and then, hil/README.md), and only a plant more than CAN_NODE_MAX_BEHIND
+ * periods behind starts the schedule again from now (an overrun: it cannot keep up).
+ */
 static void pace(can_node_t *node, long step)
 {
     const int64_t now = mono_us();
+    const int64_t dt_us = llround(node->cfg.dt_s * 1e6);
     if (step <= 1 || node->next_tick_us == 0) {
         node->next_tick_us = now;
         return;
     }
-    node->next_tick_us += (int64_t)llround(node->cfg.dt_s * 1e6);
-    if (now > node->next_tick_us) {
-        node->stats.deadline_misses++;
+    node->next_tick_us += dt_us;
+    if (now - node->next_tick_us > CAN_NODE_MAX_BEHIND * dt_us) {
+        node->stats.overruns++;
         node->next_tick_us = now;
-        return;
+    } else if (now < node->next_tick_us) {
+        sleep_until_us(node->next_tick_us);
     }
-    sleep_until_us(node->next_tick_us);
+}
+
+/* REALTIME: the sensor frame went out `late_us` after its tick; more than a quarter period is a miss. */
+static void note_lateness(can_node_t *node, int64_t late_us)
+{
+    const double late_s = 1e-6 * (double)late_us;
+    node->stats.max_late_s = fmax(node->stats.max_late_s, late_s);
+    if (late_s > 0.25 * node->cfg.dt_s) {
+        node->stats.deadline_misses++;
+    }
 }
 
 /* 1 when `frame` is the command for `step` (V and the mode taken), 0 when it is something else (counted). */
@@ -170,6 +187,9 @@ double can_node_exchange(can_node_t *node, long step, double t_s, double y2, dou
     }
     send_or_count(node, &frame);
     node->stats.sensed++;
+    if (node->cfg.clock == CAN_NODE_REALTIME && step > 1) {
+        note_lateness(node, sent_mono - node->next_tick_us);
+    }
 
     const int64_t wait_us = (node->cfg.clock == CAN_NODE_REALTIME) ? node->cfg.deadline_us
                                                                    : (int64_t)node->cfg.timeout_ms * 1000;

@@ -12,9 +12,10 @@
  *             depend on the machine's speed (tests, `make run`);
  *   REALTIME  step k starts at t0 + k dt on the wall clock; the command
  *             must arrive within deadline_us of the sensor frame (the rest
- *             of the period is the plant's own step).  A step that ends
- *             after its period is a deadline miss; the schedule then
- *             restarts from now rather than bursting to catch up.
+ *             of the period is the plant's own step).  A sensor frame sent
+ *             more than a quarter period after its tick is a deadline miss;
+ *             after a stall the plant catches up, and more than 10 periods
+ *             behind it starts the schedule again (an overrun).
  * A command that does not come in time is counted (missing) and V holds
  * its last value or drops to 0 (on_miss).  A command for an earlier step is
  * late; a repeated alive counter is a duplicate; a wrong CRC, DLC or range
@@ -58,7 +59,9 @@ typedef struct {
     unsigned long saturated;   /* samples outside WING_SENSE's range (sent clamped) */
     unsigned long failsafe;    /* answered steps whose command came from FAILSAFE */
     unsigned long send_errors;
-    unsigned long deadline_misses; /* REALTIME: steps that overran their period */
+    unsigned long deadline_misses; /* REALTIME: sensor frames sent more than dt/4 after their tick */
+    unsigned long overruns;    /* REALTIME: the schedule started again, more than 10 periods behind */
+    double max_late_s;         /* REALTIME: the latest sensor frame, after its tick */
     double wall_s;             /* from the first exchange to the last */
 } can_node_stats_t;
 

@@ -49,6 +49,108 @@ static sf_seq_t any_order(void)
     return seq;
 }
 
+/* A sensor frame or a CTRL_MODE, in log order, waiting for the command that answers it. */
+typedef struct {
+    bool is_mode;
+    sf_wing_sense_t sense;
+    sf_ctrl_mode_t mode;
+} pending_t;
+
+#define REPLAY_QUEUE 64
+
+typedef struct {
+    refctl_t free_run, anchored;
+    double dt;
+    FILE *out;
+    pending_t queue[REPLAY_QUEUE]; /* ring: a command can be logged after the next sensor frame */
+    int head, count;
+    double v_fw[4];                /* the firmware's last four commands, newest first */
+    int usable;                    /* how many of them, in a row, are active, unclamped and consecutive */
+    long compared, modes, worst_line;
+    double worst, worst_free;
+} replay_t;
+
+static void apply_mode(replay_t *r, const sf_ctrl_mode_t *mode)
+{
+    refctl_t *both[2] = {&r->free_run, &r->anchored};
+    for (int i = 0; i < 2; i++) {
+        both[i]->cfg.mu_c = 1e-3 * (double)mode->mu_c_milli_s;
+        both[i]->cfg.k3 = 1e-2 * (double)mode->k3_centi_rad;
+        both[i]->cfg.wc_fixed = 1e-3 * (double)mode->wc_fixed_mrad_s;
+        refctl_set_mode(both[i], (refctl_mode_t)mode->mode);
+    }
+}
+
+/* The oldest entry through both references: V of the anchored one (put where the firmware was when
+ * `anchor`), NAN for a CTRL_MODE. */
+static double advance(replay_t *r, bool anchor, double *v_free)
+{
+    const pending_t *p = &r->queue[r->head];
+    r->head = (r->head + 1) % REPLAY_QUEUE;
+    r->count--;
+    if (p->is_mode) {
+        apply_mode(r, &p->mode);
+        return NAN;
+    }
+    const double y2 = 1e-6 * (double)p->sense.y2_urad, y2dot = 1e-6 * (double)p->sense.y2dot_urad_s;
+    *v_free = refctl_step(&r->free_run, y2, y2dot);
+    if (anchor) {
+        /* Vdot by the third-order backward difference: the second-order one's error, dt^2 V(3) / 3,
+         * is ~ theta g^2 / 3 of V after the step (4e-4 at the coupling g = K3 y2dot T ~ 0.14) */
+        const double *v = r->v_fw;
+        refctl_set_state(&r->anchored, v[0], (11.0 * v[0] - 18.0 * v[1] + 9.0 * v[2] - 2.0 * v[3]) / (6.0 * r->dt));
+    }
+    return refctl_step(&r->anchored, y2, y2dot);
+}
+
+static void enqueue(replay_t *r, const pending_t *p)
+{
+    if (r->count == REPLAY_QUEUE) { /* no command for a long time (the firmware killed): on without one */
+        double v_free;
+        (void)advance(r, false, &v_free);
+        r->usable = 0;
+    }
+    r->queue[(r->head + r->count) % REPLAY_QUEUE] = *p;
+    r->count++;
+}
+
+/* A CTRL_CMD: the entries up to the sensor frame it answers go through, that one is compared. */
+static void take_command(replay_t *r, const sf_ctrl_cmd_t *cmd, long lineno)
+{
+    int k = 0;
+    while (k < r->count && (r->queue[(r->head + k) % REPLAY_QUEUE].is_mode ||
+                            r->queue[(r->head + k) % REPLAY_QUEUE].sense.step != cmd->step)) {
+        k++;
+    }
+    if (k == r->count) {
+        return; /* answers no waiting frame: a duplicate, or a FAILSAFE command naming an old step */
+    }
+    for (; k > 0; k--) { /* a sensor frame without its own command in the log breaks the chain */
+        double v_free;
+        r->usable = r->queue[r->head].is_mode ? r->usable : 0;
+        (void)advance(r, false, &v_free);
+    }
+    const bool active = cmd->mode == SF_MODE_FIXED || cmd->mode == SF_MODE_TRACKING;
+    const bool anchored = r->usable >= 4;
+    double v_free = 0.0;
+    const double v_step = advance(r, anchored, &v_free), v = 1e-6 * (double)cmd->v_uv;
+    if (active && anchored) {
+        const double e = fabs(v - v_step);
+        if (e > r->worst || r->worst_line < 0) {
+            r->worst = e;
+            r->worst_line = lineno;
+        }
+        r->worst_free = fmax(r->worst_free, fabs(v - v_free));
+        r->compared++;
+        if (r->out != NULL) {
+            fprintf(r->out, "%d,%.7f,%.7f,%.7f\n", cmd->step, v, v_step, v_free);
+        }
+    }
+    memmove(r->v_fw + 1, r->v_fw, 3 * sizeof r->v_fw[0]);
+    r->v_fw[0] = v;
+    r->usable = (active && !cmd->clamped) ? r->usable + 1 : 0;
+}
+
 int cmd_replay(int argc, char **argv)
 {
     const char *config = NULL, *log_path = NULL, *out_path = NULL;
@@ -93,14 +195,10 @@ int cmd_replay(int argc, char **argv)
         }
         fprintf(out, "step,v_firmware,v_one_step,v_free_run\n");
     }
-    refctl_t anchored = ctl;
+    replay_t r = {.free_run = ctl, .anchored = ctl, .dt = dt, .out = out, .worst_line = -1};
     char line[256];
-    long lineno = 0, compared = 0, unreadable = 0, modes = 0, worst_line = -1;
-    int32_t sense_step = -1;
-    double v_free = 0.0, v_step = 0.0, worst = 0.0, worst_free = 0.0;
-    double v_fw[4] = {0.0, 0.0, 0.0, 0.0}; /* the firmware's last four commands, newest first */
-    int usable = 0;                   /* how many of them are active and unclamped, in a row */
-    bool anchored_now = false;
+    long lineno = 0, unreadable = 0;
+    sf_seq_t sense_seq = any_order(); /* a repeated sensor frame is dropped, as the firmware drops it */
     while (fgets(line, sizeof line, log) != NULL) {
         lineno++;
         int64_t sec;
@@ -112,65 +210,29 @@ int cmd_replay(int argc, char **argv)
             continue;
         }
         sf_seq_t seq = any_order();
-        sf_wing_sense_t sense;
-        sf_ctrl_mode_t mode;
+        pending_t in = {0};
         sf_ctrl_cmd_t cmd;
-        if (frame.id == SF_ID_WING_SENSE && sf_wing_sense_unpack(&frame, &seq, &sense) == SF_OK) {
-            const double y2 = 1e-6 * (double)sense.y2_urad, y2dot = 1e-6 * (double)sense.y2dot_urad_s;
-            v_free = refctl_step(&ctl, y2, y2dot);
-            anchored_now = usable >= 4;
-            if (anchored_now) {
-                /* Vdot by the third-order backward difference: the second-order one's error, dt^2 V'''/3,
-                 * is ~ theta g^2 / 3 of V after the step (4e-4 at the coupling g = K3 y2dot T ~ 0.14) */
-                const double vdot = (11.0 * v_fw[0] - 18.0 * v_fw[1] + 9.0 * v_fw[2] - 2.0 * v_fw[3]) / (6.0 * dt);
-                refctl_set_state(&anchored, v_fw[0], vdot);
-            }
-            v_step = refctl_step(&anchored, y2, y2dot);
-            sense_step = sense.step;
-        } else if (frame.id == SF_ID_CTRL_MODE && sf_ctrl_mode_unpack(&frame, &seq, &mode) == SF_OK) {
-            refctl_t *both[2] = {&ctl, &anchored};
-            for (int i = 0; i < 2; i++) {
-                both[i]->cfg.mu_c = 1e-3 * (double)mode.mu_c_milli_s;
-                both[i]->cfg.k3 = 1e-2 * (double)mode.k3_centi_rad;
-                both[i]->cfg.wc_fixed = 1e-3 * (double)mode.wc_fixed_mrad_s;
-                refctl_set_mode(both[i], (refctl_mode_t)mode.mode);
-            }
-            modes++;
-        } else if (frame.id == SF_ID_CTRL_CMD && sf_ctrl_cmd_unpack(&frame, &seq, &cmd) == SF_OK &&
-                   cmd.step == sense_step) {
-            sense_step = -1; /* one comparison per sensor frame: a duplicate command is not a second one */
-            const double v = 1e-6 * (double)cmd.v_uv;
-            const bool active = cmd.mode == SF_MODE_FIXED || cmd.mode == SF_MODE_TRACKING;
-            if (active && anchored_now) {
-                const double e = fabs(v - v_step);
-                if (e > worst || worst_line < 0) {
-                    worst = e;
-                    worst_line = lineno;
-                }
-                worst_free = fmax(worst_free, fabs(v - v_free));
-                compared++;
-                if (out != NULL) {
-                    fprintf(out, "%d,%.7f,%.7f,%.7f\n", cmd.step, v, v_step, v_free);
-                }
-            }
-            v_fw[3] = v_fw[2];
-            v_fw[2] = v_fw[1];
-            v_fw[1] = v_fw[0];
-            v_fw[0] = v;
-            usable = (active && !cmd.clamped) ? usable + 1 : 0;
+        if (frame.id == SF_ID_WING_SENSE && sf_wing_sense_unpack(&frame, &sense_seq, &in.sense) == SF_OK) {
+            enqueue(&r, &in);
+        } else if (frame.id == SF_ID_CTRL_MODE && sf_ctrl_mode_unpack(&frame, &seq, &in.mode) == SF_OK) {
+            in.is_mode = true;
+            enqueue(&r, &in);
+            r.modes++;
+        } else if (frame.id == SF_ID_CTRL_CMD && sf_ctrl_cmd_unpack(&frame, &seq, &cmd) == SF_OK) {
+            take_command(&r, &cmd, lineno);
         }
     }
     fclose(log);
     if (out != NULL) {
         fclose(out);
     }
-    if (compared == 0) {
+    if (r.compared == 0) {
         fprintf(stderr, "wingsim replay: %s: no CTRL_CMD answers a WING_SENSE (%ld lines, %ld unreadable)\n",
                 log_path, lineno, unreadable);
         return CLI_EXIT_NUMERIC;
     }
     printf("replay_steps=%ld replay_modes=%ld replay_max_error=%.3e replay_max_error_rel=%.3e replay_worst_line=%ld "
            "replay_free_error_rel=%.3e\n",
-           compared, modes, worst, worst / cfg.ctl_v_max, worst_line, worst_free / cfg.ctl_v_max);
+           r.compared, r.modes, r.worst, r.worst / cfg.ctl_v_max, r.worst_line, r.worst_free / cfg.ctl_v_max);
     return CLI_EXIT_OK;
 }

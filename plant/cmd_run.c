@@ -175,10 +175,11 @@ static void report_can(const can_node_t *node, const char *dir, double simulated
     char text[1024];
     snprintf(text, sizeof text,
              "clock=%s\nsensed=%lu\nanswered=%lu\nmissing=%lu\nlate=%lu\nduplicates=%lu\nbad=%lu\n"
-             "saturated=%lu\nfailsafe_steps=%lu\nsend_errors=%lu\ndeadline_misses=%lu\nwall_s=%.3f\n"
+             "saturated=%lu\nfailsafe_steps=%lu\nsend_errors=%lu\ndeadline_misses=%lu\noverruns=%lu\nmax_late_us=%.0f\nwall_s=%.3f\n"
              "realtime_factor=%.3f\nrtt_median_us=%.0f\nrtt_p99_us=%.0f\nrtt_max_us=%.0f\n",
              node->cfg.clock == CAN_NODE_REALTIME ? "realtime" : "lockstep", s->sensed, s->answered, s->missing,
-             s->late, s->duplicates, s->bad, s->saturated, s->failsafe, s->send_errors, s->deadline_misses, s->wall_s,
+             s->late, s->duplicates, s->bad, s->saturated, s->failsafe, s->send_errors, s->deadline_misses, s->overruns,
+             1e6 * s->max_late_s, s->wall_s,
              factor, can_node_rtt_percentile(node, 50.0), can_node_rtt_percentile(node, 99.0),
              can_node_rtt_percentile(node, 100.0));
     FILE *f = cli_create_in(dir, "plant_can.txt");
@@ -192,9 +193,13 @@ static void report_can(const can_node_t *node, const char *dir, double simulated
             node->cfg.iface, node->cfg.clock == CAN_NODE_REALTIME ? "realtime" : "lockstep", s->answered, s->sensed,
             s->missing, s->late, s->duplicates, s->bad, s->failsafe, can_node_rtt_percentile(node, 50.0),
             can_node_rtt_percentile(node, 99.0), factor);
-    if (node->cfg.clock == CAN_NODE_REALTIME && s->deadline_misses > 0) {
-        fprintf(stderr, "; CANNOT KEEP UP: %lu of %lu steps overran their %.0f us period", s->deadline_misses,
-                s->sensed, node->cfg.dt_s * 1e6);
+    if (node->cfg.clock == CAN_NODE_REALTIME) {
+        fprintf(stderr, "; %lu sensor frames more than a quarter period late (latest %.0f us)", s->deadline_misses,
+                1e6 * s->max_late_s);
+        if (s->overruns > 0 || factor < 0.99) {
+            fprintf(stderr, "; CANNOT KEEP UP: %lu times more than 10 periods behind, %.1f %% slower than real time",
+                    s->overruns, 100.0 * (1.0 - factor));
+        }
     }
     fprintf(stderr, "\n");
 }

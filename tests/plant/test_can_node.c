@@ -2,8 +2,8 @@
  * The plant's CAN node on a real vcan0 (run through hil/uml-run) against a
  * scripted firmware in a child process: the command of each step taken,
  * late, duplicate and corrupted commands counted and ignored, a missing one
- * held or zeroed, the wait bounded, and the real-time clock paced and its
- * overruns counted.
+ * held or zeroed, the wait bounded, and the real-time clock paced: a stall
+ * caught up on an absolute schedule, late frames and overruns counted.
  */
 #include "sf_test.h"
 
@@ -150,9 +150,9 @@ static void test_a_missing_command_zeroes_v_when_asked(void **state)
     can_node_close(&node);
 }
 
-static void test_realtime_paces_steps_and_counts_overruns(void **state)
+/* 20 steps of 5 ms with one long pause after step `pause_at`; the node's stats and the wall time. */
+static double realtime_run(can_node_t *node, int pause_at, useconds_t pause_us)
 {
-    (void)state;
     enum { STEPS = 20 };
     script_t script[STEPS];
     double values[STEPS];
@@ -161,26 +161,47 @@ static void test_realtime_paces_steps_and_counts_overruns(void **state)
         values[k] = 0.01 * k;
     }
     const pid_t pid = start_firmware(script, values, STEPS);
-    can_node_t node;
     const double dt = 0.005;
-    open_node(&node, CAN_NODE_REALTIME, CAN_NODE_MISS_HOLD, dt);
+    open_node(node, CAN_NODE_REALTIME, CAN_NODE_MISS_HOLD, dt);
     const double t0 = seconds();
     for (int k = 0; k < STEPS; k++) {
-        (void)can_node_exchange(&node, k + 1, dt * (k + 1), 0.0, 0.0);
-        if (k == 10) {
-            usleep(12000); /* one step of plant work longer than two periods */
+        (void)can_node_exchange(node, k + 1, dt * (k + 1), 0.0, 0.0);
+        if (k == pause_at) {
+            usleep(pause_us); /* one step of plant work far longer than its period */
         }
     }
     const double wall = seconds() - t0;
     assert_int_equal(waitpid(pid, NULL, 0), pid);
-    print_message("can_node: %d steps of %.0f ms in %.1f ms, %lu deadline misses, %lu answered\n", STEPS, 1e3 * dt,
-                  1e3 * wall, node.stats.deadline_misses, node.stats.answered);
-    assert_true(wall >= (STEPS - 1) * dt * 0.98);  /* paced, not run flat out */
-    /* the long step, and at most one more where the guest's single CPU was busy elsewhere */
-    assert_true(node.stats.deadline_misses >= 1 && node.stats.deadline_misses <= 2);
+    print_message("can_node: %d steps of %.0f ms in %.1f ms: %lu late, %lu overruns, latest %.1f ms, %lu answered\n",
+                  STEPS, 1e3 * dt, 1e3 * wall, node->stats.deadline_misses, node->stats.overruns,
+                  1e3 * node->stats.max_late_s, node->stats.answered);
     /* a command later than the 4 ms deadline counts missing: the guest's scheduler allows two */
-    assert_int_equal(node.stats.answered + node.stats.missing, STEPS);
-    assert_true(node.stats.answered >= STEPS - 2);
+    assert_int_equal(node->stats.answered + node->stats.missing, STEPS);
+    assert_true(node->stats.answered >= STEPS - 2);
+    return wall;
+}
+
+static void test_realtime_keeps_the_wall_clock_and_catches_up(void **state)
+{
+    (void)state;
+    can_node_t node;
+    const double wall = realtime_run(&node, 10, 12000);
+    /* paced, not flat out; the 12 ms pause is caught up (the schedule is absolute): ~20 periods */
+    assert_true(wall >= 19 * 0.005 * 0.98 && wall < 19 * 0.005 + 0.012);
+    /* the frames after the pause went out late, and no more than those (the guest may add one) */
+    assert_true(node.stats.deadline_misses >= 1 && node.stats.deadline_misses <= 4);
+    assert_int_equal(node.stats.overruns, 0);
+    assert_true(node.stats.max_late_s >= 0.006);
+    can_node_close(&node);
+}
+
+static void test_realtime_far_behind_starts_again(void **state)
+{
+    (void)state;
+    can_node_t node;
+    const double wall = realtime_run(&node, 10, 80000); /* 16 periods: past the 10 it may catch up */
+    assert_int_equal(node.stats.overruns, 1);
+    assert_true(wall >= 19 * 0.005 + 0.06); /* the lost time is not made up */
     can_node_close(&node);
 }
 
@@ -190,7 +211,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_each_step_takes_its_own_command_and_counts_the_rest),
         cmocka_unit_test(test_a_missing_command_zeroes_v_when_asked),
-        cmocka_unit_test(test_realtime_paces_steps_and_counts_overruns),
+        cmocka_unit_test(test_realtime_keeps_the_wall_clock_and_catches_up),
+        cmocka_unit_test(test_realtime_far_behind_starts_again),
     };
     return cmocka_run_group_tests_name("plant/can_node", tests, NULL, NULL);
 }
