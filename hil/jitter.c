@@ -27,8 +27,8 @@ static int by_value(const void *a, const void *b)
 
 int main(int argc, char **argv)
 {
-    const long period_us = (argc > 1) ? atol(argv[1]) : 3692;
-    const long n = (argc > 2) ? atol(argv[2]) : 3000;
+    const long period_us = (argc > 1) ? strtol(argv[1], NULL, 10) : 3692;
+    const long n = (argc > 2) ? strtol(argv[2], NULL, 10) : 3000;
     if (period_us < 100 || n < 10 || n > 1000000) {
         fprintf(stderr, "usage: hil-jitter [PERIOD_US >= 100] [N in 10..1e6]\n");
         return 2;
@@ -52,8 +52,9 @@ int main(int argc, char **argv)
         }
     }
     qsort(late, (size_t)n, sizeof *late, by_value);
+    const long mid = n / 2, p99 = (n * 99) / 100;
     printf("wakeup_late_median_us=%.0f wakeup_late_p99_us=%.0f wakeup_late_max_us=%.0f wakeups_late_over_quarter_period=%ld/%ld\n",
-           (double)late[n / 2] / 1e3, (double)late[(n * 99) / 100] / 1e3, (double)late[n - 1] / 1e3, quarter, n);
+           1e-3 * (double)late[mid], 1e-3 * (double)late[p99], 1e-3 * (double)late[n - 1], quarter, n);
     free(late);
     return 0;
 }

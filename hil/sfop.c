@@ -67,6 +67,30 @@ static int usage(const char *why)
     return 2;
 }
 
+/* A whole number in [lo, hi] from text, or -1 (and *out untouched). */
+static int parse_long(const char *text, long lo, long hi, long *out)
+{
+    char *end = NULL;
+    errno = 0;
+    const long v = (text != NULL) ? strtol(text, &end, 0) : 0;
+    if (text == NULL || end == text || *end != '\0' || errno != 0 || v < lo || v > hi) {
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_double(const char *text, double *out)
+{
+    char *end = NULL;
+    const double v = (text != NULL) ? strtod(text, &end) : 0.0;
+    if (text == NULL || end == text || *end != '\0' || !isfinite(v)) {
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
 /* ---- decoding with the DBC's names ------------------------------------------ */
 
 typedef struct {
@@ -178,15 +202,16 @@ static uint8_t next_alive(const char *iface)
     const char *dir = getenv("SFOP_STATE_DIR");
     char path[512];
     snprintf(path, sizeof path, "%s/sfop-%s.alive", (dir != NULL && *dir) ? dir : "/tmp", iface);
-    unsigned last = 15u;
+    long last = 15;
     FILE *f = fopen(path, "r");
     if (f != NULL) {
-        if (fscanf(f, "%u", &last) != 1) {
-            last = 15u;
+        char text[16] = "";
+        if (fgets(text, sizeof text, f) == NULL || parse_long(strtok(text, "\n"), 0, 15, &last) != 0) {
+            last = 15;
         }
         fclose(f);
     }
-    const uint8_t alive = (uint8_t)((last + 1u) % SF_ALIVE_MODULO);
+    const uint8_t alive = (uint8_t)((last + 1) % (long)SF_ALIVE_MODULO);
     f = fopen(path, "w");
     if (f != NULL) {
         fprintf(f, "%u\n", (unsigned)alive);
@@ -207,7 +232,7 @@ static int cmd_send(int argc, char **argv)
     const char *iface = NULL;
     int mode = -1;
     double wc = SFOP_DEFAULT_WC, mu_c = SFOP_DEFAULT_MU_C, k3 = SFOP_DEFAULT_K3;
-    for (int i = 0; i < argc; i++) {
+    for (int i = 0; i < argc && argv[i] != NULL; i++) {
         const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
         double *target = (strcmp(argv[i], "--wc") == 0) ? &wc
                          : (strcmp(argv[i], "--mu-c") == 0) ? &mu_c
@@ -215,9 +240,7 @@ static int cmd_send(int argc, char **argv)
         if (strcmp(argv[i], "--can") == 0 && value != NULL) {
             iface = argv[++i];
         } else if (target != NULL && value != NULL) {
-            char *end;
-            *target = strtod(value, &end);
-            if (end == value || *end != '\0') {
+            if (parse_double(value, target) != 0) {
                 return usage("a gain is not a number");
             }
             i++;
@@ -277,9 +300,13 @@ static int cmd_monitor(int argc, char **argv)
         if (strcmp(argv[i], "--can") == 0) {
             iface = argv[i + 1];
         } else if (strcmp(argv[i], "--seconds") == 0) {
-            seconds = atof(argv[i + 1]);
+            if (parse_double(argv[i + 1], &seconds) != 0) {
+                return usage("--seconds takes a number");
+            }
         } else if (strcmp(argv[i], "--every") == 0) {
-            every = atol(argv[i + 1]);
+            if (parse_long(argv[i + 1], 1, 1000000, &every) != 0) {
+                return usage("--every takes a whole number from 1");
+            }
         } else {
             return usage("unknown option");
         }
@@ -372,16 +399,20 @@ static int load_actions(const char *path, action_t *actions, int max)
             *hash = '\0';
         }
         line[strcspn(line, "\r\n")] = '\0';
-        long step = 0;
-        int used = 0;
-        if (sscanf(line, " at %ld %n", &step, &used) != 1 || used == 0) {
-            continue; /* the plant's and the harness's lines */
-        }
-        action_t *a = &actions[n];
-        char *what = line + used;
+        char *what = line;
         while (*what == ' ' || *what == '\t') {
             what++;
         }
+        if (strncmp(what, "at ", 3) != 0 && strncmp(what, "at\t", 3) != 0) {
+            continue; /* the plant's and the harness's lines */
+        }
+        char *end = NULL;
+        const long step = strtol(what + 3, &end, 10);
+        what = end;
+        while (*what == ' ' || *what == '\t') {
+            what++;
+        }
+        action_t *a = &actions[(n < max) ? n : max - 1]; /* a line past the last is reported, not kept */
         snprintf(a->text, sizeof a->text, "%s", what);
         a->step = step;
         a->is_mode = (strncmp(what, "mode ", 5) == 0);
@@ -407,8 +438,7 @@ static int cmd_scenario(int argc, char **argv)
         if (strcmp(argv[i], "--can") == 0 && i + 1 < argc) {
             iface = argv[++i];
         } else if (strcmp(argv[i], "--dt-us") == 0 && i + 1 < argc) {
-            dt_us = atol(argv[++i]);
-            if (dt_us < 1) {
+            if (parse_long(argv[++i], 1, 10000000, &dt_us) != 0) {
                 return usage("--dt-us takes the plant's step in microseconds");
             }
         } else if (strcmp(argv[i], "--log") == 0 && i + 1 < argc) {
