@@ -50,7 +50,7 @@ run: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL)
 	@hil/run disturbed
 
 # Every scenario of hil/scenarios, one after the other; each ends with its verdict line.
-HIL_SCENARIOS := uncontrolled fixed tracking disturbed
+HIL_SCENARIOS := uncontrolled fixed tracking disturbed faults tracking-rt
 hil: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL)
 	@rc=0; for s in $(HIL_SCENARIOS); do hil/run $$s || rc=1; done; exit $$rc
 
