@@ -151,7 +151,7 @@ def read_log(dbc, log, h):
     return n, worst, telemetry, timeline
 
 
-def faults(h, ev, on, timeline, fields, bars):
+def faults(h, ev, on, timeline, fields, bars, realtime):
     """The fault scenario: suppression under each sensor-frame loss, FAILSAFE's timing when the input is cut,
     re-arming after it and after the firmware's restart, and every fault counted."""
     y = h["y2"]
@@ -177,8 +177,11 @@ def faults(h, ev, on, timeline, fields, bars):
             t_zero = min([t for t, mode, v, _ in timeline["cmd"] if t > t_cut and mode == 3 and v == 0.0],
                          default=math.inf)
             fields += [("failsafe_after_ms", f"{1e3 * (t_fs - t_cut):.0f}"), ("v_zero_after_ms", f"{1e3 * (t_zero - t_cut):.0f}")]
-            bars.append(("FAILSAFE within 100 ms of the input cut", t_fs - t_cut <= 0.1))
-            bars.append(("V at 0 within 300 ms of the input cut", t_zero - t_cut <= 0.3))
+            if realtime:
+                bars.append(("FAILSAFE within 100 ms of the input cut", t_fs - t_cut <= 0.1))
+                bars.append(("V at 0 within 300 ms of the input cut", t_zero - t_cut <= 0.3))
+            else:  # in lockstep the firmware's input timeout is widened to 0.94 s (hil/loop): no timing bar
+                bars.append(("FAILSAFE and V at 0 after the input cut", t_fs < math.inf and t_zero < math.inf))
     rearm = [st for st, w in ev if w[:2] == ["mode", "tracking"]][1:]
     for k, at in enumerate(rearm):
         back = any(mode == 2 and st is not None and st > at for _, mode, _, st in timeline["cmd"])
@@ -290,7 +293,8 @@ def main():
         amps, _, _ = envelope(h["y2"], h["t_s"], len(h["y2"]) - 2000, len(h["y2"]))
         fields += [("lco_rms", f"{lco:.4f}"), ("lco_amplitude", f"{max(amps) if amps else math.nan:.4f}")]
     elif any(w[0] in ("netem", "fw-kill") for _, w in events(scenario)):
-        faults(h, events(scenario), on, timeline, fields, bars)
+        realtime = any(w[:2] == ["clock", "realtime"] for w in scenario_lines(scenario))
+        faults(h, events(scenario), on, timeline, fields, bars, realtime)
     elif mode == "fixed":
         amps, depth, period = envelope(h["y2"], h["t_s"], on, len(h["y2"]))
         fields += [("modulation_depth", f"{depth:.2f}"), ("beating_period_s", f"{period:.2f}")]

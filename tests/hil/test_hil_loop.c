@@ -14,10 +14,11 @@
  *     steps after activation), within 20 % of the plant's reference
  *     controller running the firmware's discrete map (measured: 5.21 and 5.21;
  *     the continuous law takes another orbit, hil/README.md).
- * And the fault scenario, short (tests/hil/scenarios/short-faults: 2000 steps of
- * hale_rt.ini in real time): 5 % loss still suppressed 3x, FAILSAFE within
- * 100 ms of the input cut and V at 0 within 300 ms, re-armed after the cut
- * and after the firmware's restart, every fault counted, hil/run's every bar.
+ * The fault scenario is not here: in real time on a busy machine the
+ * harness's own tc and cangen processes fell up to 1.8 s behind the plant and
+ * made a short version flaky (1 failure in 8), and in lockstep the slow plant
+ * turns the same faults into others (the garbage outnumbers the sensor
+ * frames and trips the error streak).  It runs in make hil (hil/README.md).
  */
 #include "sf_test.h"
 
@@ -84,13 +85,6 @@ static int setup_tracking(void **state)
     return (run("SF_HIL_CONFIG=" OUT "/coarse.ini", "tests/hil/scenarios/short-tracking", "run") < 0) ? -1 : 0;
 }
 
-/* The faults run must pass every one of its bars: hil/run exits 0. */
-static int setup_faults(void **state)
-{
-    (void)state;
-    return (run("", "tests/hil/scenarios/short-faults", "faults") != 0) ? -1 : 0;
-}
-
 static void test_every_sensor_frame_got_its_command(void **state)
 {
     (void)state;
@@ -122,20 +116,6 @@ static void test_the_flutter_is_suppressed_as_by_the_reference(void **state)
     assert_true(fabs(field("ratio_vs_reference")) <= 0.2);
 }
 
-static void test_faults_are_survived_and_counted(void **state)
-{
-    (void)state;
-    assert_true(field("suppression_ratio_loss_5pct") >= 3.0);
-    assert_true(field("failsafe_after_ms") <= 100.0);
-    assert_true(field("v_zero_after_ms") <= 300.0);
-    assert_true(field("fw_crc_errors") > 0.0);
-    assert_true(field("fw_seq_errors") > 0.0);
-    assert_true(field("fw_stale_events") >= 1.0);
-    assert_true(field("fw_starts") == 2.0);
-    assert_true(field("missing") > 0.0); /* the plant counted what the cut and the kill cost it */
-    assert_non_null(strstr(g_verdict, " pass=yes"));
-}
-
 int main(void)
 {
     const struct CMUnitTest tracking[] = {
@@ -144,9 +124,5 @@ int main(void)
         cmocka_unit_test(test_the_firmware_follows_the_reference_law),
         cmocka_unit_test(test_the_flutter_is_suppressed_as_by_the_reference),
     };
-    const struct CMUnitTest faults[] = {
-        cmocka_unit_test(test_faults_are_survived_and_counted),
-    };
-    return cmocka_run_group_tests_name("hil/loop tracking", tracking, setup_tracking, NULL) |
-           cmocka_run_group_tests_name("hil/loop faults", faults, setup_faults, NULL);
+    return cmocka_run_group_tests_name("hil/loop", tracking, setup_tracking, NULL);
 }
