@@ -75,7 +75,6 @@ int can_node_open(can_node_t *node, const can_node_cfg_t *cfg, char *err, size_t
         can_node_close(node);
         return -1;
     }
-    node->cmd_mode = -1;
     return 0;
 }
 
@@ -140,18 +139,16 @@ static int take_command(can_node_t *node, const sf_frame_t *frame, long step, in
         node->stats.bad++;
         return 0;
     }
-    if (cmd.step != (int32_t)(step % CAN_NODE_STEP_MODULO)) {
+    const bool for_this_step = cmd.step == (int32_t)(step % CAN_NODE_STEP_MODULO);
+    /* the firmware fading V out while its input is gone names the last step it saw: the actuator
+     * follows the fade all the same */
+    if (for_this_step || cmd.mode == SF_MODE_FAILSAFE) {
+        node->v = 1e-6 * (double)cmd.v_uv;
+    }
+    if (!for_this_step) {
         node->stats.late++;
-        if (cmd.mode == SF_MODE_FAILSAFE) {
-            /* the firmware fading V out while its input is gone names the last step it saw:
-             * the actuator follows the fade all the same */
-            node->v = 1e-6 * (double)cmd.v_uv;
-            node->cmd_mode = cmd.mode;
-        }
         return 0;
     }
-    node->v = 1e-6 * (double)cmd.v_uv;
-    node->cmd_mode = cmd.mode;
     if (cmd.mode == SF_MODE_FAILSAFE) {
         node->stats.failsafe++;
     }

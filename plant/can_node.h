@@ -72,7 +72,6 @@ typedef struct {
     sf_seq_t cmd_seq;
     uint8_t alive_sense, alive_hb;
     double v;                  /* the V in force */
-    int cmd_mode;              /* CTRL_CMD.mode of the last command taken, -1 before one */
     double next_hb_s, last_t_s;
     int64_t t0_us, next_tick_us; /* REALTIME schedule, CLOCK_MONOTONIC */
     int64_t first_us, last_us;

@@ -172,6 +172,7 @@ static void report_can(const can_node_t *node, const char *dir, double simulated
 {
     const can_node_stats_t *s = &node->stats;
     const double factor = (s->wall_s > 0.0) ? simulated_s / s->wall_s : 0.0;
+    const double rtt_median = can_node_rtt_percentile(node, 50.0), rtt_p99 = can_node_rtt_percentile(node, 99.0);
     char text[1024];
     snprintf(text, sizeof text,
              "clock=%s\nsensed=%lu\nanswered=%lu\nmissing=%lu\nlate=%lu\nduplicates=%lu\nbad=%lu\n"
@@ -180,8 +181,7 @@ static void report_can(const can_node_t *node, const char *dir, double simulated
              node->cfg.clock == CAN_NODE_REALTIME ? "realtime" : "lockstep", s->sensed, s->answered, s->missing,
              s->late, s->duplicates, s->bad, s->saturated, s->failsafe, s->send_errors, s->deadline_misses, s->overruns,
              1e6 * s->max_late_s, s->wall_s,
-             factor, can_node_rtt_percentile(node, 50.0), can_node_rtt_percentile(node, 99.0),
-             can_node_rtt_percentile(node, 100.0));
+             factor, rtt_median, rtt_p99, can_node_rtt_percentile(node, 100.0));
     FILE *f = cli_create_in(dir, "plant_can.txt");
     if (f != NULL) {
         fputs(text, f);
@@ -191,8 +191,7 @@ static void report_can(const can_node_t *node, const char *dir, double simulated
             "wingsim run: on %s (%s): %lu commands of %lu steps, %lu missing, %lu late, %lu duplicate, %lu bad, "
             "%lu from FAILSAFE; round trip median %.0f us, 99th %.0f us; real-time factor %.3f",
             node->cfg.iface, node->cfg.clock == CAN_NODE_REALTIME ? "realtime" : "lockstep", s->answered, s->sensed,
-            s->missing, s->late, s->duplicates, s->bad, s->failsafe, can_node_rtt_percentile(node, 50.0),
-            can_node_rtt_percentile(node, 99.0), factor);
+            s->missing, s->late, s->duplicates, s->bad, s->failsafe, rtt_median, rtt_p99, factor);
     if (node->cfg.clock == CAN_NODE_REALTIME) {
         fprintf(stderr, "; %lu sensor frames more than a quarter period late (latest %.0f us)", s->deadline_misses,
                 1e6 * s->max_late_s);
