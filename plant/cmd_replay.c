@@ -171,8 +171,7 @@ int cmd_replay(int argc, char **argv)
     if (cli_load_config(config, &cfg) != CLI_EXIT_OK) {
         return CLI_EXIT_USAGE;
     }
-    /* the plant's step: one chordwise panel of the root chord (uvlm.c) */
-    const double dt = cfg.root_chord_m / (double)cfg.chordwise_panels / speed;
+    const double dt = wing_config_panel_chord(&cfg) / speed; /* the plant's step */
     refctl_t ctl;
     char err[512];
     const refctl_cfg_t ctl_cfg = cli_controller_cfg(&cfg, dt);

@@ -195,7 +195,7 @@ int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_
     u->symmetric = cfg->symmetric;
     u->induced_drag = true;
     u->rho = cfg->rho;
-    u->panel_chord = cfg->root_chord_m / (double)u->nc;
+    u->panel_chord = wing_config_panel_chord(cfg);
     u->ref_area = (u->symmetric ? 2.0 : 1.0) * 0.5 * (cfg->root_chord_m + cfg->tip_chord_m) * cfg->semi_span_m;
     u->wake_rows_max = wake_rows_max;
     const size_t nodes = (u->nc + 1) * (u->ns + 1), n = u->n;

@@ -406,6 +406,11 @@ int wing_config_load(const char *path, wing_config_t *cfg, char *err, size_t err
     return p.failed ? -1 : 0;
 }
 
+double wing_config_panel_chord(const wing_config_t *cfg)
+{
+    return cfg->root_chord_m / (double)cfg->chordwise_panels;
+}
+
 wing_section_t wing_config_section(const wing_config_t *cfg, double eta)
 {
     const wing_section_t s = {

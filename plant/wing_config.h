@@ -97,6 +97,9 @@ typedef struct {
 
 wing_section_t wing_config_section(const wing_config_t *cfg, double eta);
 
+/* One chordwise panel of the root chord [m]: the wake panel, so the time step is this over the speed. */
+double wing_config_panel_chord(const wing_config_t *cfg);
+
 /*
  * A point of the section at chord fraction xi (0 LE .. 1 TE) lifted by dz_m
  * normal to the chord (camber), rotated by the twist about the quarter

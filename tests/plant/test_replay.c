@@ -33,7 +33,7 @@ static void write_log(const char *path, fault_t fault)
 {
     wing_config_t cfg;
     assert_int_equal(cli_load_config(CONFIG, &cfg), CLI_EXIT_OK);
-    const double dt = cfg.root_chord_m / (double)cfg.chordwise_panels / 65.0;
+    const double dt = wing_config_panel_chord(&cfg) / 65.0;
     refctl_cfg_t rc = cli_controller_cfg(&cfg, dt);
     rc.mu_c = 3.0;
     rc.k3 = 2.0;
