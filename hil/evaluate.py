@@ -276,6 +276,7 @@ def main():
     ref_path = os.path.join(out, "reference", "history.csv")
     ref = read_history(ref_path) if os.path.exists(ref_path) else None
     on, mode = activation(scenario)
+    ev = events(scenario)
     can_kv = key_values(os.path.join(out, "plant_can.txt"))
     rep = key_values(os.path.join(out, "replay.txt"))
     fields = [("scenario", name), ("steps", len(h["y2"]) - 1)]
@@ -284,7 +285,7 @@ def main():
     n_dec, y_err, telemetry, timeline = read_log(os.path.join(root, "common", "satflutter.dbc"), os.path.join(out, "can.log"), h)
     fields.append(("log_frames_checked", n_dec))
     fields.append(("log_y2_max_error", f"{y_err:.1e}"))
-    injected = any(w[0] == "netem" for _, w in events(scenario))  # the frames it drops are in no log
+    injected = any(w[0] == "netem" for _, w in ev)  # the frames it drops are in no log
     bars.append(("can.log decodes through the DBC and matches history.csv (the field rounds to 1 urad, the wire to 4: 2.5 urad)",
                  (injected or n_dec >= 0.99 * (len(h["y2"]) - 1)) and y_err <= 2.5e-6 + 1e-9))
 
@@ -292,9 +293,9 @@ def main():
         lco = ac_rms(h["y2"], len(h["y2"]) - WINDOW, len(h["y2"]))
         amps, _, _ = envelope(h["y2"], h["t_s"], len(h["y2"]) - 2000, len(h["y2"]))
         fields += [("lco_rms", f"{lco:.4f}"), ("lco_amplitude", f"{max(amps) if amps else math.nan:.4f}")]
-    elif any(w[0] in ("netem", "fw-kill") for _, w in events(scenario)):
+    elif any(w[0] in ("netem", "fw-kill") for _, w in ev):
         realtime = any(w[:2] == ["clock", "realtime"] for w in scenario_lines(scenario))
-        faults(h, events(scenario), on, timeline, fields, bars, realtime)
+        faults(h, ev, on, timeline, fields, bars, realtime)
     elif mode == "fixed":
         amps, depth, period = envelope(h["y2"], h["t_s"], on, len(h["y2"]))
         fields += [("modulation_depth", f"{depth:.2f}"), ("beating_period_s", f"{period:.2f}")]
@@ -327,7 +328,7 @@ def main():
               "rtt_p99_us", "realtime_factor", "fw_starts"):
         if k in can_kv:
             fields.append((k, can_kv[k]))
-    marks = [(st, " ".join(w).replace("'", "")) for st, w in events(scenario) if w[0] != "mode"]
+    marks = [(st, " ".join(w).replace("'", "")) for st, w in ev if w[0] != "mode"]
     if not plot(out, h, ref is not None, on, telemetry, marks):
         print("evaluate: gnuplot failed: no hil.png")
     ok = all(b for _, b in bars)
