@@ -50,6 +50,8 @@
       "Controller telemetry: tracked flutter frequency, controller frequency, mode")          \
     X(CTRL_FAULTS, ctrl_faults, 0x201u, "FW", "OPERATOR", 100u,                               \
       "Firmware rejection and fault counters (free-running, wrap at their width)")           \
+    X(FW_PERF, fw_perf, 0x202u, "FW", "OPERATOR", 100u,                                       \
+      "Firmware load since the last report: control-step cost, longest loop turn, link losses") \
     X(PLANT_HB, plant_hb, 0x700u, "PLANT", "FW", 100u, "Plant heartbeat")                      \
     X(FW_HB, fw_hb, 0x701u, "FW", "PLANT", 100u, "Firmware heartbeat")
 
@@ -101,6 +103,23 @@
     S(T, rejected_cmds, rejected_cmds, 40, 8, 0, 1, 0, "", 0, 255, "CTRL_MODE frames rejected (bounds, range)")   \
     S(T, format_errors, format_errors, 48, 8, 0, 1, 0, "", 0, 255, "WING_SENSE rejected for DLC or range")       \
     S(T, clamp_steps, clamp_steps, 56, 8, 0, 1, 0, "", 0, 255, "Steps with V clamped to V_max")
+
+/*
+ * FW_PERF: measured on the target.  A cycle is one tick of the port's cycle
+ * counter (fw_port_cycles: the core clock on a board, so under QEMU's
+ * -icount shift=0 a tick of its 168 MHz STM32F405 is 1e9 / 168e6 = 5.95
+ * instructions; nanoseconds on Linux).  The control step is the handling of
+ * one WING_SENSE (decode, track, integrate, encode).  The loop turn is the
+ * time between two watchdog feeds (fw_port_loop_alive); the watchdog
+ * resets at 100 ms.  link_losses counts what the transport lost or found
+ * corrupted (overruns, full queues, malformed serial lines), free-running.
+ */
+#define SF_SIGNALS_FW_PERF(S, T)                                                                   \
+    S(T, step_cycles_max, step_cycles_max, 16, 16, 0, 1, 0, "", 0, 65535, "Longest control step, cycles")  \
+    S(T, step_cycles_mean, step_cycles_mean, 32, 16, 0, 1, 0, "", 0, 65535, "Mean control step, cycles")   \
+    S(T, loop_max_us, loop_max, 48, 8, 0, 100, -6, "s", 0, 25500,                                        \
+      "Longest main-loop turn (25.5 ms reads past a quarter of the watchdog)")                  \
+    S(T, link_losses, link_losses, 56, 8, 0, 1, 0, "", 0, 255, "Transport losses and corrupted lines")
 
 #define SF_SIGNALS_PLANT_HB(S, T)                                                                  \
     S(T, state, state, 12, 4, 0, 1, 0, "", 0, 3, "0 INIT, 1 RUNNING, 2 STOPPING, 3 FAULT")                \

@@ -38,35 +38,51 @@ $(BUILD)/arm/%.o: %.c | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(CPPFLAGS) $(ARM_CFLAGS) $(DEPFLAGS) -c $< -o $@ -dumpbase $(basename $@)
 
-# ---- build/arm/satctl.elf: the STM32F405 board (port/cortex-m), budgets checked
+# ---- build/arm/satctl.elf (CAN1) and build/arm/satctl-slcan.elf (SLCAN over USART1): the STM32F405 board
+# (port/cortex-m) under either transport, budgets checked
 FW_FLASH_BUDGET := 16384
 FW_RAM_BUDGET   := 1024
 FW_STACK_BUDGET := 512
-ARM_BOARD_SRC := firmware/port/cortex-m/startup_stm32f4.c firmware/port/cortex-m/board_stm32f4.c \
-                 firmware/port/cortex-m/bxcan.c firmware/port/cortex-m/can_queue.c
-ARM_ELF_OBJ := $(ARM_BOARD_SRC:%.c=$(BUILD)/arm/%.o) $(FW_PORT_SRC:%.c=$(BUILD)/arm/%.o) $(COMMON_CORE_SRC:%.c=$(BUILD)/arm/%.o) \
-               $(ARM_FW_CORE_OBJ)
+ARM_BOARD_SRC := firmware/port/cortex-m/startup_stm32f4.c firmware/port/cortex-m/board_stm32f4.c
+ARM_BXCAN_SRC := firmware/port/cortex-m/port_bxcan.c firmware/port/cortex-m/bxcan.c firmware/port/cortex-m/can_queue.c
+ARM_SLCAN_SRC := firmware/port/cortex-m/port_slcan.c firmware/port/cortex-m/usart.c firmware/port/cortex-m/byte_ring.c \
+                 firmware/port/slcan/slcan.c
+ARM_COMMON_OBJ := $(ARM_BOARD_SRC:%.c=$(BUILD)/arm/%.o) $(FW_PORT_SRC:%.c=$(BUILD)/arm/%.o) \
+                  $(COMMON_CORE_SRC:%.c=$(BUILD)/arm/%.o) $(ARM_FW_CORE_OBJ)
+ARM_ELF_OBJ := $(ARM_COMMON_OBJ) $(ARM_BXCAN_SRC:%.c=$(BUILD)/arm/%.o)
+ARM_SLCAN_ELF_OBJ := $(ARM_COMMON_OBJ) $(ARM_SLCAN_SRC:%.c=$(BUILD)/arm/%.o)
 ARM_ELF := $(BUILD)/arm/satctl.elf
+ARM_SLCAN_ELF := $(BUILD)/arm/satctl-slcan.elf
 ARM_LDSCRIPT := firmware/port/cortex-m/stm32f405.ld
 # No heap: malloc and friends are wrapped and no wrapper exists, so any use fails to link.
 ARM_NO_HEAP := -Wl,--wrap=malloc -Wl,--wrap=free -Wl,--wrap=calloc -Wl,--wrap=realloc
-$(BUILD)/arm/firmware/port/cortex-m/%.o: CPPFLAGS += -Ifirmware/port/cortex-m
+ARM_LINK := $(ARM_CC) $(ARM_ARCH) -nostartfiles --specs=nano.specs -Wl,--gc-sections $(ARM_NO_HEAP) -T $(ARM_LDSCRIPT)
+$(BUILD)/arm/firmware/port/cortex-m/%.o: CPPFLAGS += -Ifirmware/port/cortex-m -Ifirmware/port/slcan
 $(BUILD)/arm/firmware/port/%.o: CPPFLAGS += -Ifirmware/port
 
 $(ARM_ELF): $(ARM_ELF_OBJ) $(ARM_LDSCRIPT)
-	$(ARM_CC) $(ARM_ARCH) -nostartfiles --specs=nano.specs -Wl,--gc-sections $(ARM_NO_HEAP) \
-	    -T $(ARM_LDSCRIPT) -Wl,-Map=$(BUILD)/arm/satctl.map -o $@ $(ARM_ELF_OBJ)
+	$(ARM_LINK) -Wl,-Map=$(BUILD)/arm/satctl.map -o $@ $(ARM_ELF_OBJ)
+
+$(ARM_SLCAN_ELF): $(ARM_SLCAN_ELF_OBJ) $(ARM_LDSCRIPT)
+	$(ARM_LINK) -Wl,-Map=$(BUILD)/arm/satctl-slcan.map -o $@ $(ARM_SLCAN_ELF_OBJ)
 
 # The template port must keep compiling: it is the contract's executable form.
 ARM_TEMPLATE_OBJ := $(BUILD)/arm/firmware/port/template/fw_port_template.o
 
-.PHONY: firmware-elf-check
-firmware-elf-check: $(ARM_ELF) $(ARM_TEMPLATE_OBJ)
-	@if $(ARM_NM) $(ARM_ELF) | grep -E ' (__aeabi_(d|f)[a-z0-9]+|__aeabi_[a-z0-9]*2[df]|malloc|_sbrk)$$'; then \
-	    echo "firmware: satctl.elf links floating point or the heap (above)" >&2; exit 1; \
+# Each ELF: no floating point, no heap, and inside the flash, RAM and stack budgets.
+ARM_NO_FLOAT_RE := ' (__aeabi_(d|f)[a-z0-9]+|__aeabi_[a-z0-9]*2[df]|malloc|_sbrk)$$'
+define ARM_ELF_CHECK
+	@if $(ARM_NM) $(1) | grep -E $(ARM_NO_FLOAT_RE); then \
+	    echo "firmware: $(notdir $(1)) links floating point or the heap (above)" >&2; exit 1; \
 	fi
-	@$(PYTHON) firmware/tools/fw_budget.py $(ARM_ELF) $(ARM_SIZE) $(ARM_OBJDUMP) $(FW_FLASH_BUDGET) $(FW_RAM_BUDGET) \
-	    $(FW_STACK_BUDGET) $(ARM_ELF_OBJ:%.o=%.ci)
+	@$(PYTHON) firmware/tools/fw_budget.py $(1) $(ARM_SIZE) $(ARM_OBJDUMP) $(FW_FLASH_BUDGET) $(FW_RAM_BUDGET) \
+	    $(FW_STACK_BUDGET) $(2:%.o=%.ci)
+endef
+
+.PHONY: firmware-elf-check
+firmware-elf-check: $(ARM_ELF) $(ARM_SLCAN_ELF) $(ARM_TEMPLATE_OBJ)
+	$(call ARM_ELF_CHECK,$(ARM_ELF),$(ARM_ELF_OBJ))
+	$(call ARM_ELF_CHECK,$(ARM_SLCAN_ELF),$(ARM_SLCAN_ELF_OBJ))
 
 $(ARM_PROTO_LIB): $(ARM_PROTO_OBJ)
 	rm -f $@

@@ -15,7 +15,7 @@ TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant
                tests/plant/test_aeroelastic tests/plant/test_refctl tests/plant/test_flutter \
                tests/plant/test_replay tests/plant/test_spectrum tests/hil/test_uml_numbers
 TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \
-               tests/firmware/test_board_clock tests/firmware/test_can_queue
+               tests/firmware/test_board_clock tests/firmware/test_can_queue tests/firmware/test_byte_ring tests/firmware/test_slcan
 TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/test_can_node
 # The closed loop through hil/run (which brings up the bus itself): run once, not under the sanitizers,
 # since the binary only starts and judges the harness.
@@ -64,11 +64,18 @@ $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CPPFLAGS += 
 # Test code may use the whole C library and doubles freely.
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CFLAGS += -D_GNU_SOURCE
 $(BUILD)/tests/firmware/%.o $(BUILD)/san/tests/firmware/%.o: CPPFLAGS += -Ifirmware/core
+$(BUILD)/tests/firmware/test_slcan.o $(BUILD)/san/tests/firmware/test_slcan.o: CPPFLAGS += -Ifirmware/port/slcan
+# the serial-line CAN link, built for the host
+$(BUILD)/tests/firmware/test_slcan: $(BUILD)/firmware/port/slcan/slcan.o
+$(BUILD)/san/tests/firmware/test_slcan: $(BUILD)/san/firmware/port/slcan/slcan.o
 $(BUILD)/tests/firmware/test_board_clock.o $(BUILD)/san/tests/firmware/test_board_clock.o \
-$(BUILD)/tests/firmware/test_can_queue.o $(BUILD)/san/tests/firmware/test_can_queue.o: CPPFLAGS += -Ifirmware/port/cortex-m
+$(BUILD)/tests/firmware/test_can_queue.o $(BUILD)/san/tests/firmware/test_can_queue.o \
+$(BUILD)/tests/firmware/test_byte_ring.o $(BUILD)/san/tests/firmware/test_byte_ring.o: CPPFLAGS += -Ifirmware/port/cortex-m
 # the board's plain-data CAN queues, built for the host
 $(BUILD)/tests/firmware/test_can_queue: $(BUILD)/firmware/port/cortex-m/can_queue.o
 $(BUILD)/san/tests/firmware/test_can_queue: $(BUILD)/san/firmware/port/cortex-m/can_queue.o
+$(BUILD)/tests/firmware/test_byte_ring: $(BUILD)/firmware/port/cortex-m/byte_ring.o
+$(BUILD)/san/tests/firmware/test_byte_ring: $(BUILD)/san/firmware/port/cortex-m/byte_ring.o
 $(BUILD)/firmware/port/cortex-m/%.o $(BUILD)/san/firmware/port/cortex-m/%.o: CPPFLAGS += -Ifirmware/port/cortex-m
 $(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant
 $(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CFLAGS += $(PLANT_CFLAGS)

@@ -13,6 +13,7 @@ _Static_assert((int)FW_CTL_OFF == SF_MODE_OFF && (int)FW_CTL_FIXED == SF_MODE_FI
 #define FW_APP_TELEMETRY_MAX_US 10000000u
 #define FW_APP_F_MAX_MHZ 65535u
 #define FW_APP_WC_MAX_MRAD_S 131070u
+#define FW_APP_LOOP_MAX_US 25500u /* FW_PERF.loop_max saturates here */
 
 /* true once `deadline` is reached on the wrapping microsecond clock */
 static bool due(uint32_t now_us, uint32_t deadline_us)
@@ -214,13 +215,37 @@ static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
         .format_errors = wrapped(c->format_errors, 256u),
         .clamp_steps = wrapped(self->ctl.clamp_steps, 256u),
     };
+    const fw_app_perf_t *p = &self->perf;
+    const sf_fw_perf_t perf = {
+        .step_cycles_max = at_most(p->step_cycles_max, UINT16_MAX),
+        .step_cycles_mean = at_most((p->steps > 0u) ? p->step_cycles_sum / p->steps : 0u, UINT16_MAX),
+        .loop_max_us = at_most(p->loop_us_max, FW_APP_LOOP_MAX_US),
+        .link_losses = wrapped(p->link_losses, 256u),
+    };
     const sf_fw_hb_t heartbeat = {
         .state = SF_NODE_RUNNING,
         .uptime_ms = at_most(self->uptime_ms, (uint32_t)INT32_MAX),
     };
     send(self, SF_MSG_CTRL_STATUS, &status, tx);
     send(self, SF_MSG_CTRL_FAULTS, &faults, tx);
+    send(self, SF_MSG_FW_PERF, &perf, tx);
     send(self, SF_MSG_FW_HB, &heartbeat, tx);
+    self->perf = (fw_app_perf_t){.link_losses = p->link_losses}; /* a new window */
+}
+
+void fw_app_note_step(fw_app_t *self, uint32_t cycles)
+{
+    fw_app_perf_t *p = &self->perf;
+    p->step_cycles_max = (cycles > p->step_cycles_max) ? cycles : p->step_cycles_max;
+    p->step_cycles_sum = (cycles > UINT32_MAX - p->step_cycles_sum) ? UINT32_MAX : p->step_cycles_sum + cycles;
+    fw_count_u32(&p->steps);
+}
+
+void fw_app_note_loop(fw_app_t *self, uint32_t turn_us, uint32_t link_losses)
+{
+    fw_app_perf_t *p = &self->perf;
+    p->loop_us_max = (turn_us > p->loop_us_max) ? turn_us : p->loop_us_max;
+    p->link_losses = link_losses;
 }
 
 void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx)

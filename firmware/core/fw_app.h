@@ -22,7 +22,8 @@
  *   other IDs   ignored and counted.
  * Sent: CTRL_CMD (per WING_SENSE; while the inputs are stale, every dt
  * until the failsafe fade reaches 0), and every telemetry period
- * CTRL_STATUS, CTRL_FAULTS and FW_HB.
+ * CTRL_STATUS, CTRL_FAULTS, FW_PERF and FW_HB.  FW_PERF reports what the port
+ * measured (fw_app_note_step, fw_app_note_loop) since the previous report.
  *
  * Supervisor: FAILSAFE (V fades to 0 within the configured time, then
  * stays 0 until a valid CTRL_MODE) is entered from FIXED or TRACKING when
@@ -43,7 +44,7 @@
 #include "fw_ctl.h"
 #include "sf_proto.h"
 
-#define FW_APP_TX_MAX 4u
+#define FW_APP_TX_MAX 5u /* a poll's CTRL_CMD and four telemetry frames */
 
 /* Frames for the port to send, in order. */
 typedef struct {
@@ -74,8 +75,16 @@ typedef struct {
     uint32_t ignored_frames;   /* IDs the firmware does not take */
 } fw_app_counts_t;
 
+/* The load since the last FW_PERF, as the port measured it. */
+typedef struct {
+    uint32_t step_cycles_max, step_cycles_sum, steps;  /* control steps, in cycles of fw_port_cycles */
+    uint32_t loop_us_max;                              /* longest main-loop turn */
+    uint32_t link_losses;                              /* the transport's free-running count */
+} fw_app_perf_t;
+
 typedef struct {
     fw_ctl_t ctl;
+    fw_app_perf_t perf;
     fw_app_counts_t counts;
     sf_seq_t sense_seq, mode_seq;
     uint8_t alive[SF_MSG_COUNT];   /* next alive counter of each message sent */
@@ -98,5 +107,11 @@ void fw_app_on_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, f
 
 /* Time-driven work (stale input, failsafe commands, telemetry); tx as above. */
 void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx);
+
+/* The cost of one control step (a WING_SENSE handled), in the port's cycles. */
+void fw_app_note_step(fw_app_t *self, uint32_t cycles);
+
+/* One main-loop turn of turn_us, and the transport's free-running loss count. */
+void fw_app_note_loop(fw_app_t *self, uint32_t turn_us, uint32_t link_losses);
 
 #endif

@@ -13,14 +13,27 @@ static void send_all(const fw_app_tx_t *tx, fw_main_counts_t *counts)
     }
 }
 
-int fw_main_run(fw_app_t *app, fw_main_counts_t *counts)
+/* What reading the cycle counter itself costs: the least of a few back-to-back reads. */
+static uint32_t cycles_overhead(void)
+{
+    uint32_t least = UINT32_MAX;
+    for (uint32_t i = 0u; i < FW_MAIN_OVERHEAD_READS; i++) {
+        const uint32_t first = fw_port_cycles();
+        const uint32_t spent = fw_port_cycles() - first;
+        least = (spent < least) ? spent : least;
+    }
+    return least;
+}
+
+int fw_main_run(fw_app_t *app, fw_app_tx_t *tx, fw_main_counts_t *counts)
 {
     *counts = (fw_main_counts_t){0};
     if (fw_app_init(app, fw_port_config(), fw_port_now_us()) != FW_APP_OK) {
         return -1;
     }
-    fw_app_tx_t tx;
+    const uint32_t overhead = cycles_overhead();
     uint32_t next_poll_us = fw_port_now_us();
+    uint32_t last_turn_us = next_poll_us;
     while (!fw_port_stop_requested()) {
         const uint32_t now_us = fw_port_now_us();
         const uint32_t until_poll_us = next_poll_us - now_us;
@@ -29,8 +42,14 @@ int fw_main_run(fw_app_t *app, fw_main_counts_t *counts)
         const fw_port_status_t status = fw_port_can_recv(&frame, timeout_us);
         if (status == FW_PORT_OK) {
             fw_count_u32(&counts->frames_in);
-            fw_app_on_frame(app, &frame, fw_port_now_us(), &tx);
-            send_all(&tx, counts);
+            const uint32_t arrived_us = fw_port_now_us();
+            const uint32_t start = fw_port_cycles();
+            fw_app_on_frame(app, &frame, arrived_us, tx);
+            const uint32_t spent = fw_port_cycles() - start;
+            if (frame.id == SF_ID_WING_SENSE) {
+                fw_app_note_step(app, (spent > overhead) ? spent - overhead : 0u);
+            }
+            send_all(tx, counts);
         } else if (status == FW_PORT_ERR) {
             fw_count_u32(&counts->recv_errors);
         } else {
@@ -38,10 +57,13 @@ int fw_main_run(fw_app_t *app, fw_main_counts_t *counts)
         }
         const uint32_t after_us = fw_port_now_us();
         if ((after_us - next_poll_us) < (UINT32_C(1) << 31)) { /* the poll is due */
-            fw_app_poll(app, after_us, &tx);
-            send_all(&tx, counts);
+            fw_app_poll(app, after_us, tx);
+            send_all(tx, counts);
             next_poll_us = after_us + FW_MAIN_POLL_US;
         }
+        const uint32_t turn_us = fw_port_now_us();
+        fw_app_note_loop(app, turn_us - last_turn_us, fw_port_link_losses());
+        last_turn_us = turn_us;
         fw_port_loop_alive();
     }
     return 0;

@@ -1,7 +1,9 @@
 /*
  * fw_main - the firmware's loop, on any port: receive with a timeout of at
  * most one poll period, hand every frame to fw_app, poll fw_app every
- * millisecond, send what it returns.
+ * millisecond, send what it returns.  It times each control step with the
+ * port's cycle counter (less the counter's own cost) and each loop turn,
+ * for fw_app's FW_PERF.
  */
 #ifndef FW_MAIN_H
 #define FW_MAIN_H
@@ -11,6 +13,7 @@
 #include "fw_app.h"
 
 #define FW_MAIN_POLL_US 1000u
+#define FW_MAIN_OVERHEAD_READS 8u
 
 typedef struct {
     uint32_t frames_in;
@@ -21,8 +24,9 @@ typedef struct {
 
 /*
  * Run until fw_port_stop_requested(); returns 0, or -1 when cfg is rejected.
- * `app` and `counts` are the caller's (static storage on a board).
+ * `app`, `tx` (the frames of one call, five) and `counts` are the caller's
+ * (static storage on a board, off the 512-byte stack).
  */
-int fw_main_run(fw_app_t *app, fw_main_counts_t *counts);
+int fw_main_run(fw_app_t *app, fw_app_tx_t *tx, fw_main_counts_t *counts);
 
 #endif

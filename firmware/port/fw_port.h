@@ -2,9 +2,10 @@
  * fw_port - what the firmware needs from the platform it runs on, and no
  * more (the role of tinyusb's dcd.h).  A port is chosen at link time:
  *   port/linux/     a Linux process on a SocketCAN interface (build/satctl)
- *   port/cortex-m/  an STM32F405 with its bxCAN peripheral (build/arm/satctl.elf)
+ *   port/cortex-m/  an STM32F405 with its bxCAN peripheral (build/arm/satctl.elf),
+ *                   or with CAN carried as SLCAN over USART1 (build/arm/satctl-slcan.elf)
  *   port/template/  compiles and does nothing: the contract, to copy from
- * fw_main.c runs the firmware on top of these six functions.
+ * fw_main.c runs the firmware on top of these eight functions.
  */
 #ifndef FW_PORT_H
 #define FW_PORT_H
@@ -32,6 +33,20 @@ fw_port_status_t fw_port_can_recv(sf_frame_t *frame, uint32_t timeout_us);
 
 /* A free-running microsecond clock (wraps at 2^32). */
 uint32_t fw_port_now_us(void);
+
+/*
+ * A free-running cycle counter (wraps at 2^32), read twice around each
+ * control step for FW_PERF: the core clock's cycles on a board,
+ * nanoseconds on Linux.
+ */
+uint32_t fw_port_cycles(void);
+
+/*
+ * What the transport lost or found corrupted so far (free-running): frames
+ * or bytes dropped by a full queue or an overrun, malformed serial lines.
+ * 0 where the transport cannot lose anything unseen.
+ */
+uint32_t fw_port_link_losses(void);
 
 /* true once the firmware should stop (SIGINT/SIGTERM on Linux; never on a board). */
 bool fw_port_stop_requested(void);

@@ -21,7 +21,8 @@ import sys
 
 EXCEPTION_FRAME_BYTES = 32
 # Interrupts share one priority (no nesting among them); HardFault can preempt any of them.
-HANDLERS = ("SysTick_Handler", "Default_Handler", "CAN1_TX_IRQHandler", "CAN1_RX0_IRQHandler")
+# A transport's handlers that the image does not define are aliases of Default_Handler (startup_stm32f4.c).
+HANDLERS = ("SysTick_Handler", "Default_Handler", "CAN1_TX_IRQHandler", "CAN1_RX0_IRQHandler", "USART1_IRQHandler")
 FAULT_HANDLERS = ("HardFault_Handler",)
 
 
@@ -118,7 +119,10 @@ def main(argv):
     library = set()
     try:
         main_depth, main_path = deepest("Reset_Handler", frames, edges, [], library, lib_frames, lib_edges)
-        isr_depth, isr_path = max(deepest(h, frames, edges, [], library, lib_frames, lib_edges) for h in HANDLERS)
+        if "SysTick_Handler" not in frames:
+            raise ValueError("SysTick_Handler: not in the image")
+        isr_depth, isr_path = max(deepest(h, frames, edges, [], library, lib_frames, lib_edges)
+                                  for h in HANDLERS if h in frames)
         fault_depth, fault_path = max(deepest(h, frames, edges, [], library, lib_frames, lib_edges)
                                       for h in FAULT_HANDLERS)
     except ValueError as e:

@@ -3,7 +3,8 @@
  * across SysTick reloads: a model of the counter and its exception, read at
  * every interleaving the hardware allows (the reload between the two reads,
  * the handler late by up to half a millisecond), never goes backwards and
- * is never more than one tick off the true time.  The review found the old
+ * is never more than one tick off the true time; the cycle count read the
+ * same way is the true tick.  The review found the old
  * reading (no pending bit) stepping back by a millisecond at a reload.
  */
 #include "sf_test.h"
@@ -40,6 +41,8 @@ static void test_monotonic_across_reloads(void **state)
             const bool pending = !handled && reloads > 0;
             const uint32_t now = board_clock_us(ms, cvr, pending, RELOAD, TICKS_PER_US);
             const uint32_t truth = (uint32_t)(tick / TICKS_PER_US);
+            /* the cycle counter (FW_PERF) reads the true tick exactly, from the same three reads */
+            assert_int_equal(board_clock_cycles(ms, cvr, pending, RELOAD), (uint32_t)tick);
             assert_true(now >= last);
             assert_true(now <= truth + 1u && now + 1u >= truth);
             last = now;

@@ -392,6 +392,46 @@ static void test_telemetry_every_period(void **state)
     assert_int_equal(hb.state, SF_NODE_RUNNING);
 }
 
+/* FW_PERF carries the port's measurements of one telemetry period, then starts a new window. */
+static void test_perf_reports_each_window(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    sf_seq_t seq;
+    assert_int_equal(sf_seq_init(&seq, 1), SF_OK);
+    const uint32_t cycles[][3] = {{100u, 300u, 200u}, {70000u, 10u, 10u}, {0u, 0u, 0u}};
+    const uint32_t turns_us[] = {900u, 40000u, 200u}; /* on the wire in 100 us */
+    const uint32_t losses[] = {3u, 258u, 258u};
+    const int32_t want_max[] = {300, 65535, 0}, want_mean[] = {200, 23340, 0}, want_loop[] = {900, 25500, 200};
+    const int32_t want_losses[] = {3, 2, 2};
+    for (int w = 0; w < 3; w++) {
+        for (int k = 0; k < 3; k++) {
+            fw_app_note_step(&r.app, cycles[w][k]);
+        }
+        if (w == 2) {
+            r.app.perf.steps = 0u; /* a window without a control step reads 0, not a division by zero */
+        }
+        fw_app_note_loop(&r.app, turns_us[w], losses[w]);
+        fw_app_note_loop(&r.app, turns_us[w] / 2u, losses[w]);
+        r.now_us += 100000u;
+        poll(&r);
+        sf_fw_perf_t perf = {0};
+        int found = 0;
+        for (uint8_t i = 0; i < r.tx.count; i++) {
+            if (r.tx.frame[i].id == SF_ID_FW_PERF) {
+                assert_int_equal(sf_unpack_frame(SF_MSG_FW_PERF, &r.tx.frame[i], &seq, &perf), SF_OK);
+                found++;
+            }
+        }
+        assert_int_equal(found, 1);
+        assert_int_equal(perf.step_cycles_max, want_max[w]);
+        assert_int_equal(perf.step_cycles_mean, want_mean[w]);
+        assert_int_equal(perf.loop_max_us, want_loop[w]);
+        assert_int_equal(perf.link_losses, want_losses[w]);
+    }
+}
+
 static void test_stale_input_in_off_is_not_a_fault(void **state)
 {
     (void)state;
@@ -550,6 +590,7 @@ int main(void)
         cmocka_unit_test(test_lost_frames_advance_the_step),
         cmocka_unit_test(test_off_is_always_accepted),
         cmocka_unit_test(test_telemetry_every_period),
+        cmocka_unit_test(test_perf_reports_each_window),
         cmocka_unit_test(test_stale_input_in_off_is_not_a_fault),
         cmocka_unit_test(test_every_commanded_transition),
         cmocka_unit_test(test_init_rejects_bad_configurations),

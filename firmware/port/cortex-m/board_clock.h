@@ -37,4 +37,11 @@ static inline uint32_t board_clock_us(uint32_t ms, uint32_t cvr, bool pending, u
     return whole_ms * 1000u + (reload - cvr) / ticks_per_us;
 }
 
+/* Core-clock cycles (SysTick ticks) from the same three reads; wraps at 2^32. */
+static inline uint32_t board_clock_cycles(uint32_t ms, uint32_t cvr, bool pending, uint32_t reload)
+{
+    const uint32_t whole_ms = (pending && cvr > reload / 2u) ? ms + 1u : ms;
+    return whole_ms * (reload + 1u) + (reload - cvr);
+}
+
 #endif

@@ -2,8 +2,9 @@
  * The Cortex-M port: an STM32F405 with an 8 MHz crystal (HSE), the core at
  * 144 MHz from the PLL, CAN1 on PA11/PA12 at 500 kbit/s from the 36 MHz
  * APB1 clock, SysTick at 1 kHz for the microsecond clock, the independent
- * watchdog, and a HardFault handler that leaves the bus.  main() brings the
- * board up and runs fw_main forever.
+ * watchdog, and a HardFault handler that leaves the bus.  The transport
+ * (port_bxcan.c or port_slcan.c) has main(): it brings the board up here
+ * and runs fw_main forever.
  *
  * CAN bit timing (board_can_timing.h; CiA 301 recommends a sample point of
  * 87.5 % at 500 kbit/s): 36 MHz / 3 = 12 MHz quanta, 24 a bit = 1 + 20 + 3,
@@ -17,13 +18,14 @@
  * bits read 0) stays on the HSI at 16 MHz with CAN at 500 kbit/s from 2 x 8
  * quanta (1 + 13 + 2, SJW 2, tolerance 0.49 %: enough against another
  * HSI-clocked node on a bench, not against a crystal-clocked bus) and
- * records it in g_board.clock_fallback, which a debugger reads.
+ * records it in g_board.clocks.clock, which a debugger reads.  Where no RCC
+ * answers at all (QEMU's netduinoplus2: HSIRDY, set on silicon from reset,
+ * reads 0) the board takes the emulator's fixed 168 MHz (board.h).
  */
+#include "board.h"
 #include "board_can_timing.h"
 #include "board_clock.h"
-#include "bxcan.h"
 #include "fw_config.h"
-#include "fw_main.h"
 #include "fw_port.h"
 #include "stm32f4_regs.h"
 
@@ -32,7 +34,6 @@
 /* PLL: 8 MHz / M 4 = 2 MHz, x N 144 = 288 MHz VCO, / P 2 = 144 MHz core, / Q 6 = 48 MHz */
 #define PLLCFGR_144MHZ (4u | (144u << 6) | (0u << 16) | RCC_PLLCFGR_SRC_HSE | (6u << 24))
 #define CLOCK_SPINS 200000u   /* HSE start-up is ~2 ms; this is > 10 ms at 16 MHz */
-#define CAN_INIT_SPINS 100000u
 /* watchdog: LSI ~32 kHz / 32 = 1 kHz, reload 100: a loop that stops turning resets in ~100 ms */
 #define IWDG_PRESCALER_32 3u
 #define IWDG_RELOAD_MS 100u
@@ -51,17 +52,14 @@ typedef struct {
 __attribute__((section(".noinit"))) static board_fault_t g_fault_record;
 
 static struct {
-    uint32_t core_hz;
+    board_clocks_t clocks;
     uint32_t ticks_per_us, systick_reload;
-    bool clock_fallback;          /* the crystal or the PLL did not come up: running on the HSI */
     bool watchdog_reset;          /* the last reset came from the watchdog */
     board_fault_t last_fault;     /* the previous boot's HardFault record (magic 0: none) */
 } g_board;
 
 static volatile uint32_t g_ms;
 static fw_app_cfg_t g_cfg;
-static fw_app_t g_app;
-static fw_main_counts_t g_counts;
 
 void SysTick_Handler(void)
 {
@@ -71,7 +69,7 @@ void SysTick_Handler(void)
 void HardFault_Handler(void)
 {
     /* stop commanding V first: off the bus, the plant's command timeout holds or zeroes the actuator */
-    bxcan_silence();
+    board_transport_silence();
     const uint32_t faults = (g_fault_record.magic == FAULT_MAGIC) ? g_fault_record.count : 0u;
     g_fault_record.cfsr = SCB_CFSR;
     g_fault_record.hfsr = SCB_HFSR;
@@ -86,32 +84,37 @@ const fw_app_cfg_t *fw_port_config(void)
     return &g_cfg;
 }
 
+fw_app_cfg_t *board_config(void)
+{
+    return &g_cfg;
+}
+
+typedef struct {
+    uint32_t ms, cvr;
+    bool pending;
+} systick_read_t;
+
+static systick_read_t systick_read(void)
+{
+    systick_read_t r;
+    do { /* a tick between the reads of ms is seen and the reads repeated (bounded: one tick a ms) */
+        r.ms = g_ms;
+        r.cvr = SYST_CVR;
+        r.pending = (SCB_ICSR & SCB_ICSR_PENDSTSET) != 0u;
+    } while (r.ms != g_ms);
+    return r;
+}
+
 uint32_t fw_port_now_us(void)
 {
-    uint32_t ms, ticks;
-    bool pending;
-    do { /* a tick between the reads of ms is seen and the reads repeated (bounded: one tick a ms) */
-        ms = g_ms;
-        ticks = SYST_CVR;
-        pending = (SCB_ICSR & SCB_ICSR_PENDSTSET) != 0u;
-    } while (ms != g_ms);
-    return board_clock_us(ms, ticks, pending, g_board.systick_reload, g_board.ticks_per_us);
+    const systick_read_t r = systick_read();
+    return board_clock_us(r.ms, r.cvr, r.pending, g_board.systick_reload, g_board.ticks_per_us);
 }
 
-fw_port_status_t fw_port_can_send(const sf_frame_t *frame)
+uint32_t fw_port_cycles(void)
 {
-    return bxcan_send(frame) ? FW_PORT_OK : FW_PORT_ERR;
-}
-
-fw_port_status_t fw_port_can_recv(sf_frame_t *frame, uint32_t timeout_us)
-{
-    const uint32_t start_us = fw_port_now_us();
-    do {
-        if (bxcan_recv(frame)) {
-            return FW_PORT_OK;
-        }
-    } while (fw_port_now_us() - start_us < timeout_us);
-    return FW_PORT_TIMEOUT;
+    const systick_read_t r = systick_read();
+    return board_clock_cycles(r.ms, r.cvr, r.pending, g_board.systick_reload);
 }
 
 bool fw_port_stop_requested(void)
@@ -134,34 +137,42 @@ static bool wait_set(volatile const uint32_t *reg, uint32_t mask, uint32_t value
     return false;
 }
 
-/* HSE -> PLL -> 144 MHz, APB1 36 MHz; the CAN bit timing for the clock obtained. */
-static uint32_t clock_init(void)
+static board_clocks_t clocks_hsi(void)
 {
-    g_board.core_hz = HSI_HZ;
-    g_board.clock_fallback = true;
+    return (board_clocks_t){.clock = BOARD_CLOCK_HSI, .core_hz = HSI_HZ, .apb1_hz = HSI_HZ, .apb2_hz = HSI_HZ,
+                            .can_btr = board_can_btr(BOARD_CAN_TIMING_HSI)};
+}
+
+/* HSE -> PLL -> 144 MHz, APB1 36 MHz, APB2 72 MHz; the HSI where that fails. */
+static board_clocks_t clock_init(void)
+{
+    if ((RCC_CR & RCC_CR_HSIRDY) == 0u) { /* no RCC at all: nothing to set up, the rate is the machine's */
+        return (board_clocks_t){.clock = BOARD_CLOCK_NO_RCC, .core_hz = BOARD_NO_RCC_CORE_HZ,
+                                .apb1_hz = BOARD_NO_RCC_CORE_HZ / 4u, .apb2_hz = BOARD_NO_RCC_CORE_HZ / 2u,
+                                .can_btr = board_can_btr(BOARD_CAN_TIMING_HSI)};
+    }
     RCC_CR |= RCC_CR_HSEON;
     if (!wait_set(&RCC_CR, RCC_CR_HSERDY, RCC_CR_HSERDY, CLOCK_SPINS)) {
         RCC_CR &= ~RCC_CR_HSEON;
-        return board_can_btr(BOARD_CAN_TIMING_HSI);
+        return clocks_hsi();
     }
     RCC_PLLCFGR = PLLCFGR_144MHZ;
     RCC_CR |= RCC_CR_PLLON;
     if (!wait_set(&RCC_CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY, CLOCK_SPINS)) {
         RCC_CR &= ~(RCC_CR_PLLON | RCC_CR_HSEON);
-        return board_can_btr(BOARD_CAN_TIMING_HSI);
+        return clocks_hsi();
     }
     FLASH_ACR = FLASH_ACR_LATENCY_4WS | FLASH_ACR_PRFTEN | FLASH_ACR_ICEN | FLASH_ACR_DCEN;
     RCC_CFGR = RCC_CFGR_PPRE1_DIV4 | RCC_CFGR_PPRE2_DIV2 | RCC_CFGR_SW_PLL;
     if (!wait_set(&RCC_CFGR, RCC_CFGR_SWS_MASK, RCC_CFGR_SWS_PLL, CLOCK_SPINS)) {
         RCC_CFGR = 0u; /* back to the HSI, undivided */
-        return board_can_btr(BOARD_CAN_TIMING_HSI);
+        return clocks_hsi();
     }
-    g_board.core_hz = PLL_HZ;
-    g_board.clock_fallback = false;
-    return board_can_btr(BOARD_CAN_TIMING_HSE);
+    return (board_clocks_t){.clock = BOARD_CLOCK_PLL, .core_hz = PLL_HZ, .apb1_hz = PLL_HZ / 4u,
+                            .apb2_hz = PLL_HZ / 2u, .can_btr = board_can_btr(BOARD_CAN_TIMING_HSE)};
 }
 
-static void watchdog_start(void)
+void board_watchdog_start(void)
 {
     IWDG_KR = IWDG_KEY_UNLOCK;
     IWDG_PR = IWDG_PRESCALER_32;
@@ -170,7 +181,7 @@ static void watchdog_start(void)
     IWDG_KR = IWDG_KEY_START;
 }
 
-static uint32_t board_init(void)
+board_clocks_t board_init(void)
 {
     g_board.watchdog_reset = (RCC_CSR & RCC_CSR_IWDGRSTF) != 0u;
     RCC_CSR |= RCC_CSR_RMVF;
@@ -178,29 +189,12 @@ static uint32_t board_init(void)
     if (g_fault_record.magic != FAULT_MAGIC) {
         g_fault_record = (board_fault_t){0};
     }
-    const uint32_t btr = clock_init();
-    RCC_AHB1ENR |= RCC_AHB1ENR_GPIOAEN;
-    RCC_APB1ENR |= RCC_APB1ENR_CAN1EN;
-    GPIOA_MODER = (GPIOA_MODER & ~(0xFu << 22)) | (GPIO_MODE_AF << 22) | (GPIO_MODE_AF << 24);
-    GPIOA_OSPEEDR |= (3u << 22) | (3u << 24);
-    GPIOA_AFRH = (GPIOA_AFRH & ~(0xFFu << 12)) | (GPIO_AF_CAN1 << 12) | (GPIO_AF_CAN1 << 16);
-    g_board.ticks_per_us = g_board.core_hz / 1000000u;
-    g_board.systick_reload = g_board.core_hz / 1000u - 1u;
+    g_board.clocks = clock_init();
+    g_board.ticks_per_us = g_board.clocks.core_hz / 1000000u;
+    g_board.systick_reload = g_board.clocks.core_hz / 1000u - 1u;
     SYST_RVR = g_board.systick_reload;
     SYST_CVR = 0u;
     SYST_CSR = SYST_CSR_ENABLE_TICKINT_CORE;
-    return btr;
-}
-
-int main(void)
-{
-    const uint32_t btr = board_init();
     fw_config_reference(FW_CONFIG_DT_US, FW_CONFIG_K3_REFERENCE, &g_cfg);
-    if (!bxcan_init(btr, (uint32_t)SF_ID_CTRL_CMD, CAN_INIT_SPINS)) {
-        for (;;) { /* no bus: stay silent, V is never commanded (no watchdog: nothing to restart into) */
-        }
-    }
-    watchdog_start();
-    (void)fw_main_run(&g_app, &g_counts);
-    return 0;
+    return g_board.clocks;
 }

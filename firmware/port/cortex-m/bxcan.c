@@ -1,6 +1,7 @@
 #include "bxcan.h"
 
 #include "can_queue.h"
+#include "isr_count.h"
 #include "stm32f4_regs.h"
 
 #define BXCAN_MAILBOXES 3u
@@ -23,13 +24,6 @@ static void word_to_bytes(uint32_t w, uint8_t *b)
     b[1] = (uint8_t)(w >> 8);
     b[2] = (uint8_t)(w >> 16);
     b[3] = (uint8_t)(w >> 24);
-}
-
-static void count(volatile uint32_t *counter)
-{
-    if (*counter < UINT32_MAX) {
-        *counter = *counter + 1u;
-    }
 }
 
 bool bxcan_init(uint32_t btr, uint32_t urgent_id, uint32_t spins)
@@ -111,7 +105,7 @@ bool bxcan_send(const sf_frame_t *frame)
     NVIC_ICER0 = 1u << IRQ_CAN1_TX; /* the queue is the TX ISR's too */
     const bool taken = can_txq_put(&g_can.tx, frame);
     if (!taken) {
-        count(&g_can.counts.tx_queue_full);
+        isr_count(&g_can.counts.tx_queue_full);
     }
     refill();
     NVIC_ISER0 = 1u << IRQ_CAN1_TX;
@@ -128,7 +122,7 @@ void CAN1_RX0_IRQHandler(void)
 {
     if ((CAN_RF0R & CAN_RF0R_FOVR0) != 0u) {
         CAN_RF0R = CAN_RF0R_FOVR0; /* write 1 to clear */
-        count(&g_can.counts.rx_overruns);
+        isr_count(&g_can.counts.rx_overruns);
     }
     for (uint32_t slot = 0u; slot < 3u && (CAN_RF0R & CAN_RF0R_FMP0) != 0u; slot++) { /* the FIFO holds 3 */
         const uint32_t rir = CAN_RI0R;
@@ -136,14 +130,14 @@ void CAN1_RX0_IRQHandler(void)
         const uint32_t low = CAN_RDL0R, high = CAN_RDH0R;
         CAN_RF0R = CAN_RF0R_RFOM0; /* release the FIFO slot */
         if ((rir & (CAN_RIR_IDE | CAN_RIR_RTR)) != 0u) {
-            count(&g_can.counts.rx_ignored);
+            isr_count(&g_can.counts.rx_ignored);
             continue;
         }
         sf_frame_t frame = {.id = rir >> CAN_ID_SHIFT, .dlc = (uint8_t)((dlc > SF_DLC) ? SF_DLC : dlc)};
         word_to_bytes(low, &frame.data[0]);
         word_to_bytes(high, &frame.data[4]);
         if (!can_rxring_push(&g_can.rx, &frame)) {
-            count(&g_can.counts.rx_ring_full);
+            isr_count(&g_can.counts.rx_ring_full);
         }
     }
 }

@@ -12,8 +12,10 @@ void Reset_Handler(void);
 void Default_Handler(void);
 void SysTick_Handler(void);
 void HardFault_Handler(void);
-void CAN1_TX_IRQHandler(void);
-void CAN1_RX0_IRQHandler(void);
+/* A transport defines the handlers of its peripheral; the others stay on Default_Handler. */
+void CAN1_TX_IRQHandler(void) __attribute__((weak, alias("Default_Handler")));
+void CAN1_RX0_IRQHandler(void) __attribute__((weak, alias("Default_Handler")));
+void USART1_IRQHandler(void) __attribute__((weak, alias("Default_Handler")));
 
 void Default_Handler(void)
 {
@@ -35,9 +37,9 @@ void Reset_Handler(void)
     }
 }
 
-/* Vectors 0..15 (ARMv7-M) and the STM32F4 interrupts up to CAN1 RX0 (IRQ 20); the rest are never enabled. */
+/* Vectors 0..15 (ARMv7-M) and the STM32F4 interrupts up to USART1 (IRQ 37); the rest are never enabled. */
 typedef void (*vector_t)(void);
-__attribute__((section(".isr_vector"), used)) static const vector_t vectors[16 + 21] = {
+__attribute__((section(".isr_vector"), used)) static const vector_t vectors[16 + 38] = {
     (vector_t)(uintptr_t)&_estack, /* initial stack pointer */
     Reset_Handler,
     Default_Handler,   /* NMI */
@@ -58,4 +60,9 @@ __attribute__((section(".isr_vector"), used)) static const vector_t vectors[16 +
     Default_Handler,
     CAN1_TX_IRQHandler,  /* IRQ 19 */
     CAN1_RX0_IRQHandler, /* IRQ 20 */
+    /* IRQ 21..36: CAN1 RX1 .. I2C2, not enabled */
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    USART1_IRQHandler, /* IRQ 37 */
 };

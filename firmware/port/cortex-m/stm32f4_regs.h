@@ -17,7 +17,9 @@
 #define RCC_CFGR STM32_REG(RCC_BASE + 0x08u)
 #define RCC_AHB1ENR STM32_REG(RCC_BASE + 0x30u)
 #define RCC_APB1ENR STM32_REG(RCC_BASE + 0x40u)
+#define RCC_APB2ENR STM32_REG(RCC_BASE + 0x44u)
 #define RCC_CSR STM32_REG(RCC_BASE + 0x74u)
+#define RCC_CR_HSIRDY (1u << 1)
 #define RCC_CR_HSEON (1u << 16)
 #define RCC_CR_HSERDY (1u << 17)
 #define RCC_CR_PLLON (1u << 24)
@@ -33,6 +35,7 @@
 #define RCC_CSR_RMVF (1u << 24)
 #define RCC_AHB1ENR_GPIOAEN (1u << 0)
 #define RCC_APB1ENR_CAN1EN (1u << 25)
+#define RCC_APB2ENR_USART1EN (1u << 4)
 
 /* Flash interface (section 3.9): wait states for the core clock */
 #define FLASH_ACR STM32_REG(0x40023C00u)
@@ -56,6 +59,8 @@
 #define GPIOA_AFRH STM32_REG(GPIOA_BASE + 0x24u)
 #define GPIO_MODE_AF 2u
 #define GPIO_AF_CAN1 9u
+/* PA9 = USART1_TX, PA10 = USART1_RX, alternate function 7 */
+#define GPIO_AF_USART1 7u
 
 /* bxCAN (section 32.9) */
 #define CAN1_BASE 0x40006400u
@@ -101,15 +106,37 @@
 #define CAN_ID_SHIFT 21u
 #define CAN_FMR_FINIT (1u << 0)
 
-/* Cortex-M4 system control block and NVIC (ARMv7-M ARM B3.2, B3.4); CAN1 TX is IRQ 19, RX0 is 20 */
+/* USART1 (section 30.6), on APB2 */
+#define USART1_BASE 0x40011000u
+#define USART1_SR STM32_REG(USART1_BASE + 0x00u)
+#define USART1_DR STM32_REG(USART1_BASE + 0x04u)
+#define USART1_BRR STM32_REG(USART1_BASE + 0x08u)
+#define USART1_CR1 STM32_REG(USART1_BASE + 0x0Cu)
+#define USART_SR_PE (1u << 0)
+#define USART_SR_FE (1u << 1)
+#define USART_SR_NF (1u << 2)
+#define USART_SR_ORE (1u << 3)
+#define USART_SR_RXNE (1u << 5)
+#define USART_SR_TXE (1u << 7)
+#define USART_CR1_RE (1u << 2)
+#define USART_CR1_TE (1u << 3)
+#define USART_CR1_RXNEIE (1u << 5)
+#define USART_CR1_TXEIE (1u << 7)
+#define USART_CR1_UE (1u << 13)
+
+/* Cortex-M4 system control block and NVIC (ARMv7-M ARM B3.2, B3.4); CAN1 TX is IRQ 19, RX0 is 20, USART1 37 */
 #define SCB_ICSR STM32_REG(0xE000ED04u)
 #define SCB_ICSR_PENDSTSET (1u << 26)
 #define SCB_CFSR STM32_REG(0xE000ED28u)
 #define SCB_HFSR STM32_REG(0xE000ED2Cu)
 #define NVIC_ISER0 STM32_REG(0xE000E100u)
 #define NVIC_ICER0 STM32_REG(0xE000E180u)
+#define NVIC_ISER1 STM32_REG(0xE000E104u)
+#define NVIC_ICER1 STM32_REG(0xE000E184u)
+#define NVIC_BIT(irq) (1u << ((irq) & 31u))
 #define IRQ_CAN1_TX 19u
 #define IRQ_CAN1_RX0 20u
+#define IRQ_USART1 37u
 
 /* Cortex-M4 SysTick (ARMv7-M ARM B3.3) */
 #define SYST_CSR STM32_REG(0xE000E010u)

@@ -61,6 +61,19 @@ uint32_t fw_port_now_us(void)
     return (uint32_t)us; /* modulo 2^32, as the contract says */
 }
 
+uint32_t fw_port_cycles(void)
+{
+    struct timespec ts;
+    (void)clock_gettime(CLOCK_MONOTONIC, &ts);
+    const uint64_t ns = (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+    return (uint32_t)ns;
+}
+
+uint32_t fw_port_link_losses(void)
+{
+    return 0u; /* the kernel's socket counts its own drops (ip -s link) */
+}
+
 bool fw_port_stop_requested(void)
 {
     return g_stop != 0;
@@ -157,8 +170,9 @@ int main(int argc, char **argv)
     }
     fprintf(stderr, "satctl: running on %s, dt %u us\n", iface, (unsigned)dt_us);
     static fw_app_t app;
+    fw_app_tx_t tx;
     fw_main_counts_t counts;
-    const int rc = fw_main_run(&app, &counts);
+    const int rc = fw_main_run(&app, &tx, &counts);
     const fw_app_counts_t *c = &app.counts;
     fprintf(stderr,
             "satctl: stopped; frames in %u, out %u, send errors %u; crc %u, seq %u, format %u, rejected cmds %u, "

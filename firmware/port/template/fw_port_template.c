@@ -29,6 +29,16 @@ uint32_t fw_port_now_us(void)
     return 0u;
 }
 
+uint32_t fw_port_cycles(void)
+{
+    return 0u; /* a real port returns its core clock's cycle count */
+}
+
+uint32_t fw_port_link_losses(void)
+{
+    return 0u;
+}
+
 bool fw_port_stop_requested(void)
 {
     return true;
