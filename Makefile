@@ -46,13 +46,15 @@ test: $(DEPS_STAMP) $(FW_ALL) firmware-proto-check firmware-elf-check $(TEST_HOS
 	@$(MAKE) --no-print-directory pil-run
 
 # The demo: the firmware flies the wing over vcan (the disturbed scenario, Fig. 7), with plots and the verdict.
-run: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL)
-	@hil/run disturbed
+# FW=elf: the cross-compiled firmware on QEMU's STM32F405 over SLCAN instead of the Linux process.
+FW ?= linux
+run: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL) $(ARM_SLCAN_ELF)
+	@hil/run disturbed --firmware $(FW)
 
 # Every scenario of hil/scenarios, one after the other; each ends with its verdict line.
 HIL_SCENARIOS := uncontrolled fixed tracking disturbed faults tracking-rt
-hil: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL)
-	@rc=0; for s in $(HIL_SCENARIOS); do hil/run $$s || rc=1; done; exit $$rc
+hil: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL) $(ARM_SLCAN_ELF)
+	@rc=0; for s in $(HIL_SCENARIOS); do hil/run $$s --firmware $(FW) || rc=1; done; exit $$rc
 
 firmware: firmware-proto-check firmware-elf-check
 
@@ -107,7 +109,7 @@ clean:
 help:
 	@echo "make [all]      build everything that exists"
 	@echo "make test       build and run every test suite (plain and sanitized), budgets and PIL"
-	@echo "make run        closed-loop flutter-suppression demo on vcan, with plots"
+	@echo "make run        closed-loop flutter-suppression demo on vcan, with plots (FW=elf: the STM32F405 ELF on QEMU)"
 	@echo "make deps       install missing Debian packages"
 	@echo "make dbc        regenerate common/satflutter.dbc from the message table"
 	@echo "make check      cppcheck, MISRA (firmware), clang-tidy and the decoder fuzzer"

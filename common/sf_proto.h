@@ -83,6 +83,9 @@ typedef struct {
 /* Initialise a sequence state; SF_ERR_ARG when max_delta is not in 1..15. */
 SF_CHECK_RESULT sf_status_t sf_seq_init(sf_seq_t *seq, uint8_t max_delta);
 
+/* A fresh state that takes any advance but a repeat: for reading logs frame by frame, not as a stream. */
+sf_seq_t sf_seq_any(void);
+
 /*
  * Pack `values` (pointer to the message's sf_<name>_t) into `out` with the
  * given alive counter (taken modulo 16).  Fields outside [min,max] are

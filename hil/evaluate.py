@@ -120,8 +120,11 @@ def read_log(dbc, log, h):
     step = last_raw = None
     cmd = db.frame_by_name("CTRL_CMD")
     faults = db.frame_by_name("CTRL_FAULTS")
+    perf = db.frame_by_name("FW_PERF")
+    heartbeat = db.frame_by_name("FW_HB")
     telemetry = []
-    timeline = {"sense": [], "cmd": [], "status": [], "faults": []}  # (time, ...) for the fault analysis
+    # (time, ...) for the fault analysis; the firmware's FW_PERF and FW_HB for the ELF's figures
+    timeline = {"sense": [], "cmd": [], "status": [], "faults": [], "perf": [], "uptime": []}
     for msg in can.CanutilsLogReader(log):
         if not crc_ok(msg.arbitration_id, msg.data):
             continue
@@ -135,6 +138,10 @@ def read_log(dbc, log, h):
         elif msg.arbitration_id == faults.arbitration_id.id:
             counts = {k: int(v.raw_value) for k, v in faults.decode(bytes(msg.data)).items()}
             timeline["faults"].append((msg.timestamp, step, counts))
+        elif msg.arbitration_id == perf.arbitration_id.id:
+            timeline["perf"].append({k: float(v.phys_value) for k, v in perf.decode(bytes(msg.data)).items()})
+        elif msg.arbitration_id == heartbeat.arbitration_id.id:
+            timeline["uptime"].append(float(heartbeat.decode(bytes(msg.data))["uptime"].phys_value))
         if msg.arbitration_id != sense.arbitration_id.id:
             continue
         sig = sense.decode(bytes(msg.data))
@@ -266,6 +273,59 @@ def plot(out, h, ref, on, telemetry, marks=()):
         return False
 
 
+STEP_INSTR_BAR = 600
+WATCHDOG_S = 0.1
+
+
+def link_counters(path):
+    """RX and TX errors and drops of `ip -s -s link show` (OUT/slcan0.txt): {"rx_errors": n, ...}."""
+    out = {}
+    if not os.path.exists(path):
+        return out
+    lines = open(path).read().splitlines()
+    for i, line in enumerate(lines[:-1]):
+        head = line.split()
+        if head[:1] in (["RX:"], ["TX:"]) and "errors" in head and "dropped" in head:
+            values = lines[i + 1].split()
+            side = head[0][:2].lower()
+            for key in ("errors", "dropped"):
+                out[f"{side}_{key}"] = int(values[head.index(key) - 1])
+    return out
+
+
+def elf_figures(out, timeline, can_kv, fields, bars):
+    """The cross-compiled firmware in the loop: its control step in instructions (FW_PERF), its
+    watchdog margin, the serial link's losses and the byte-for-byte comparison with the Linux build."""
+    # QEMU's netduinoplus2 clocks SysTick (FW_PERF's cycle) at core_hz, and -icount shift=N makes an
+    # instruction last 2^N ns of virtual time (OUT/elf.txt, written by hil/loop)
+    elf = key_values(os.path.join(out, "elf.txt"))
+    instr_per_cycle = 1e9 / float(elf.get("core_hz", "nan")) / 2 ** int(elf.get("icount_shift", "0"))
+    perf = [p for p in timeline["perf"] if p["step_cycles_mean"] > 0]
+    worst = max((p["step_cycles_max"] for p in perf), default=math.nan) * instr_per_cycle
+    mean = statistics.fmean(p["step_cycles_mean"] for p in perf) * instr_per_cycle if perf else math.nan
+    loop_max = max((p["loop_max"] for p in timeline["perf"]), default=math.nan)
+    losses = max((p["link_losses"] for p in timeline["perf"]), default=math.nan)
+    up = timeline["uptime"]
+    restarts = sum(1 for a, b in zip(up, up[1:]) if b < a)
+    link = link_counters(os.path.join(out, "slcan0.txt"))
+    feed = key_values(os.path.join(out, "feed.txt"))
+    fields += [("elf_step_instr_max", f"{worst:.0f}"), ("elf_step_instr_mean", f"{mean:.0f}"),
+               ("elf_perf_windows", len(perf)), ("elf_loop_max_ms", f"{loop_max * 1e3:.1f}"),
+               ("elf_restarts", restarts), ("elf_link_losses", f"{losses:.0f}")]
+    fields += [(f"slcan0_{k}", v) for k, v in sorted(link.items())]
+    fields += [("elf_cmd_compared", feed.get("compared", "none")), ("elf_cmd_mismatches", feed.get("mismatches", "none"))]
+    bars.append((f"ELF: worst control step <= {STEP_INSTR_BAR} instructions in the loop (FW_PERF, -icount)",
+                 len(perf) > 0 and worst <= STEP_INSTR_BAR))
+    bars.append(("ELF: no watchdog reset (uptime never restarted; longest loop turn under the 100 ms reload)",
+                 len(up) > 1 and restarts == 0 and loop_max < WATCHDOG_S))
+    bars.append(("ELF: no frame lost on the serial link (firmware's link losses, slcan0's errors and drops, "
+                 "the plant's missing commands)",
+                 losses == 0 and len(link) == 4 and not any(link.values()) and can_kv.get("missing") == "0"))
+    bars.append(("ELF: the Linux build answers the ELF's inputs with the ELF's bytes (hil-feed)",
+                 feed.get("compared", "0") not in ("0", "") and feed.get("mismatches") == "0"
+                 and feed.get("missing") == "0" and feed.get("extra") == "0"))
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: evaluate.py SCENARIO OUT")
@@ -324,6 +384,8 @@ def main():
             bars.append(("replay: the firmware's V within 1e-3 of V_max of the reference's", e <= 1e-3))
         else:
             bars.append(("replay ran", False))
+    if os.environ.get("SF_HIL_FIRMWARE") == "elf":
+        elf_figures(out, timeline, can_kv, fields, bars)
     for k in ("missing", "late", "duplicates", "bad", "failsafe_steps", "deadline_misses", "rtt_median_us",
               "rtt_p99_us", "realtime_factor", "fw_starts"):
         if k in can_kv:

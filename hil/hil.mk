@@ -24,3 +24,10 @@ HIL_ALL += $(HIL_JITTER)
 $(HIL_JITTER): hil/jitter.c | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -o $@ $<
+
+# A recorded run's inputs into a firmware node, its answers compared byte for byte (hil/loop --firmware elf).
+HIL_FEED := $(BUILD)/hil-feed
+HIL_SRC += hil/feed.c
+HIL_ALL += $(HIL_FEED)
+$(HIL_FEED): $(BUILD)/hil/feed.o $(COMMON_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ -lm

@@ -108,16 +108,6 @@ SF_MESSAGES(SFOP_SIG_TABLE)
 static const dbc_signal_t *const dbc_signals[SF_MSG_COUNT] = {SF_MESSAGES(SFOP_SIG_PTR)};
 #undef SFOP_SIG_PTR
 
-/* A receiver state that takes any frame but a repeat: for frames looked at one by one. */
-static sf_seq_t any_order(void)
-{
-    sf_seq_t seq;
-    if (sf_seq_init(&seq, SF_ALIVE_MODULO - 1u) != SF_OK) {
-        abort(); /* 15 is inside 1..15: cannot happen */
-    }
-    return seq;
-}
-
 static const char *mode_name(int32_t mode)
 {
     static const char *const names[] = {"OFF", "FIXED", "TRACKING", "FAILSAFE"};
@@ -132,7 +122,7 @@ static void decode(const sf_frame_t *frame, char *line, size_t size)
         snprintf(line, size, "%03X (not ours)", (unsigned)frame->id);
         return;
     }
-    sf_seq_t seq = any_order();
+    sf_seq_t seq = sf_seq_any();
     int32_t fields[8] = {0};
     const sf_status_t st = sf_unpack_frame(msg, frame, &seq, fields);
     int n = snprintf(line, size, "%-11s", sf_msg_name(msg));
@@ -492,7 +482,7 @@ static int cmd_scenario(int argc, char **argv)
             rc = 1;
             break;
         }
-        sf_seq_t any = any_order();
+        sf_seq_t any = sf_seq_any();
         if (frame.id == SF_ID_WING_SENSE) {
             sf_wing_sense_t sense;
             if (sf_wing_sense_unpack(&frame, &any, &sense) == SF_OK) {

@@ -14,6 +14,13 @@
  *     steps after activation), within 20 % of the plant's reference
  *     controller running the firmware's discrete map (measured: 5.21 and 5.21;
  *     the continuous law takes another orbit, hil/README.md).
+ * The same scenario then flies the cross-compiled firmware
+ * (build/arm/satctl-slcan.elf on QEMU's STM32F405, over SLCAN: hil/run
+ * --firmware elf), which must meet the same bars and in addition: its
+ * commands equal, byte for byte, those build/satctl sends for the ELF's
+ * recorded inputs (hil-feed); its control step stays within 600
+ * instructions in the loop (FW_PERF under -icount); no frame is lost on the
+ * serial link; the watchdog would never have fired.
  * The fault scenario is not here: in real time on a busy machine the
  * harness's own tc and cangen processes fell up to 1.8 s behind the plant and
  * made a short version flaky (1 failure in 8), and in lockstep the slow plant
@@ -116,6 +123,42 @@ static void test_the_flutter_is_suppressed_as_by_the_reference(void **state)
     assert_true(fabs(field("ratio_vs_reference")) <= 0.2);
 }
 
+static int setup_elf(void **state)
+{
+    (void)state;
+    return (run("SF_HIL_CONFIG=" OUT "/coarse.ini", "tests/hil/scenarios/short-tracking --firmware elf", "elf") < 0)
+               ? -1
+               : 0;
+}
+
+static void test_elf_answers_like_the_linux_build(void **state)
+{
+    (void)state;
+    assert_true(field("elf_cmd_compared") >= 1100.0);
+    assert_true(field("elf_cmd_mismatches") == 0.0);
+}
+
+static void test_elf_meets_the_loop_bars(void **state)
+{
+    (void)state;
+    test_every_sensor_frame_got_its_command(state);
+    test_the_log_decodes_to_the_history(state);
+    test_the_firmware_follows_the_reference_law(state);
+    test_the_flutter_is_suppressed_as_by_the_reference(state);
+}
+
+static void test_elf_step_link_and_watchdog(void **state)
+{
+    (void)state;
+    assert_true(field("elf_perf_windows") >= 10.0);
+    assert_true(field("elf_step_instr_max") <= 600.0);
+    assert_true(field("elf_link_losses") == 0.0);
+    assert_true(field("slcan0_rx_errors") == 0.0 && field("slcan0_rx_dropped") == 0.0);
+    assert_true(field("slcan0_tx_errors") == 0.0 && field("slcan0_tx_dropped") == 0.0);
+    assert_true(field("elf_restarts") == 0.0);
+    assert_true(field("elf_loop_max_ms") < 100.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tracking[] = {
@@ -124,5 +167,11 @@ int main(void)
         cmocka_unit_test(test_the_firmware_follows_the_reference_law),
         cmocka_unit_test(test_the_flutter_is_suppressed_as_by_the_reference),
     };
-    return cmocka_run_group_tests_name("hil/loop", tracking, setup_tracking, NULL);
+    const struct CMUnitTest elf[] = {
+        cmocka_unit_test(test_elf_answers_like_the_linux_build),
+        cmocka_unit_test(test_elf_meets_the_loop_bars),
+        cmocka_unit_test(test_elf_step_link_and_watchdog),
+    };
+    const int failed = cmocka_run_group_tests_name("hil/loop", tracking, setup_tracking, NULL);
+    return failed + cmocka_run_group_tests_name("hil/loop --firmware elf", elf, setup_elf, NULL);
 }
