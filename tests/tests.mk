@@ -16,7 +16,7 @@ TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant
                tests/plant/test_replay tests/plant/test_spectrum tests/hil/test_uml_numbers
 TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \
                tests/firmware/test_board_clock tests/firmware/test_can_queue tests/firmware/test_byte_ring tests/firmware/test_slcan
-TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/test_can_node
+TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/test_can_node tests/hil/test_feed
 # The closed loop through hil/run (which brings up the bus itself): run once, not under the sanitizers,
 # since the binary only starts and judges the harness.
 TEST_HIL    := tests/hil/test_hil_loop
