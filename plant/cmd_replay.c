@@ -41,14 +41,6 @@
 
 static const char usage[] = "usage: wingsim replay CONFIG --log CAN_LOG --speed V [--out FILE]\n";
 
-/* One frame at a time, any order of alive counters: the log is checked frame by frame, not as a stream. */
-static sf_seq_t any_order(void)
-{
-    sf_seq_t seq = {0};
-    (void)!sf_seq_init(&seq, SF_ALIVE_MODULO - 1u);
-    return seq;
-}
-
 /* A sensor frame or a CTRL_MODE, in log order, waiting for the command that answers it. */
 typedef struct {
     bool is_mode;
@@ -197,7 +189,7 @@ int cmd_replay(int argc, char **argv)
     replay_t r = {.free_run = ctl, .anchored = ctl, .dt = dt, .out = out, .worst_line = -1};
     char line[256];
     long lineno = 0, unreadable = 0;
-    sf_seq_t sense_seq = any_order(); /* a repeated sensor frame is dropped, as the firmware drops it */
+    sf_seq_t sense_seq = sf_seq_any(); /* a repeated sensor frame is dropped, as the firmware drops it */
     while (fgets(line, sizeof line, log) != NULL) {
         lineno++;
         int64_t sec;
@@ -208,7 +200,7 @@ int cmd_replay(int argc, char **argv)
             unreadable++;
             continue;
         }
-        sf_seq_t seq = any_order();
+        sf_seq_t seq = sf_seq_any();
         pending_t in = {0};
         sf_ctrl_cmd_t cmd;
         if (frame.id == SF_ID_WING_SENSE && sf_wing_sense_unpack(&frame, &sense_seq, &in.sense) == SF_OK) {
