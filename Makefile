@@ -123,17 +123,18 @@ help:
 
 # ---- make check ---------------------------------------------------------------
 CHECK_SRC := $(COMMON_SRC) common/sf_dbcgen.c $(HIL_SRC) \
-             $(PLANT_LIB_SRC) $(PLANT_CLI_SRC) $(FW_CORE_SRC) $(FW_PORT_SRC) firmware/port/linux/fw_port_linux.c
+             $(PLANT_LIB_SRC) $(PLANT_CLI_SRC) $(FW_CORE_SRC) $(FW_PORT_SRC) firmware/port/linux/fw_port_linux.c \
+             firmware/port/slcan/slcan.c
 FUZZ_SECONDS := 30
 
 .PHONY: check-cppcheck check-tidy check-fuzz
 # MISRA C:2012 (cppcheck's addon) on what the microcontroller runs; deviations in firmware/MISRA.md.
-FW_MISRA_SRC := $(FW_CORE_SRC) $(COMMON_CORE_SRC) $(FW_PORT_SRC)
+FW_MISRA_SRC := $(FW_CORE_SRC) $(COMMON_CORE_SRC) $(FW_PORT_SRC) firmware/port/slcan/slcan.c
 FW_MISRA_DEVIATED := 10.1 20.7 20.10 20.5 15.5 12.1 12.3 11.5 2.5 8.7 8.9
 check-misra: $(DEPS_STAMP)
 	cppcheck --quiet --error-exitcode=1 --std=c11 --addon=misra --inline-suppr --suppress=missingIncludeSystem \
 	    $(FW_MISRA_DEVIATED:%=--suppress=misra-c2012-%) \
-	    -Icommon -Ifirmware/core -Ifirmware/port $(FW_MISRA_SRC)
+	    -Icommon -Ifirmware/core -Ifirmware/port -Ifirmware/port/slcan $(FW_MISRA_SRC)
 	@echo "check-misra: clean (deviations: firmware/MISRA.md)"
 
 check-cppcheck: $(DEPS_STAMP)

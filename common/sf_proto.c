@@ -220,7 +220,8 @@ SF_INLINE uint64_t sf_put(int32_t value, int32_t min, int32_t max, int32_t scale
     if (start + bits <= 32u) {
         /* a field of the low word: placed in 32-bit steps, so the high word is known to stay 0
          * (the 64-bit form spent 8 instructions of the control step spreading sign bits) */
-        return (uint64_t)(((uint32_t)raw & (uint32_t)SF_MASK(bits)) << start);
+        const uint32_t placed = ((uint32_t)raw & (uint32_t)SF_MASK(bits)) << start;
+        return (uint64_t)placed;
     }
     return (raw & SF_MASK(bits)) << start;
 }
@@ -229,9 +230,12 @@ SF_INLINE bool sf_get(uint64_t word, unsigned start, unsigned bits, bool is_sign
                       int32_t max, int32_t *out)
 {
     /* a field inside one 32-bit half is taken from that half alone */
-    const uint64_t u = (start + bits <= 32u)   ? (uint64_t)(((uint32_t)word >> start) & (uint32_t)SF_MASK(bits))
-                       : (start >= 32u)        ? (uint64_t)(((uint32_t)(word >> 32) >> (start - 32u)) & (uint32_t)SF_MASK(bits))
-                                               : (word >> start) & SF_MASK(bits);
+    const uint32_t low = (uint32_t)word, high = (uint32_t)(word >> 32);
+    const uint32_t in_low = (low >> (start & 31u)) & (uint32_t)SF_MASK(bits);
+    const uint32_t in_high = (high >> (start & 31u)) & (uint32_t)SF_MASK(bits);
+    const uint64_t u = (start + bits <= 32u) ? (uint64_t)in_low
+                       : (start >= 32u)      ? (uint64_t)in_high
+                                             : (word >> start) & SF_MASK(bits);
     if (bits <= 24u && scale <= 64) {
         /* raw * scale fits 31 bits: the same steps in 32-bit arithmetic (the constants pick
          * this branch at compile time).  Measured: the 64-bit form alone costs the

@@ -117,6 +117,7 @@ refctl_cfg_t cli_controller_cfg(const wing_config_t *cfg, double dt)
         .v_max = cfg->ctl_v_max, .v0 = cfg->ctl_v0, .wc_rate = cfg->ctl_wc_rate,
         .f_min_hz = cfg->ctl_f_min, .f_max_hz = cfg->ctl_f_max, .f_default_hz = cfg->ctl_f_default,
         .hyst_min = cfg->ctl_hyst_min, .hyst_shift = cfg->ctl_hyst_shift,
+        .k3_max = cfg->ctl_k3_max, .env_hold_s = cfg->ctl_env_hold,
     };
     return c;
 }

@@ -1,6 +1,6 @@
 /*
  * wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG]
- *             [--controller none|fixed|tracking] [--controller-on STEP]
+ *             [--controller none|fixed|tracking|adaptive] [--controller-on STEP]
  *             [--mu-c PER_S] [--k3 PER_RAD] [--wc-fixed RAD_S] [--scheme continuous|firmware]
  *             [--disturb STEP:MODE:AMP]...
  *             [--can IFACE [--lockstep | --realtime] [--cmd-timeout-ms N] [--deadline-us N]
@@ -9,7 +9,7 @@
  * The flexible wing in the time domain (aeroelastic.h), from rest and an
  * impulsive start, with the actuator (Eq. 10) driven by the built-in
  * reference controller (refctl.h, gains from [controller]) from step
- * --controller-on (--mu-c, --k3 and --wc-fixed override its gains; --scheme
+ * --controller-on (--mu-c, --k3, --k3-max and --wc-fixed override its gains; --scheme
  * firmware advances it by the firmware's discrete map, refctl.h).  Each step the sample (y2, y2dot) goes to the
  * controller and the V it returns is held over the next step: the seam the
  * firmware will use over CAN.  --disturb adds AMP to modal coordinate MODE
@@ -45,8 +45,9 @@
 #include "refctl.h"
 
 static const char usage[] =
-    "usage: wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking]\n"
-    "                   [--controller-on STEP] [--mu-c X] [--k3 X] [--wc-fixed X] [--scheme continuous|firmware]\n"
+    "usage: wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking|adaptive]\n"
+    "                   [--controller-on STEP] [--mu-c X] [--k3 X] [--k3-max X] [--wc-fixed X]\n"
+    "                   [--scheme continuous|firmware]\n"
     "                   [--disturb STEP:MODE:AMP]... [--plot]\n"
     "                   [--can IFACE [--lockstep|--realtime] [--cmd-timeout-ms N] [--deadline-us N] [--on-miss hold|zero]]\n";
 
@@ -209,6 +210,7 @@ static int controller_mode(const char *name)
     return (strcmp(name, "none") == 0) ? (int)REFCTL_OFF
            : (strcmp(name, "fixed") == 0) ? (int)REFCTL_FIXED
            : (strcmp(name, "tracking") == 0) ? (int)REFCTL_TRACKING
+           : (strcmp(name, "adaptive") == 0) ? (int)REFCTL_ADAPTIVE
                                               : -1;
 }
 
@@ -223,8 +225,8 @@ int cmd_run(int argc, char **argv)
     const char *can_iface = NULL, *on_miss = "hold", *scheme = "continuous";
     int lockstep = 0, realtime = 0, have_deadline = 0;
     long cmd_timeout_ms = 100, deadline_us = 0;
-    double gain_mu_c = 0.0, gain_k3 = 0.0, gain_wc = 0.0;
-    int have_mu_c = 0, have_k3 = 0, have_wc = 0;
+    double gain_mu_c = 0.0, gain_k3 = 0.0, gain_wc = 0.0, gain_k3_max = 0.0;
+    int have_mu_c = 0, have_k3 = 0, have_wc = 0, have_k3_max = 0;
     const cli_opt_t opts[] = {
         {"--speed", CLI_DOUBLE, &speed, NULL},
         {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
@@ -236,6 +238,7 @@ int cmd_run(int argc, char **argv)
         {"--mu-c", CLI_DOUBLE, &gain_mu_c, &have_mu_c},
         {"--k3", CLI_DOUBLE, &gain_k3, &have_k3},
         {"--wc-fixed", CLI_DOUBLE, &gain_wc, &have_wc},
+        {"--k3-max", CLI_DOUBLE, &gain_k3_max, &have_k3_max},
         {"--scheme", CLI_STRING, &scheme, NULL},
         {"--can", CLI_STRING, &can_iface, NULL},
         {"--lockstep", CLI_FLAG, &lockstep, NULL},
@@ -268,7 +271,7 @@ int cmd_run(int argc, char **argv)
     if (config == NULL || out_dir == NULL || !(speed > 0.0 && speed <= 1000.0) || steps < 1 ||
         !(alpha >= -45.0 && alpha <= 45.0) || mode < 0 || controller_on < 0) {
         fprintf(stderr, "wingsim run: need CONFIG, 0 < --speed <= 1000 m/s, --steps >= 1, --out DIR, "
-                        "--controller none|fixed|tracking, --controller-on >= 0\n%s", usage);
+                        "--controller none|fixed|tracking|adaptive, --controller-on >= 0\n%s", usage);
         return CLI_EXIT_USAGE;
     }
     if (can_iface != NULL && (mode != (int)REFCTL_OFF || (lockstep && realtime) ||
@@ -294,6 +297,7 @@ int cmd_run(int argc, char **argv)
     cfg.ctl_mu_c = have_mu_c ? gain_mu_c : cfg.ctl_mu_c;
     cfg.ctl_k3 = have_k3 ? gain_k3 : cfg.ctl_k3;
     cfg.ctl_wc_fixed = have_wc ? gain_wc : cfg.ctl_wc_fixed;
+    cfg.ctl_k3_max = have_k3_max ? gain_k3_max : cfg.ctl_k3_max;
     ae_t *ae;
     char err[1024];
     if (ae_create(&cfg, speed, alpha, &ae, err, sizeof err) != 0) {

@@ -22,6 +22,10 @@ int refctl_init(refctl_t *c, const refctl_cfg_t *cfg, char *err, size_t err_size
                           ? "the default frequency must lie inside the band"
                       : !(cfg->hyst_min > 0.0)                            ? "the hysteresis floor must be > 0"
                       : (cfg->hyst_shift < 1 || cfg->hyst_shift > 6)      ? "hyst_shift must be 1..6"
+                      : !(fabs(cfg->k3_max) >= fabs(cfg->k3) && isfinite(cfg->k3_max))
+                          ? "K3_max must be finite and at least |K3|"
+                      : !(cfg->env_hold_s >= 2.0 * cfg->dt_s && cfg->env_hold_s <= 100.0)
+                          ? "the envelope hold must be 2 dt .. 100 s"
                                                                           : NULL;
     if (bad != NULL) {
         snprintf(err, err_size, "reference controller: %s", bad);
@@ -33,7 +37,14 @@ int refctl_init(refctl_t *c, const refctl_cfg_t *cfg, char *err, size_t err_size
     c->threshold = cfg->hyst_min;
     c->period = 1.0 / (cfg->f_default_hz * cfg->dt_s);
     c->wc = M_PI / (c->period * cfg->dt_s);
+    c->env_len = (int)fmax(1.0, round(0.5 * cfg->env_hold_s / cfg->dt_s));
+    c->k3 = cfg->k3;
     return 0;
+}
+
+double refctl_envelope(const refctl_t *c)
+{
+    return fmax(c->env_cur, c->env_prev);
 }
 
 void refctl_set_mode(refctl_t *c, refctl_mode_t mode)
@@ -44,6 +55,10 @@ void refctl_set_mode(refctl_t *c, refctl_mode_t mode)
         c->u = 0.0;
         c->wc = (mode == REFCTL_FIXED) ? c->cfg.wc_fixed : M_PI / (c->period * c->cfg.dt_s);
     }
+    if (mode == REFCTL_ADAPTIVE && c->mode != REFCTL_ADAPTIVE) {
+        c->a_on = refctl_envelope(c);
+    }
+    c->k3 = c->cfg.k3; /* ADAPTIVE starts from it */
     if (mode == REFCTL_OFF) {
         c->v = 0.0;
         c->vdot = 0.0;
@@ -76,13 +91,13 @@ static double trimmed_mean(const refctl_t *c)
     return (sum - lo - hi) / (double)(c->count - 2);
 }
 
-/* One sample into the zero-crossing tracker (fw_zc's rules, in samples and double precision). */
-static void track(refctl_t *c, double y)
+/* One sample into the zero-crossing tracker (fw_zc's rules, in samples and double precision); y about its mean. */
+static double track(refctl_t *c, double y)
 {
     if (!c->primed) {
         c->mean1 = c->mean2 = y;
         c->primed = true;
-        return;
+        return 0.0;
     }
     /* two cascaded averages with a time constant between P/2 and P samples */
     const double a = 1.0 / ldexp(1.0, (int)fmin(9.0, floor(log2(c->period))));
@@ -128,18 +143,36 @@ static void track(refctl_t *c, double y)
         c->armed = x < -c->threshold;
     }
     c->prev = x;
+    return x;
+}
+
+/* The envelope's buckets; at the end of each, ADAPTIVE's gain for the next (the one division, once a bucket). */
+static void follow_envelope(refctl_t *c, double x)
+{
+    c->env_cur = fmax(c->env_cur, fabs(x));
+    if (++c->env_count < c->env_len) {
+        return;
+    }
+    c->env_prev = c->env_cur;
+    c->env_cur = 0.0;
+    c->env_count = 0;
+    if (c->mode == REFCTL_ADAPTIVE) {
+        const double a = c->env_prev;
+        const double k = (a > 0.0) ? fabs(c->cfg.k3) * c->a_on / a : fabs(c->cfg.k3_max);
+        c->k3 = copysign(fmin(fabs(c->cfg.k3_max), k), c->cfg.k3);
+    }
 }
 
 /* Eq. (18) as a first-order system, y2dot held. */
 static void law(const refctl_t *c, double y2dot, const double s[2], double ds[2])
 {
     ds[0] = s[1];
-    ds[1] = -c->cfg.mu_c * s[1] - c->wc * c->wc * s[0] + c->cfg.k3 * y2dot * s[1];
+    ds[1] = -c->cfg.mu_c * s[1] - c->wc * c->wc * s[0] + c->k3 * y2dot * s[1];
 }
 
 double refctl_step(refctl_t *c, double y2, double y2dot)
 {
-    track(c, y2);
+    follow_envelope(c, track(c, y2));
     c->clamped = false;
     if (c->mode == REFCTL_OFF) {
         return 0.0;
@@ -150,7 +183,7 @@ double refctl_step(refctl_t *c, double y2, double y2dot)
     if (c->cfg.firmware_scheme) {
         const double t = c->cfg.dt_s;
         const double theta = 2.0 * sin(0.5 * c->wc * t) * (1.0 - 0.25 * c->cfg.mu_c * t);
-        c->u = c->u - theta * c->v + t * (c->cfg.k3 * y2dot - c->cfg.mu_c) * c->u;
+        c->u = c->u - theta * c->v + t * (c->k3 * y2dot - c->cfg.mu_c) * c->u;
         c->v += theta * c->u;
         c->vdot = c->u * c->wc;
         if (fabs(c->v) > c->cfg.v_max) {

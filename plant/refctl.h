@@ -13,6 +13,17 @@
  *             decays toward its floor, interpolated crossing instants, the
  *             flutter band, the mean of the last five periods without their
  *             largest and smallest, valid from the third.
+ *   ADAPTIVE  as TRACKING, with K3 scheduled on the flutter's envelope A
+ *             (the peak of |y2 - its moving mean| over the last env_hold
+ *             seconds, kept as two half-hold buckets):
+ *                 K3 = sign(k3) min(|k3_max|, |k3| A_on / A),
+ *             A_on the envelope when the mode was entered, updated once a
+ *             bucket (no division in a step: the firmware can do the same
+ *             in its poll).  The averaged analysis puts the suppressed
+ *             amplitude at a* ~ 2 mu_c / (K3 Omega): raising K3 as A falls
+ *             keeps lowering a* until K3 reaches k3_max, which sets the
+ *             level held; starting at k3 from the full limit cycle keeps
+ *             V off the clamp where a large K3 would drive it at once.
  * It shares no code with the firmware (the plant never includes firmware
  * headers): an independent implementation of the same rules.
  *
@@ -35,7 +46,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-typedef enum { REFCTL_OFF = 0, REFCTL_FIXED = 1, REFCTL_TRACKING = 2 } refctl_mode_t;
+typedef enum { REFCTL_OFF = 0, REFCTL_FIXED = 1, REFCTL_TRACKING = 2, REFCTL_ADAPTIVE = 3 } refctl_mode_t;
 
 typedef struct {
     double dt_s;              /* the plant step: the sample period */
@@ -49,6 +60,8 @@ typedef struct {
     double hyst_min;          /* rad: the crossings' re-arm floor, above the signal's noise */
     int hyst_shift;           /* re-arm below -(peak / 2^hyst_shift) */
     bool firmware_scheme;     /* the firmware's discrete map of a step instead of RK4 on Eq. (18) */
+    double k3_max;            /* 1/rad, ADAPTIVE: the largest |K3| the schedule reaches (>= |k3|) */
+    double env_hold_s;        /* s, ADAPTIVE: the envelope's peak-hold window */
 } refctl_cfg_t;
 
 typedef struct {
@@ -65,12 +78,17 @@ typedef struct {
     int count, head;
     double period;            /* samples */
     unsigned long crossings, rejected;
+    /* the envelope (every mode) and ADAPTIVE's gain */
+    double env_cur, env_prev; /* peaks of |y2 - mean| in this and the last half-hold bucket */
+    int env_count, env_len;   /* samples into this bucket, samples a bucket */
+    double a_on;              /* the envelope when ADAPTIVE was entered */
+    double k3;                /* in use: cfg.k3, or ADAPTIVE's scheduled value */
 } refctl_t;
 
 /* Check cfg (every value in range, else -1 and a message naming it), start in OFF. */
 int refctl_init(refctl_t *c, const refctl_cfg_t *cfg, char *err, size_t err_size);
 
-/* OFF, FIXED or TRACKING; entering an active mode from OFF seeds V with v0. */
+/* OFF, FIXED, TRACKING or ADAPTIVE; entering an active mode from OFF seeds V with v0. */
 void refctl_set_mode(refctl_t *c, refctl_mode_t mode);
 
 /* The sample of this step in, V for the next step out (0 in OFF; the tracker runs in every mode). */
@@ -78,6 +96,9 @@ double refctl_step(refctl_t *c, double y2, double y2dot);
 
 /* Put the law's state (V, Vdot) where another controller's is: a one-step check of that controller. */
 void refctl_set_state(refctl_t *c, double v, double vdot);
+
+/* The flutter's envelope now: the peak of |y2 - mean| over the last env_hold seconds. */
+double refctl_envelope(const refctl_t *c);
 
 /* The tracked flutter frequency [Hz] (the default until valid). */
 double refctl_flutter_hz(const refctl_t *c);

@@ -81,6 +81,8 @@ typedef struct {
     double ctl_f_min, ctl_f_max, ctl_f_default; /* Hz: the tracker's band and first value */
     double ctl_hyst_min;          /* rad */
     int ctl_hyst_shift;
+    double ctl_k3_max;            /* 1/rad: ADAPTIVE's largest |K3| */
+    double ctl_env_hold;          /* s: ADAPTIVE's envelope peak-hold window */
 } wing_config_t;
 
 /*

@@ -43,10 +43,12 @@ int fw_main_run(fw_app_t *app, fw_app_tx_t *tx, fw_main_counts_t *counts)
         if (status == FW_PORT_OK) {
             fw_count_u32(&counts->frames_in);
             const uint32_t arrived_us = fw_port_now_us();
+            fw_port_step_begin();
             const uint32_t start = fw_port_cycles();
             fw_app_on_frame(app, &frame, arrived_us, tx);
             const uint32_t spent = fw_port_cycles() - start;
-            if (frame.id == SF_ID_WING_SENSE) {
+            fw_port_step_end();
+            if (frame.id == (uint32_t)SF_ID_WING_SENSE) {
                 fw_app_note_step(app, (spent > overhead) ? spent - overhead : 0u);
             }
             send_all(tx, counts);

@@ -1,9 +1,10 @@
 /*
  * fw_main - the firmware's loop, on any port: receive with a timeout of at
  * most one poll period, hand every frame to fw_app, poll fw_app every
- * millisecond, send what it returns.  It times each control step with the
- * port's cycle counter (less the counter's own cost) and each loop turn,
- * for fw_app's FW_PERF.
+ * millisecond, send what it returns.  Each control step runs between
+ * fw_port_step_begin and _end (interrupts masked on a board) and is timed
+ * with the port's cycle counter (less the counter's own cost), as is each
+ * loop turn, for fw_app's FW_PERF.
  */
 #ifndef FW_MAIN_H
 #define FW_MAIN_H

@@ -5,7 +5,7 @@
  *   port/cortex-m/  an STM32F405 with its bxCAN peripheral (build/arm/satctl.elf),
  *                   or with CAN carried as SLCAN over USART1 (build/arm/satctl-slcan.elf)
  *   port/template/  compiles and does nothing: the contract, to copy from
- * fw_main.c runs the firmware on top of these eight functions.
+ * fw_main.c runs the firmware on top of these ten functions.
  */
 #ifndef FW_PORT_H
 #define FW_PORT_H
@@ -40,6 +40,16 @@ uint32_t fw_port_now_us(void);
  * nanoseconds on Linux.
  */
 uint32_t fw_port_cycles(void);
+
+/*
+ * Bracket one control step (fw_app_on_frame): a board masks its
+ * interrupts, so that the step runs whole and its cycle count is its own
+ * (about 4 us at 144 MHz: less than a byte lasts in the USART at 460800
+ * baud (21.7 us), or three frames in the bxCAN FIFO; SysTick's late tick
+ * is the board clock's business).  Nothing to do on Linux.
+ */
+void fw_port_step_begin(void);
+void fw_port_step_end(void);
 
 /*
  * What the transport lost or found corrupted so far (free-running): frames

@@ -3,7 +3,8 @@
  * saturation phenomenon on an ideal, externally excited two-mode system
  * (the paper's Section I, Oueini's experiments) against the first-order
  * averaged solution, FIXED against the continuous law, TRACKING's
- * frequency and slew limit, seeding, clamping and bad configurations.
+ * frequency and slew limit, seeding, clamping, ADAPTIVE's envelope and gain
+ * schedule, and bad configurations.
  */
 #include "sf_test.h"
 
@@ -16,7 +17,7 @@ static refctl_cfg_t base_cfg(double dt)
 {
     const refctl_cfg_t cfg = {.dt_s = dt, .mu_c = 2.0, .k3 = 50.0, .wc_fixed = M_PI * 5.0, .v_max = 100.0,
                               .v0 = 1e-3, .wc_rate = 50.0, .f_min_hz = 2.0, .f_max_hz = 30.0, .f_default_hz = 4.9,
-                              .hyst_min = 1e-5, .hyst_shift = 2};
+                              .hyst_min = 1e-5, .hyst_shift = 2, .k3_max = 150.0, .env_hold_s = 0.4};
     return cfg;
 }
 
@@ -178,14 +179,54 @@ static void test_clamp_and_modes(void **state)
     assert_double_near(c.v, cfg.v0, 0.0);
 }
 
+/*
+ * ADAPTIVE: the envelope is the peak of the oscillation about its mean over
+ * the hold (two half-hold buckets), and once a bucket K3 becomes
+ * sign(k3) min(|k3_max|, |k3| A_on / A): a 5 Hz tone of 0.2 rad on a 1 rad
+ * offset, ADAPTIVE entered, then the tone drops to 0.05 and to 0.01 rad.
+ */
+static void test_adaptive_schedules_k3_on_the_envelope(void **state)
+{
+    (void)state;
+    const double signs[] = {1.0, -1.0};
+    for (int s = 0; s < 2; s++) {
+        refctl_cfg_t cfg = base_cfg(1e-3);
+        cfg.k3 = 0.5 * signs[s];
+        cfg.k3_max = 3.0;
+        refctl_t c;
+        char err[256];
+        assert_int_equal(refctl_init(&c, &cfg, err, sizeof err), 0);
+        const double w = 2.0 * M_PI * 5.0;
+        const double amp[] = {0.2, 0.05, 0.01};
+        const double want_k3[] = {0.5, 2.0, 3.0}; /* 0.5 x 4 = 2; 0.5 x 20 = 10, capped at 3 */
+        for (int phase = 0; phase < 3; phase++) {
+            for (int n = 0; n < 3000; n++) { /* 3 s: the mean settles, then a few holds */
+                const double t = (phase * 3000 + n) * 1e-3;
+                (void)refctl_step(&c, 1.0 + amp[phase] * sin(w * t), amp[phase] * w * cos(w * t));
+            }
+            /* about the tracker's moving mean, whose own ripple at the tone adds up to 6 % */
+            assert_double_near(refctl_envelope(&c), amp[phase], 0.06 * amp[phase]);
+            if (phase == 0) {
+                assert_double_near(c.k3, cfg.k3, 0.0); /* not entered yet: the configured gain */
+                refctl_set_mode(&c, REFCTL_ADAPTIVE);
+                assert_double_near(c.a_on, 0.2, 0.012);
+            } else {
+                assert_double_near(c.k3, signs[s] * want_k3[phase], 0.06 * want_k3[phase]);
+            }
+        }
+        refctl_set_mode(&c, REFCTL_TRACKING); /* leaving ADAPTIVE gives the configured gain back */
+        assert_double_near(c.k3, cfg.k3, 0.0);
+    }
+}
+
 static void test_bad_configurations_are_named(void **state)
 {
     (void)state;
     refctl_t c;
     char err[256];
     const refctl_cfg_t good = base_cfg(1e-3);
-    refctl_cfg_t bad[6];
-    for (int i = 0; i < 6; i++) {
+    refctl_cfg_t bad[8];
+    for (int i = 0; i < 8; i++) {
         bad[i] = good;
     }
     bad[0].dt_s = 0.0;
@@ -194,8 +235,10 @@ static void test_bad_configurations_are_named(void **state)
     bad[3].f_default_hz = 1.0;
     bad[4].hyst_shift = 0;
     bad[5].mu_c = -1.0;
-    const char *names[] = {"dt", "V0", "band", "default", "hyst_shift", "mu_c"};
-    for (int i = 0; i < 6; i++) {
+    bad[6].k3_max = 10.0; /* below |K3| = 50 */
+    bad[7].env_hold_s = 1e-3;
+    const char *names[] = {"dt", "V0", "band", "default", "hyst_shift", "mu_c", "K3_max", "envelope hold"};
+    for (int i = 0; i < 8; i++) {
         assert_int_equal(refctl_init(&c, &bad[i], err, sizeof err), -1);
         assert_non_null(strstr(err, names[i]));
     }
@@ -208,6 +251,7 @@ int main(void)
         cmocka_unit_test(test_fixed_matches_the_continuous_law),
         cmocka_unit_test(test_tracking_follows_half_the_flutter_frequency),
         cmocka_unit_test(test_clamp_and_modes),
+        cmocka_unit_test(test_adaptive_schedules_k3_on_the_envelope),
         cmocka_unit_test(test_bad_configurations_are_named),
     };
     return cmocka_run_group_tests_name("plant/refctl", tests, NULL, NULL);

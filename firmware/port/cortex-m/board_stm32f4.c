@@ -117,6 +117,16 @@ uint32_t fw_port_cycles(void)
     return board_clock_cycles(r.ms, r.cvr, r.pending, g_board.systick_reload);
 }
 
+void fw_port_step_begin(void)
+{
+    __asm__ volatile("cpsid i" ::: "memory");
+}
+
+void fw_port_step_end(void)
+{
+    __asm__ volatile("cpsie i" ::: "memory");
+}
+
 bool fw_port_stop_requested(void)
 {
     return false;

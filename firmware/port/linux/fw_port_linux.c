@@ -69,6 +69,15 @@ uint32_t fw_port_cycles(void)
     return (uint32_t)ns;
 }
 
+void fw_port_step_begin(void)
+{
+    /* a process is preempted whatever it asks: nothing to mask */
+}
+
+void fw_port_step_end(void)
+{
+}
+
 uint32_t fw_port_link_losses(void)
 {
     return 0u; /* the kernel's socket counts its own drops (ip -s link) */

@@ -48,6 +48,17 @@ static bool parse_hex(const char *line, uint8_t at, uint8_t digits, uint32_t *va
     return true;
 }
 
+static bool is_frame_line(char kind)
+{
+    switch (kind) {
+    case 't':
+    case 'T':
+    case 'r':
+    case 'R': return true;
+    default: return false;
+    }
+}
+
 static void reply_set(slcan_reply_t *reply, const char *text, uint8_t len)
 {
     for (uint8_t i = 0u; i < len; i++) {
@@ -173,7 +184,7 @@ bool slcan_rx(slcan_link_t *link, uint8_t byte, sf_frame_t *frame, slcan_reply_t
         refuse(&link->counts.bad_lines, reply);
     } else if (link->len == 0u) {
         /* an empty line: nothing to do, nothing to say */
-    } else if (link->line[0] == 't' || link->line[0] == 'T' || link->line[0] == 'r' || link->line[0] == 'R') {
+    } else if (is_frame_line(link->line[0])) {
         got_frame = take_frame(link, frame, reply);
     } else {
         take_command(link, reply);
@@ -185,18 +196,21 @@ bool slcan_rx(slcan_link_t *link, uint8_t byte, sf_frame_t *frame, slcan_reply_t
 
 uint8_t slcan_encode(const sf_frame_t *frame, char out[SLCAN_FRAME_CHARS_MAX])
 {
-    const uint8_t dlc = (frame->dlc <= SF_DLC) ? frame->dlc : (uint8_t)SF_DLC;
-    const uint32_t id = frame->id & STD_ID_MAX;
-    uint8_t n = 0u;
-    out[n++] = 't';
-    out[n++] = HEX_UPPER[(id >> 8) & 0xFu];
-    out[n++] = HEX_UPPER[(id >> 4) & 0xFu];
-    out[n++] = HEX_UPPER[id & 0xFu];
-    out[n++] = HEX_UPPER[dlc];
-    for (uint8_t i = 0u; i < dlc; i++) {
-        out[n++] = HEX_UPPER[frame->data[i] >> 4];
-        out[n++] = HEX_UPPER[frame->data[i] & 0xFu];
+    uint8_t dlc = frame->dlc;
+    if (dlc > SF_DLC) {
+        dlc = (uint8_t)SF_DLC;
     }
-    out[n++] = CHAR_CR;
-    return n;
+    const uint32_t id = frame->id & STD_ID_MAX;
+    out[0] = 't';
+    out[1] = HEX_UPPER[(id >> 8) & 0xFu];
+    out[2] = HEX_UPPER[(id >> 4) & 0xFu];
+    out[3] = HEX_UPPER[id & 0xFu];
+    out[4] = HEX_UPPER[dlc];
+    for (uint8_t i = 0u; i < dlc; i++) {
+        out[5u + 2u * i] = HEX_UPPER[frame->data[i] >> 4];
+        out[6u + 2u * i] = HEX_UPPER[frame->data[i] & 0xFu];
+    }
+    const uint8_t n = (uint8_t)(5u + 2u * dlc);
+    out[n] = CHAR_CR;
+    return (uint8_t)(n + 1u);
 }

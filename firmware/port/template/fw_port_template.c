@@ -34,6 +34,15 @@ uint32_t fw_port_cycles(void)
     return 0u; /* a real port returns its core clock's cycle count */
 }
 
+void fw_port_step_begin(void)
+{
+    /* a real port masks its interrupts */
+}
+
+void fw_port_step_end(void)
+{
+}
+
 uint32_t fw_port_link_losses(void)
 {
     return 0u;
