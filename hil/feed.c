@@ -159,6 +159,8 @@ int main(int argc, char **argv)
     sf_sock_close(&sock);
     if (rc != 0) {
         fprintf(stderr, "hil-feed: the bus failed after %ld sensor frames\n", senses);
+        free(recorded.frame);
+        free(answers.frame);
         return 1;
     }
     const size_t n = (recorded.count < answers.count) ? recorded.count : answers.count;
