@@ -139,12 +139,11 @@ uint8_t sf_frame_crc(uint32_t id, const uint8_t data[SF_DLC])
     return sf_crc_of(id, data);
 }
 
-/* The frame's bytes as one little-endian word, assembled in 32-bit halves (cheap on a 32-bit core). */
 /*
  * The payload as one little-endian word.  On a little-endian target it is two
  * word copies (a Cortex-M4 loads and stores unaligned words: the frame's
  * data sits at offset 5), 20 instructions fewer per frame than the bytes
- * one by one; elsewhere the bytes are assembled.
+ * one by one; elsewhere the bytes are assembled in 32-bit halves.
  */
 #if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
 SF_INLINE uint64_t sf_word_of(const uint8_t data[SF_DLC])

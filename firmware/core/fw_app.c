@@ -241,11 +241,15 @@ void fw_app_note_step(fw_app_t *self, uint32_t cycles)
     fw_count_u32(&p->steps);
 }
 
-void fw_app_note_loop(fw_app_t *self, uint32_t turn_us, uint32_t link_losses)
+void fw_app_note_loop(fw_app_t *self, uint32_t turn_us)
 {
     fw_app_perf_t *p = &self->perf;
     p->loop_us_max = (turn_us > p->loop_us_max) ? turn_us : p->loop_us_max;
-    p->link_losses = link_losses;
+}
+
+void fw_app_note_link_losses(fw_app_t *self, uint32_t link_losses)
+{
+    self->perf.link_losses = link_losses;
 }
 
 void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx)

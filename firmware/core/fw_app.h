@@ -23,7 +23,8 @@
  * Sent: CTRL_CMD (per WING_SENSE; while the inputs are stale, every dt
  * until the failsafe fade reaches 0), and every telemetry period
  * CTRL_STATUS, CTRL_FAULTS, FW_PERF and FW_HB.  FW_PERF reports what the port
- * measured (fw_app_note_step, fw_app_note_loop) since the previous report.
+ * measured (fw_app_note_step, fw_app_note_loop, fw_app_note_link_losses)
+ * since the previous report.
  *
  * Supervisor: FAILSAFE (V fades to 0 within the configured time, then
  * stays 0 until a valid CTRL_MODE) is entered from FIXED or TRACKING when
@@ -111,7 +112,10 @@ void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx);
 /* The cost of one control step (a WING_SENSE handled), in the port's cycles. */
 void fw_app_note_step(fw_app_t *self, uint32_t cycles);
 
-/* One main-loop turn of turn_us, and the transport's free-running loss count. */
-void fw_app_note_loop(fw_app_t *self, uint32_t turn_us, uint32_t link_losses);
+/* One main-loop turn of turn_us. */
+void fw_app_note_loop(fw_app_t *self, uint32_t turn_us);
+
+/* The transport's free-running loss count, before each poll (FW_PERF reports the latest). */
+void fw_app_note_link_losses(fw_app_t *self, uint32_t link_losses);
 
 #endif

@@ -59,12 +59,13 @@ int fw_main_run(fw_app_t *app, fw_app_tx_t *tx, fw_main_counts_t *counts)
         }
         const uint32_t after_us = fw_port_now_us();
         if ((after_us - next_poll_us) < (UINT32_C(1) << 31)) { /* the poll is due */
+            fw_app_note_link_losses(app, fw_port_link_losses()); /* read once a poll, not once a turn */
             fw_app_poll(app, after_us, tx);
             send_all(tx, counts);
             next_poll_us = after_us + FW_MAIN_POLL_US;
         }
         const uint32_t turn_us = fw_port_now_us();
-        fw_app_note_loop(app, turn_us - last_turn_us, fw_port_link_losses());
+        fw_app_note_loop(app, turn_us - last_turn_us);
         last_turn_us = turn_us;
         fw_port_loop_alive();
     }

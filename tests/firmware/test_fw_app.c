@@ -412,8 +412,9 @@ static void test_perf_reports_each_window(void **state)
         if (w == 2) {
             r.app.perf.steps = 0u; /* a window without a control step reads 0, not a division by zero */
         }
-        fw_app_note_loop(&r.app, turns_us[w], losses[w]);
-        fw_app_note_loop(&r.app, turns_us[w] / 2u, losses[w]);
+        fw_app_note_loop(&r.app, turns_us[w]);
+        fw_app_note_loop(&r.app, turns_us[w] / 2u);
+        fw_app_note_link_losses(&r.app, losses[w]);
         r.now_us += 100000u;
         poll(&r);
         sf_fw_perf_t perf = {0};
