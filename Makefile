@@ -28,7 +28,7 @@ DEB_PKGS := build-essential pkg-config libcmocka-dev liblapacke-dev libopenblas-
 DEPS_STAMP := $(BUILD)/.deps-$(shell echo $(DEB_PKGS) | cksum | cut -d' ' -f1)
 
 .DEFAULT_GOAL := all
-.PHONY: all test run firmware pil hil bench validate check check-misra deps clean dbc help coverage mutants
+.PHONY: all test run firmware pil hil compare bench validate check check-misra deps clean dbc help coverage mutants
 
 # ---- modules ----------------------------------------------------------------
 include common/common.mk
@@ -52,9 +52,13 @@ run: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL) $(ARM_SLCAN_ELF)
 	@hil/run disturbed --firmware $(FW)
 
 # Every scenario of hil/scenarios, one after the other; each ends with its verdict line.
-HIL_SCENARIOS := uncontrolled fixed tracking disturbed faults tracking-rt
+HIL_SCENARIOS := uncontrolled fixed tracking disturbed adaptive faults tracking-rt
 hil: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL) $(ARM_SLCAN_ELF)
 	@rc=0; for s in $(HIL_SCENARIOS); do hil/run $$s --firmware $(FW) || rc=1; done; exit $$rc
+
+# The paper's law against ADAPTIVE, side by side (hil/compare: ~50 min): OUT build/compare/compare.md, compare.png.
+compare: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL)
+	@hil/compare
 
 firmware: firmware-proto-check firmware-elf-check
 

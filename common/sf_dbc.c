@@ -72,7 +72,7 @@ int sf_dbc_write(FILE *out)
 
     /* Value tables for the enumerations. */
 #define SF_X_VAL_MODE(id, sig) \
-    fprintf(out, "VAL_ %u %s 0 \"OFF\" 1 \"FIXED\" 2 \"TRACKING\" 3 \"FAILSAFE\" ;\n", (unsigned)(id), sig);
+    fprintf(out, "VAL_ %u %s 0 \"OFF\" 1 \"FIXED\" 2 \"TRACKING\" 3 \"FAILSAFE\" 4 \"ADAPTIVE\" ;\n", (unsigned)(id), sig);
 #define SF_X_VAL_STATE(id, sig) \
     fprintf(out, "VAL_ %u %s 0 \"INIT\" 1 \"RUNNING\" 2 \"STOPPING\" 3 \"FAULT\" ;\n", (unsigned)(id), sig);
     SF_X_VAL_MODE(SF_ID_CTRL_MODE, "mode")

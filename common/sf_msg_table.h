@@ -42,6 +42,8 @@
 #define SF_MESSAGES(X)                                                                        \
     X(CTRL_MODE, ctrl_mode, 0x080u, "OPERATOR", "FW", 0u,                                     \
       "Operator command: controller mode and gains, accepted only inside the firmware bounds") \
+    X(CTRL_ADAPT, ctrl_adapt, 0x081u, "OPERATOR", "FW", 0u,                                    \
+      "Operator command: ADAPTIVE's gain schedule, accepted only inside the firmware bounds")  \
     X(WING_SENSE, wing_sense, 0x100u, "PLANT", "FW", 0u,                                      \
       "Mode-2 (fluttering mode) coordinate and rate, once per plant step")                    \
     X(CTRL_CMD, ctrl_cmd, 0x110u, "FW", "PLANT", 0u,                                          \
@@ -52,6 +54,8 @@
       "Firmware rejection and fault counters (free-running, wrap at their width)")           \
     X(FW_PERF, fw_perf, 0x202u, "FW", "OPERATOR", 100u,                                       \
       "Firmware load since the last report: control-step cost, longest loop turn, link losses") \
+    X(ADAPT_STATUS, adapt_status, 0x203u, "FW", "OPERATOR", 100u,                             \
+      "ADAPTIVE telemetry: the scheduled K3, the flutter envelope it follows")                 \
     X(PLANT_HB, plant_hb, 0x700u, "PLANT", "FW", 100u, "Plant heartbeat")                      \
     X(FW_HB, fw_hb, 0x701u, "FW", "PLANT", 100u, "Firmware heartbeat")
 
@@ -59,7 +63,8 @@
 #define SF_MODE_OFF 0
 #define SF_MODE_FIXED 1
 #define SF_MODE_TRACKING 2
-#define SF_MODE_FAILSAFE 3
+#define SF_MODE_FAILSAFE 3 /* entered by the firmware only: a CTRL_MODE asking for it is rejected */
+#define SF_MODE_ADAPTIVE 4
 
 /* Node states in the heartbeats. */
 #define SF_NODE_INIT 0
@@ -68,12 +73,24 @@
 #define SF_NODE_FAULT 3
 
 #define SF_SIGNALS_CTRL_MODE(S, T)                                                                 \
-    S(T, mode, mode, 12, 4, 0, 1, 0, "", 0, 2, "Requested mode: 0 OFF, 1 FIXED, 2 TRACKING")             \
+    S(T, mode, mode, 12, 4, 0, 1, 0, "", 0, 4, "Requested mode: 0 OFF, 1 FIXED, 2 TRACKING, 4 ADAPTIVE")  \
     S(T, wc_fixed_mrad_s, wc_fixed, 16, 16, 0, 2, -3, "rad/s", 0, 131070,                                    \
       "Controller frequency for FIXED mode")                                                    \
     S(T, mu_c_milli_s, mu_c, 32, 16, 0, 1, -3, "1/s", 0, 65535, "Controller damping mu_c")               \
     S(T, k3_centi_rad, K3, 48, 16, 1, 1, -2, "1/rad", -32767, 32767,                                   \
       "Quadratic coupling gain K3 (sign convention: see firmware)")
+
+/*
+ * CTRL_ADAPT: ADAPTIVE's schedule (firmware/README.md): every half hold,
+ *     K3 = sign(K3) min(K3_max, max(|K3| A_ref / A, (1 - K3_release) |K3 now|)),
+ * A the peak of the mode-2 signal about its mean over the half hold, A_ref
+ * the largest A since ADAPTIVE was entered.  K3_max is a magnitude: the sign
+ * is CTRL_MODE's K3.
+ */
+#define SF_SIGNALS_CTRL_ADAPT(S, T)                                                                \
+    S(T, k3_max_centi_rad, K3_max, 12, 16, 0, 1, -2, "1/rad", 0, 32767, "Largest |K3| the schedule reaches") \
+    S(T, env_hold_ms, envelope_hold, 28, 16, 0, 1, -3, "s", 10, 60000, "The envelope's peak-hold window") \
+    S(T, k3_release_pct, K3_release, 44, 7, 0, 1, -2, "", 0, 99, "Most K3 may fall in one half hold")
 
 #define SF_SIGNALS_WING_SENSE(S, T)                                                                \
     S(T, step, step, 12, 12, 0, 1, 0, "", 0, 4095, "Plant step counter, modulo 4096")                    \
@@ -82,13 +99,13 @@
     S(T, y2dot_urad_s, y2dot, 44, 20, 1, 100, -6, "rad/s", -52000000, 52000000, "Mode-2 coordinate rate")
 
 #define SF_SIGNALS_CTRL_CMD(S, T)                                                                  \
-    S(T, mode, mode, 12, 4, 0, 1, 0, "", 0, 3, "Controller mode that produced V")                        \
+    S(T, mode, mode, 12, 4, 0, 1, 0, "", 0, 4, "Controller mode that produced V")                        \
     S(T, step, step, 16, 12, 0, 1, 0, "", 0, 4095, "WING_SENSE.step this command answers")               \
     S(T, clamped, clamped, 28, 1, 0, 1, 0, "", 0, 1, "1 when V was clamped to the configured V_max")        \
     S(T, v_uv, V, 32, 32, 1, 1, -6, "V", -100000000, 100000000, "Actuator voltage V")
 
 #define SF_SIGNALS_CTRL_STATUS(S, T)                                                               \
-    S(T, mode, mode, 12, 4, 0, 1, 0, "", 0, 3, "Controller mode: 0 OFF, 1 FIXED, 2 TRACKING, 3 FAILSAFE")\
+    S(T, mode, mode, 12, 4, 0, 1, 0, "", 0, 4, "Controller mode: 0 OFF, 1 FIXED, 2 TRACKING, 3 FAILSAFE, 4 ADAPTIVE")\
     S(T, f_flutter_mhz, f_flutter, 16, 16, 0, 1, -3, "Hz", 0, 65535, "Tracked flutter frequency")             \
     S(T, wc_mrad_s, wc, 32, 16, 0, 2, -3, "rad/s", 0, 131070, "Controller frequency in use")           \
     S(T, tracking_valid, tracking_valid, 48, 1, 0, 1, 0, "", 0, 1, "1 once the tracker has accepted a period")     \
@@ -120,6 +137,11 @@
     S(T, loop_max_us, loop_max, 48, 8, 0, 100, -6, "s", 0, 25500,                                        \
       "Longest main-loop turn (25.5 ms reads past a quarter of the watchdog)")                  \
     S(T, link_losses, link_losses, 56, 8, 0, 1, 0, "", 0, 255, "Transport losses and corrupted lines")
+
+#define SF_SIGNALS_ADAPT_STATUS(S, T)                                                              \
+    S(T, k3_centi_rad, K3, 12, 16, 1, 1, -2, "1/rad", -32767, 32767, "K3 in use (ADAPTIVE: scheduled)")      \
+    S(T, envelope_urad, envelope, 28, 20, 0, 4, -6, "rad", 0, 2000000, "Mode-2 envelope over the hold")      \
+    S(T, gain_updates, gain_updates, 48, 16, 0, 1, 0, "", 0, 65535, "K3 updates by the schedule (free-running)")
 
 #define SF_SIGNALS_PLANT_HB(S, T)                                                                  \
     S(T, state, state, 12, 4, 0, 1, 0, "", 0, 3, "0 INIT, 1 RUNNING, 2 STOPPING, 3 FAULT")                \

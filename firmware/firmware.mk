@@ -4,7 +4,7 @@
 # and no heap; the ports and satctl.elf come with the firmware issue.
 
 # ---- the controller core (host objects for the tests, cross objects for the checks)
-FW_CORE_SRC := firmware/core/fw_scale.c firmware/core/fw_osc.c firmware/core/fw_zc.c \
+FW_CORE_SRC := firmware/core/fw_scale.c firmware/core/fw_osc.c firmware/core/fw_zc.c firmware/core/fw_env.c \
                firmware/core/fw_ctl.c firmware/core/fw_app.c
 FW_CORE_OBJ     := $(FW_CORE_SRC:%.c=$(BUILD)/%.o)
 FW_CORE_SAN_OBJ := $(FW_CORE_SRC:%.c=$(BUILD)/san/%.o)

@@ -10,7 +10,7 @@ prints the figures and ends with one line
 
 Definitions (hil/README.md):
   LCO level          mode 2's RMS about its mean over the 500 steps (the window) before the
-                     controller came on (the first 'at STEP mode fixed|tracking');
+                     controller came on (the first 'at STEP mode fixed|tracking|adaptive');
   suppression_ratio  the LCO level over the median RMS of the 500-step windows
                      from one window after activation to the end (the
                      suppressed level: the paper's law bursts, and a single
@@ -58,7 +58,7 @@ def events(path):
 
 def activation(path):
     for w in scenario_lines(path):
-        if len(w) >= 4 and w[0] == "at" and w[2] == "mode" and w[3] in ("fixed", "tracking"):
+        if len(w) >= 4 and w[0] == "at" and w[2] == "mode" and w[3] in ("fixed", "tracking", "adaptive"):
             return int(w[1]), w[3]
     return None, None
 
@@ -122,9 +122,10 @@ def read_log(dbc, log, h):
     faults = db.frame_by_name("CTRL_FAULTS")
     perf = db.frame_by_name("FW_PERF")
     heartbeat = db.frame_by_name("FW_HB")
+    adapt = db.frame_by_name("ADAPT_STATUS")
     telemetry = []
     # (time, ...) for the fault analysis; the firmware's FW_PERF and FW_HB for the ELF's figures
-    timeline = {"sense": [], "cmd": [], "status": [], "faults": [], "perf": [], "uptime": []}
+    timeline = {"sense": [], "cmd": [], "status": [], "faults": [], "perf": [], "uptime": [], "k3": []}
     for msg in can.CanutilsLogReader(log):
         if not crc_ok(msg.arbitration_id, msg.data):
             continue
@@ -140,6 +141,8 @@ def read_log(dbc, log, h):
             timeline["faults"].append((msg.timestamp, step, counts))
         elif msg.arbitration_id == perf.arbitration_id.id:
             timeline["perf"].append({k: float(v.phys_value) for k, v in perf.decode(bytes(msg.data)).items()})
+        elif msg.arbitration_id == adapt.arbitration_id.id:
+            timeline["k3"].append(float(adapt.decode(bytes(msg.data))["K3"].phys_value))
         elif msg.arbitration_id == heartbeat.arbitration_id.id:
             timeline["uptime"].append(float(heartbeat.decode(bytes(msg.data))["uptime"].phys_value))
         if msg.arbitration_id != sense.arbitration_id.id:
@@ -367,6 +370,18 @@ def main():
                    ("worst_window_ratio", f"{s['worst_window_ratio']:.2f}"),
                    ("peak_V", f"{s['peak_V']:.3f}"), ("peak_torque", f"{s['peak_torque']:.0f}")]
         bars.append(("suppression_ratio >= 5", s["suppression_ratio"] >= 5.0))
+        if mode == "adaptive":
+            fields.append(("adapt_k3_max", f"{max(timeline['k3'], default=math.nan):.2f}"))
+            # the ADAPTIVE issue's bar, where the scenario kicks the wing after activation: every window
+            # from one window after the last kick
+            kicks = [int(w[1]) for w in scenario_lines(scenario) if len(w) >= 4 and w[0] == "disturb"]
+            if max(kicks, default=0) > on:
+                after = max(kicks) + WINDOW
+                y = h["y2"]
+                wins = [ac_rms(y, lo, lo + WINDOW) for lo in range(after, len(y) - WINDOW + 1, WINDOW)]
+                worst = s["lco_rms"] / max(wins) if wins else math.nan
+                fields.append(("worst_window_after_kicks", f"{worst:.2f}"))
+                bars.append((f"ADAPTIVE: every window from step {after} <= 1/20 of the LCO", worst >= 20.0))
         peaks = spectra(root, out, on, len(h["y2"]))
         if peaks is not None:
             fields += [("fft2_before", f"{peaks[0][0]:.4f}@{peaks[0][1]:.3f}Hz"),

@@ -1,7 +1,7 @@
 /*
  * sfop - the operator's node on the satflutter bus.
  *
- *   sfop send --can IFACE off|fixed|tracking [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]
+ *   sfop send --can IFACE off|fixed|tracking|adaptive [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]
  *       One CTRL_MODE with its CRC and a fresh alive counter (kept in
  *       $SFOP_STATE_DIR or /tmp, one file per interface: the firmware takes
  *       any advance and refuses a repeat), then up to a second of
@@ -60,7 +60,7 @@ static void on_signal(int sig)
 static int usage(const char *why)
 {
     fprintf(stderr,
-            "sfop: %s\nusage: sfop send --can IFACE off|fixed|tracking [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]\n"
+            "sfop: %s\nusage: sfop send --can IFACE off|fixed|tracking|adaptive [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]\n"
             "       sfop monitor --can IFACE [--seconds S] [--every N]\n"
             "       sfop scenario --can IFACE FILE --log CAN_LOG [--dt-us DT]\n",
             why);
@@ -110,8 +110,8 @@ static const dbc_signal_t *const dbc_signals[SF_MSG_COUNT] = {SF_MESSAGES(SFOP_S
 
 static const char *mode_name(int32_t mode)
 {
-    static const char *const names[] = {"OFF", "FIXED", "TRACKING", "FAILSAFE"};
-    return (mode >= 0 && mode <= 3) ? names[mode] : "?";
+    static const char *const names[] = {"OFF", "FIXED", "TRACKING", "FAILSAFE", "ADAPTIVE"};
+    return (mode >= 0 && mode <= 4) ? names[mode] : "?";
 }
 
 /* "WING_SENSE step=12 y2=0.001234 rad ..." into line; the frame's checks but no sequence. */
@@ -153,6 +153,7 @@ static int parse_mode(const char *name)
     return (strcmp(name, "off") == 0)        ? SF_MODE_OFF
            : (strcmp(name, "fixed") == 0)    ? SF_MODE_FIXED
            : (strcmp(name, "tracking") == 0) ? SF_MODE_TRACKING
+           : (strcmp(name, "adaptive") == 0) ? SF_MODE_ADAPTIVE
                                              : -1;
 }
 

@@ -43,9 +43,11 @@ static const char usage[] = "usage: wingsim replay CONFIG --log CAN_LOG --speed 
 
 /* A sensor frame or a CTRL_MODE, in log order, waiting for the command that answers it. */
 typedef struct {
-    bool is_mode;
+    bool is_mode;                  /* an operator frame: CTRL_MODE, or CTRL_ADAPT when is_adapt */
+    bool is_adapt;
     sf_wing_sense_t sense;
     sf_ctrl_mode_t mode;
+    sf_ctrl_adapt_t adapt;
 } pending_t;
 
 #define REPLAY_QUEUE 64
@@ -62,14 +64,21 @@ typedef struct {
     double worst, worst_free;
 } replay_t;
 
-static void apply_mode(replay_t *r, const sf_ctrl_mode_t *mode)
+static void apply_operator(replay_t *r, const pending_t *p)
 {
     refctl_t *both[2] = {&r->free_run, &r->anchored};
+    const sf_ctrl_mode_t *mode = &p->mode;
+    const sf_ctrl_adapt_t *a = &p->adapt;
     for (int i = 0; i < 2; i++) {
+        if (p->is_adapt) {
+            refctl_set_schedule(both[i], 1e-2 * (double)a->k3_max_centi_rad, 1e-3 * (double)a->env_hold_ms,
+                                1e-2 * (double)a->k3_release_pct);
+            continue;
+        }
         both[i]->cfg.mu_c = 1e-3 * (double)mode->mu_c_milli_s;
         both[i]->cfg.k3 = 1e-2 * (double)mode->k3_centi_rad;
         both[i]->cfg.wc_fixed = 1e-3 * (double)mode->wc_fixed_mrad_s;
-        refctl_set_mode(both[i], (refctl_mode_t)mode->mode);
+        refctl_set_mode(both[i], (mode->mode == SF_MODE_ADAPTIVE) ? REFCTL_ADAPTIVE : (refctl_mode_t)mode->mode);
     }
 }
 
@@ -81,7 +90,7 @@ static double advance(replay_t *r, bool anchor, double *v_free)
     r->head = (r->head + 1) % REPLAY_QUEUE;
     r->count--;
     if (p->is_mode) {
-        apply_mode(r, &p->mode);
+        apply_operator(r, p);
         return NAN;
     }
     const double y2 = 1e-6 * (double)p->sense.y2_urad, y2dot = 1e-6 * (double)p->sense.y2dot_urad_s;
@@ -122,7 +131,7 @@ static void take_command(replay_t *r, const sf_ctrl_cmd_t *cmd, long lineno)
         r->usable = r->queue[r->head].is_mode ? r->usable : 0;
         (void)advance(r, false, &v_free);
     }
-    const bool active = cmd->mode == SF_MODE_FIXED || cmd->mode == SF_MODE_TRACKING;
+    const bool active = cmd->mode == SF_MODE_FIXED || cmd->mode == SF_MODE_TRACKING || cmd->mode == SF_MODE_ADAPTIVE;
     const bool anchored = r->usable >= 4;
     double v_free = 0.0;
     const double v_step = advance(r, anchored, &v_free), v = 1e-6 * (double)cmd->v_uv;
@@ -207,6 +216,10 @@ int cmd_replay(int argc, char **argv)
             enqueue(&r, &in);
         } else if (frame.id == SF_ID_CTRL_MODE && sf_ctrl_mode_unpack(&frame, &seq, &in.mode) == SF_OK) {
             in.is_mode = true;
+            enqueue(&r, &in);
+            r.modes++;
+        } else if (frame.id == SF_ID_CTRL_ADAPT && sf_ctrl_adapt_unpack(&frame, &seq, &in.adapt) == SF_OK) {
+            in.is_mode = in.is_adapt = true;
             enqueue(&r, &in);
             r.modes++;
         } else if (frame.id == SF_ID_CTRL_CMD && sf_ctrl_cmd_unpack(&frame, &seq, &cmd) == SF_OK) {

@@ -26,6 +26,7 @@ int refctl_init(refctl_t *c, const refctl_cfg_t *cfg, char *err, size_t err_size
                           ? "K3_max must be finite and at least |K3|"
                       : !(cfg->env_hold_s >= 2.0 * cfg->dt_s && cfg->env_hold_s <= 100.0)
                           ? "the envelope hold must be 2 dt .. 100 s"
+                      : !(cfg->k3_release >= 0.0 && cfg->k3_release <= 0.99) ? "the K3 release must be 0 .. 0.99"
                                                                           : NULL;
     if (bad != NULL) {
         snprintf(err, err_size, "reference controller: %s", bad);
@@ -38,7 +39,8 @@ int refctl_init(refctl_t *c, const refctl_cfg_t *cfg, char *err, size_t err_size
     c->period = 1.0 / (cfg->f_default_hz * cfg->dt_s);
     c->wc = M_PI / (c->period * cfg->dt_s);
     c->env_len = (int)fmax(1.0, round(0.5 * cfg->env_hold_s / cfg->dt_s));
-    c->k3 = cfg->k3;
+    c->k3 = c->k3_next = cfg->k3;
+    c->ratio = 1.0;
     return 0;
 }
 
@@ -56,15 +58,28 @@ void refctl_set_mode(refctl_t *c, refctl_mode_t mode)
         c->wc = (mode == REFCTL_FIXED) ? c->cfg.wc_fixed : M_PI / (c->period * c->cfg.dt_s);
     }
     if (mode == REFCTL_ADAPTIVE && c->mode != REFCTL_ADAPTIVE) {
-        c->a_on = refctl_envelope(c);
+        c->a_ref = refctl_envelope(c);
     }
-    c->k3 = c->cfg.k3; /* ADAPTIVE starts from it */
+    c->k3 = c->k3_next = c->cfg.k3; /* ADAPTIVE starts from it */
+    c->ratio = 1.0;
     if (mode == REFCTL_OFF) {
         c->v = 0.0;
         c->vdot = 0.0;
         c->u = 0.0;
     }
     c->mode = mode;
+}
+
+void refctl_set_schedule(refctl_t *c, double k3_max, double env_hold_s, double k3_release)
+{
+    if (!(k3_max >= 0.0 && env_hold_s >= 2.0 * c->cfg.dt_s && env_hold_s <= 100.0 && k3_release >= 0.0 &&
+          k3_release <= 0.99)) {
+        return;
+    }
+    c->cfg.k3_max = copysign(k3_max, c->cfg.k3);
+    c->cfg.env_hold_s = env_hold_s;
+    c->cfg.k3_release = k3_release;
+    c->env_len = (int)fmax(1.0, round(0.5 * env_hold_s / c->cfg.dt_s));
 }
 
 void refctl_set_state(refctl_t *c, double v, double vdot)
@@ -158,8 +173,11 @@ static void follow_envelope(refctl_t *c, double x)
     c->env_count = 0;
     if (c->mode == REFCTL_ADAPTIVE) {
         const double a = c->env_prev;
-        const double k = (a > 0.0) ? fabs(c->cfg.k3) * c->a_on / a : fabs(c->cfg.k3_max);
-        c->k3 = copysign(fmin(fabs(c->cfg.k3_max), k), c->cfg.k3);
+        const double ratio_max = (c->cfg.k3 != 0.0) ? fabs(c->cfg.k3_max / c->cfg.k3) : 1.0;
+        c->a_ref = fmax(c->a_ref, a);
+        const double ratio = fmax((a > 0.0) ? c->a_ref / a : ratio_max, (1.0 - c->cfg.k3_release) * c->ratio);
+        c->ratio = fmin(ratio, ratio_max);
+        c->k3_next = copysign(fmin(fabs(c->cfg.k3_max), fabs(c->cfg.k3) * c->ratio), c->cfg.k3);
     }
 }
 
@@ -172,6 +190,7 @@ static void law(const refctl_t *c, double y2dot, const double s[2], double ds[2]
 
 double refctl_step(refctl_t *c, double y2, double y2dot)
 {
+    c->k3 = c->k3_next; /* a bucket's gain from the sample after it */
     follow_envelope(c, track(c, y2));
     c->clamped = false;
     if (c->mode == REFCTL_OFF) {

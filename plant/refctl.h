@@ -14,16 +14,19 @@
  *             flutter band, the mean of the last five periods without their
  *             largest and smallest, valid from the third.
  *   ADAPTIVE  as TRACKING, with K3 scheduled on the flutter's envelope A
- *             (the peak of |y2 - its moving mean| over the last env_hold
- *             seconds, kept as two half-hold buckets):
- *                 K3 = sign(k3) min(|k3_max|, |k3| A_on / A),
- *             A_on the envelope when the mode was entered, updated once a
- *             bucket (no division in a step: the firmware can do the same
- *             in its poll).  The averaged analysis puts the suppressed
- *             amplitude at a* ~ 2 mu_c / (K3 Omega): raising K3 as A falls
- *             keeps lowering a* until K3 reaches k3_max, which sets the
- *             level held; starting at k3 from the full limit cycle keeps
- *             V off the clamp where a large K3 would drive it at once.
+ *             (the peak of |y2 - its moving mean| over a bucket of half of
+ *             env_hold), at the end of each bucket:
+ *                 r = max(A_ref / A, (1 - k3_release) r),   r = 1 at entry,
+ *                 K3 = sign(k3) min(|k3_max|, |k3| r),
+ *             A_ref the largest A since the mode was entered (the envelope
+ *             at entry included), used from the next sample on (the
+ *             firmware forms it in its poll, between two samples).  The
+ *             averaged analysis puts the suppressed amplitude at a* ~ 2
+ *             mu_c / (K3 Omega): raising K3 as A falls keeps lowering a*
+ *             until K3 reaches k3_max, which sets the level held; starting
+ *             at k3 from the full limit cycle keeps V off the clamp where a
+ *             large K3 would drive it at once; the release keeps K3 up
+ *             through a gust's short rise of A (firmware/README.md).
  * It shares no code with the firmware (the plant never includes firmware
  * headers): an independent implementation of the same rules.
  *
@@ -62,6 +65,7 @@ typedef struct {
     bool firmware_scheme;     /* the firmware's discrete map of a step instead of RK4 on Eq. (18) */
     double k3_max;            /* 1/rad, ADAPTIVE: the largest |K3| the schedule reaches (>= |k3|) */
     double env_hold_s;        /* s, ADAPTIVE: the envelope's peak-hold window */
+    double k3_release;        /* ADAPTIVE: the most |K3| falls in one bucket, 0 .. 0.99 */
 } refctl_cfg_t;
 
 typedef struct {
@@ -81,8 +85,10 @@ typedef struct {
     /* the envelope (every mode) and ADAPTIVE's gain */
     double env_cur, env_prev; /* peaks of |y2 - mean| in this and the last half-hold bucket */
     int env_count, env_len;   /* samples into this bucket, samples a bucket */
-    double a_on;              /* the envelope when ADAPTIVE was entered */
+    double a_ref;             /* the largest envelope since ADAPTIVE was entered */
+    double ratio;             /* ADAPTIVE's K3 / k3 */
     double k3;                /* in use: cfg.k3, or ADAPTIVE's scheduled value */
+    double k3_next;           /* from the next sample */
 } refctl_t;
 
 /* Check cfg (every value in range, else -1 and a message naming it), start in OFF. */
@@ -93,6 +99,10 @@ void refctl_set_mode(refctl_t *c, refctl_mode_t mode);
 
 /* The sample of this step in, V for the next step out (0 in OFF; the tracker runs in every mode). */
 double refctl_step(refctl_t *c, double y2, double y2dot);
+
+/* ADAPTIVE's schedule from now on (a CTRL_ADAPT the firmware took); values outside refctl_init's
+ * ranges leave it as it was.  The bucket filling keeps its samples. */
+void refctl_set_schedule(refctl_t *c, double k3_max, double env_hold_s, double k3_release);
 
 /* Put the law's state (V, Vdot) where another controller's is: a one-step check of that controller. */
 void refctl_set_state(refctl_t *c, double v, double vdot);

@@ -89,8 +89,9 @@ static const cfg_key_t keys[] = {
     {"controller", "f_default", KEY_DOUBLE, F(ctl_f_default), 0, 1e3, true, false, 4.9, "Hz"},
     {"controller", "hyst_min", KEY_DOUBLE, F(ctl_hyst_min), 0, 1, true, false, 1e-4, "rad"},
     {"controller", "hyst_shift", KEY_INT, F(ctl_hyst_shift), 1, 6, false, false, 2, ""},
-    {"controller", "K3_max", KEY_DOUBLE, F(ctl_k3_max), 0, 1e4, false, false, 3.0, "1/rad"},
-    {"controller", "envelope_hold", KEY_DOUBLE, F(ctl_env_hold), 0, 100, true, false, 0.4, "s"},
+    {"controller", "K3_max", KEY_DOUBLE, F(ctl_k3_max), 0, 1e4, false, false, 8.0, "1/rad"},
+    {"controller", "envelope_hold", KEY_DOUBLE, F(ctl_env_hold), 0, 100, true, false, 0.2, "s"},
+    {"controller", "K3_release", KEY_DOUBLE, F(ctl_k3_release), 0, 0.99, false, false, 0.2, ""},
 };
 #undef F
 #define N_KEYS (sizeof keys / sizeof keys[0])

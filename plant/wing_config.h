@@ -82,6 +82,7 @@ typedef struct {
     double ctl_hyst_min;          /* rad */
     int ctl_hyst_shift;
     double ctl_k3_max;            /* 1/rad: ADAPTIVE's largest |K3| */
+    double ctl_k3_release;        /* ADAPTIVE: the most |K3| falls in a half hold, fraction */
     double ctl_env_hold;          /* s: ADAPTIVE's envelope peak-hold window */
 } wing_config_t;
 

@@ -14,7 +14,7 @@ TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant
                tests/plant/test_uvlm tests/plant/test_wingsim tests/plant/test_hamming tests/plant/test_transfer \
                tests/plant/test_aeroelastic tests/plant/test_refctl tests/plant/test_flutter \
                tests/plant/test_replay tests/plant/test_spectrum tests/hil/test_uml_numbers
-TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \
+TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_env tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \
                tests/firmware/test_board_clock tests/firmware/test_can_queue tests/firmware/test_byte_ring tests/firmware/test_slcan
 TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/test_can_node tests/hil/test_feed
 # The closed loop through hil/run (which brings up the bus itself): run once, not under the sanitizers,

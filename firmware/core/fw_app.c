@@ -4,7 +4,8 @@
 #include <string.h>
 
 _Static_assert((int)FW_CTL_OFF == SF_MODE_OFF && (int)FW_CTL_FIXED == SF_MODE_FIXED &&
-                   (int)FW_CTL_TRACKING == SF_MODE_TRACKING && (int)FW_CTL_FAILSAFE == SF_MODE_FAILSAFE,
+                   (int)FW_CTL_TRACKING == SF_MODE_TRACKING && (int)FW_CTL_FAILSAFE == SF_MODE_FAILSAFE &&
+                   (int)FW_CTL_ADAPTIVE == SF_MODE_ADAPTIVE,
                "controller modes are the bus's modes");
 
 #define FW_APP_STEP_MODULO 4096u
@@ -35,7 +36,8 @@ fw_app_status_t fw_app_init(fw_app_t *self, const fw_app_cfg_t *cfg, uint32_t no
     const bool ctl_ready = fw_ctl_init(&self->ctl, &cfg->ctl) == FW_CTL_OK;
     const bool sense_ready = sf_seq_init(&self->sense_seq, cfg->sense_max_delta) == SF_OK;
     const bool mode_ready = sf_seq_init(&self->mode_seq, SF_ALIVE_MODULO - 1u) == SF_OK;
-    if (!(ctl_ready & sense_ready & mode_ready)) {
+    const bool adapt_ready = sf_seq_init(&self->adapt_seq, SF_ALIVE_MODULO - 1u) == SF_OK;
+    if (!(ctl_ready & sense_ready & mode_ready & adapt_ready)) {
         return FW_APP_ERR_ARG;
     }
     self->dt_us = cfg->ctl.tracker.dt_us;
@@ -84,7 +86,7 @@ static void send_cmd(fw_app_t *self, int32_t v_uv, fw_app_tx_t *tx)
 
 static void enter_failsafe(fw_app_t *self, uint32_t now_us)
 {
-    if (self->ctl.mode == FW_CTL_FIXED || self->ctl.mode == FW_CTL_TRACKING) {
+    if (fw_ctl_active(&self->ctl)) {
         fw_ctl_failsafe(&self->ctl, now_us);
         fw_count_u32(&self->counts.failsafe_entries);
         self->next_idle_cmd_us = now_us;
@@ -131,20 +133,25 @@ static void on_sense(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, f
     send_cmd(self, v_uv, tx);
 }
 
+/* An operator frame's unpack status counted where it belongs; true when the frame is good. */
+static bool operator_frame_ok(fw_app_t *self, sf_status_t status)
+{
+    if (status == SF_ERR_CRC) {
+        fw_count_u32(&self->counts.crc_errors);
+    } else if (status == SF_ERR_REPEAT || status == SF_ERR_JUMP) {
+        fw_count_u32(&self->counts.seq_errors);
+    } else if (status != SF_OK) {
+        fw_count_u32(&self->counts.rejected_cmds);
+    } else {
+        return true;
+    }
+    return false;
+}
+
 static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
 {
     sf_ctrl_mode_t request;
-    const sf_status_t status = sf_ctrl_mode_unpack(frame, &self->mode_seq, &request);
-    if (status == SF_ERR_CRC) {
-        fw_count_u32(&self->counts.crc_errors);
-        return;
-    }
-    if (status == SF_ERR_REPEAT || status == SF_ERR_JUMP) {
-        fw_count_u32(&self->counts.seq_errors);
-        return;
-    }
-    if (status != SF_OK) {
-        fw_count_u32(&self->counts.rejected_cmds);
+    if (!operator_frame_ok(self, sf_ctrl_mode_unpack(frame, &self->mode_seq, &request))) {
         return;
     }
     const fw_ctl_gains_t gains = {
@@ -158,8 +165,8 @@ static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
         fw_count_u32(&self->counts.rejected_cmds);
         return;
     }
-    const bool was_active = self->ctl.mode == FW_CTL_FIXED || self->ctl.mode == FW_CTL_TRACKING;
-    /* the table bounds mode to 0..2, all of which set_mode takes */
+    const bool was_active = fw_ctl_active(&self->ctl);
+    /* the table bounds mode to 0..4; set_mode refuses 3, FAILSAFE, which only the supervisor enters */
     if (fw_ctl_set_mode(&self->ctl, (fw_ctl_mode_t)request.mode, now_us) != FW_CTL_OK) {
         fw_count_u32(&self->counts.rejected_cmds);
         return;
@@ -170,6 +177,22 @@ static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
     }
 }
 
+static void on_adapt(fw_app_t *self, const sf_frame_t *frame)
+{
+    sf_ctrl_adapt_t request;
+    if (!operator_frame_ok(self, sf_ctrl_adapt_unpack(frame, &self->adapt_seq, &request))) {
+        return;
+    }
+    const fw_ctl_adapt_t adapt = {
+        .k3_max_centi_rad = (uint32_t)request.k3_max_centi_rad, /* the table bounds both to >= 0 */
+        .env_hold_ms = (uint32_t)request.env_hold_ms,
+        .k3_release_pct = (uint32_t)request.k3_release_pct,
+    };
+    if (fw_ctl_set_adapt(&self->ctl, &adapt) != FW_CTL_OK) {
+        fw_count_u32(&self->counts.rejected_cmds);
+    }
+}
+
 void fw_app_on_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, fw_app_tx_t *tx)
 {
     tx->count = 0u;
@@ -177,6 +200,8 @@ void fw_app_on_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, f
         on_sense(self, frame, now_us, tx);
     } else if (frame->id == (uint32_t)SF_ID_CTRL_MODE) {
         on_mode(self, frame, now_us);
+    } else if (frame->id == (uint32_t)SF_ID_CTRL_ADAPT) {
+        on_adapt(self, frame);
     } else {
         fw_count_u32(&self->counts.ignored_frames);
     }
@@ -195,7 +220,7 @@ static int32_t wrapped(uint32_t value, uint32_t modulo)
     return (int32_t)low;
 }
 
-static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
+FW_NOINLINE static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
 {
     const fw_app_counts_t *c = &self->counts;
     const sf_ctrl_status_t status = {
@@ -222,6 +247,11 @@ static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
         .loop_max_us = at_most(p->loop_us_max, FW_APP_LOOP_MAX_US),
         .link_losses = wrapped(p->link_losses, 256u),
     };
+    const sf_adapt_status_t adapt = {
+        .k3_centi_rad = fw_ctl_k3_centi_rad(&self->ctl),
+        .envelope_urad = fw_ctl_envelope_urad(&self->ctl),
+        .gain_updates = wrapped(self->ctl.gain_updates, 65536u),
+    };
     const sf_fw_hb_t heartbeat = {
         .state = SF_NODE_RUNNING,
         .uptime_ms = at_most(self->uptime_ms, (uint32_t)INT32_MAX),
@@ -229,6 +259,7 @@ static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
     send(self, SF_MSG_CTRL_STATUS, &status, tx);
     send(self, SF_MSG_CTRL_FAULTS, &faults, tx);
     send(self, SF_MSG_FW_PERF, &perf, tx);
+    send(self, SF_MSG_ADAPT_STATUS, &adapt, tx);
     send(self, SF_MSG_FW_HB, &heartbeat, tx);
     self->perf = (fw_app_perf_t){.link_losses = p->link_losses}; /* a new window */
 }
@@ -255,6 +286,7 @@ void fw_app_note_link_losses(fw_app_t *self, uint32_t link_losses)
 void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx)
 {
     tx->count = 0u;
+    fw_ctl_poll(&self->ctl); /* the slow work (a new period's coefficient, ADAPTIVE's gain) off the step */
     const uint32_t since_poll_us = now_us - self->last_poll_us;
     self->last_poll_us = now_us;
     self->uptime_rem_us += since_poll_us % 1000u;
@@ -265,7 +297,7 @@ void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx)
     if (stale) {
         self->last_sense_us = now_us - self->stale_us - 1u; /* stays stale however long, never wraps back */
     }
-    if (stale && (self->ctl.mode == FW_CTL_FIXED || self->ctl.mode == FW_CTL_TRACKING)) {
+    if (stale && fw_ctl_active(&self->ctl)) {
         fw_count_u32(&self->counts.stale_events);
         enter_failsafe(self, now_us);
     }

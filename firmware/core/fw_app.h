@@ -19,22 +19,25 @@
  *               re-arms from FAILSAFE.  A valid frame asking for OFF is
  *               always applied, from any state, and its gains are ignored:
  *               turning the controller off must never be refused.
+ *   CTRL_ADAPT  ADAPTIVE's schedule (K3_max, envelope hold), applied like
+ *               CTRL_MODE's gains: only inside the configured bounds.
  *   other IDs   ignored and counted.
  * Sent: CTRL_CMD (per WING_SENSE; while the inputs are stale, every dt
  * until the failsafe fade reaches 0), and every telemetry period
- * CTRL_STATUS, CTRL_FAULTS, FW_PERF and FW_HB.  FW_PERF reports what the port
+ * CTRL_STATUS, CTRL_FAULTS, FW_PERF, ADAPT_STATUS and FW_HB.  FW_PERF reports what the port
  * measured (fw_app_note_step, fw_app_note_loop, fw_app_note_link_losses)
  * since the previous report.
  *
  * Supervisor: FAILSAFE (V fades to 0 within the configured time, then
- * stays 0 until a valid CTRL_MODE) is entered from FIXED or TRACKING when
+ * stays 0 until a valid CTRL_MODE) is entered from an active mode when
  *   - no valid WING_SENSE arrived for stale_periods nominal periods, or
  *   - error_streak_max WING_SENSE frames in a row were bad (CRC, counter,
  *     DLC, range).
  * Counters are free-running (saturating here, wrapping at their width on
  * the bus).
  *
- * Work per call: bounded by one controller step, one unpack and four packs.
+ * Work per call: bounded by one controller step, one unpack and five packs;
+ * a poll also runs the controller's slow work (fw_ctl_poll).
  */
 #ifndef FW_APP_H
 #define FW_APP_H
@@ -45,7 +48,7 @@
 #include "fw_ctl.h"
 #include "sf_proto.h"
 
-#define FW_APP_TX_MAX 5u /* a poll's CTRL_CMD and four telemetry frames */
+#define FW_APP_TX_MAX 6u /* a poll's CTRL_CMD and five telemetry frames */
 
 /* Frames for the port to send, in order. */
 typedef struct {
@@ -87,7 +90,7 @@ typedef struct {
     fw_ctl_t ctl;
     fw_app_perf_t perf;
     fw_app_counts_t counts;
-    sf_seq_t sense_seq, mode_seq;
+    sf_seq_t sense_seq, mode_seq, adapt_seq;
     uint8_t alive[SF_MSG_COUNT];   /* next alive counter of each message sent */
     uint32_t stale_us, telemetry_us, dt_us;
     uint8_t error_streak_max, error_streak;

@@ -15,10 +15,17 @@
 #define FW_CTL_D_THETA_MAX_Q31 (INT64_C(1) << 29)
 /* theta_fixed below pi/4 rad: wc dt (mrad/s * us) below pi/4 * 1e9 */
 #define FW_CTL_WC_DT_MAX UINT64_C(785398163)
+#define FW_CTL_HOLD_MIN_MS 10u
+#define FW_CTL_HOLD_MAX_MS 60000u
+#define FW_CTL_BUCKET_MAX 65535u
+#define FW_CTL_RELEASE_MAX_PCT 99u
+static const fw_scale_t fw_ctl_unity = {.mult = INT32_C(1) << 30, .shift = 30u};
 
-static bool active(fw_ctl_mode_t mode)
+/* FIXED, TRACKING or ADAPTIVE: a bit mask, one test (it runs in every control step) */
+#define FW_CTL_ACTIVE_MASK ((1u << FW_CTL_FIXED) | (1u << FW_CTL_TRACKING) | (1u << FW_CTL_ADAPTIVE))
+FW_INLINE bool active(fw_ctl_mode_t mode)
 {
-    return mode == FW_CTL_FIXED || mode == FW_CTL_TRACKING;
+    return ((FW_CTL_ACTIVE_MASK >> ((uint32_t)mode & 7u)) & 1u) != 0u;
 }
 
 static bool gains_inside(const fw_ctl_t *self, const fw_ctl_gains_t *g)
@@ -31,18 +38,67 @@ static bool gains_inside(const fw_ctl_t *self, const fw_ctl_gains_t *g)
            g->k3_centi_rad <= self->gains_max.k3_centi_rad;
 }
 
-/* K3 dt 2^31 / 1e14: Q31 of g per urad/s of y2dot; false when it cannot be formed. */
-static bool k3_factor(const fw_ctl_gains_t *g, uint16_t dt_us, fw_scale_t *out)
+/* K3 dt 2^31 / 1e14: Q31 of g per urad/s of y2dot; false when it cannot be formed.  Inline: its
+ * callers sit on the deepest stack path (init), and a frame of its own would stack on theirs. */
+FW_INLINE bool k3_factor(int32_t k3_centi_rad, uint16_t dt_us, fw_scale_t *out)
 {
-    const bool negative = g->k3_centi_rad < 0;
-    const uint64_t k3_magnitude = (uint64_t)(negative ? -(int64_t)g->k3_centi_rad : (int64_t)g->k3_centi_rad);
+    const bool negative = k3_centi_rad < 0;
+    const uint64_t k3_magnitude = (uint64_t)(negative ? -(int64_t)k3_centi_rad : (int64_t)k3_centi_rad);
     return fw_scale_make(k3_magnitude * dt_us * FW_CTL_Q31_SCALE, UINT64_C(100000000000000), negative, out);
 }
 
-static void apply_gains(fw_ctl_t *self, const fw_ctl_gains_t *g, fw_scale_t k3_t)
+static bool adapt_inside(const fw_ctl_adapt_t *lo, const fw_ctl_adapt_t *hi, const fw_ctl_adapt_t *a)
+{
+    return a->k3_max_centi_rad >= lo->k3_max_centi_rad && a->k3_max_centi_rad <= hi->k3_max_centi_rad &&
+           a->env_hold_ms >= lo->env_hold_ms && a->env_hold_ms <= hi->env_hold_ms &&
+           a->k3_release_pct >= lo->k3_release_pct && a->k3_release_pct <= hi->k3_release_pct;
+}
+
+/* Samples a bucket, half the hold: round(hold / (2 dt)), 1..65535. */
+static uint16_t bucket_length(uint32_t hold_ms, uint16_t dt_us)
+{
+    const uint32_t samples = (hold_ms * 1000u + dt_us) / (2u * (uint32_t)dt_us); /* hold <= 6e7 us */
+    return (uint16_t)((samples < 1u) ? 1u : (samples > FW_CTL_BUCKET_MAX) ? FW_CTL_BUCKET_MAX : samples);
+}
+
+/* The schedule's factors for these gains: sign(K3) K3_max, K3_max / |K3| (1 for K3 = 0: K3 stays 0),
+ * 1 - K3_release. */
+typedef struct {
+    fw_scale_t k3_max_t, ratio_max_t, keep_t;
+} schedule_t;
+
+static bool schedule_factors(const fw_ctl_gains_t *g, const fw_ctl_adapt_t *a, uint16_t dt_us, schedule_t *out)
+{
+    const int32_t magnitude = (int32_t)a->k3_max_centi_rad; /* <= 32767 by the bounds */
+    const uint64_t k3 = (uint64_t)((g->k3_centi_rad < 0) ? -(int64_t)g->k3_centi_rad : (int64_t)g->k3_centi_rad);
+    out->ratio_max_t = fw_ctl_unity;
+    return k3_factor((g->k3_centi_rad < 0) ? -magnitude : magnitude, dt_us, &out->k3_max_t) &
+           ((k3 == 0u) || fw_scale_make((uint64_t)a->k3_max_centi_rad, k3, false, &out->ratio_max_t)) &
+           fw_scale_make(100u - (uint64_t)a->k3_release_pct, 100u, false, &out->keep_t);
+}
+
+static void apply_schedule(fw_ctl_t *self, const schedule_t *f)
+{
+    self->k3_max_t = f->k3_max_t;
+    self->ratio_max_t = f->ratio_max_t;
+    self->keep_t = f->keep_t;
+}
+
+/* K3 back to the configured gain: every mode but ADAPTIVE, and ADAPTIVE until its first bucket. */
+static void unschedule(fw_ctl_t *self)
+{
+    self->k3_use_t = self->k3_t;
+    self->k3_use_centi_rad = self->gains.k3_centi_rad;
+    self->ratio_t = fw_ctl_unity;
+    self->adapt_due = false;
+}
+
+static void apply_gains(fw_ctl_t *self, const fw_ctl_gains_t *g, fw_scale_t k3_t, const schedule_t *f)
 {
     self->gains = *g;
     self->k3_t = k3_t;
+    apply_schedule(self, f);
+    unschedule(self);
     self->mu_t_q31 = fw_scale_apply(self->q31_per_milli, (int32_t)g->mu_c_milli_s);
     self->theta_fixed_q31 =
         fw_osc_theta_q31(fw_scale_apply(self->q31_per_milli, (int32_t)g->wc_fixed_mrad_s), self->mu_t_q31);
@@ -58,7 +114,11 @@ static bool bounds_valid(const fw_ctl_cfg_t *cfg)
            (uint64_t)hi->wc_fixed_mrad_s * cfg->tracker.dt_us < FW_CTL_WC_DT_MAX &&
            def->wc_fixed_mrad_s >= lo->wc_fixed_mrad_s && def->wc_fixed_mrad_s <= hi->wc_fixed_mrad_s &&
            def->mu_c_milli_s >= lo->mu_c_milli_s && def->mu_c_milli_s <= hi->mu_c_milli_s &&
-           def->k3_centi_rad >= lo->k3_centi_rad && def->k3_centi_rad <= hi->k3_centi_rad;
+           def->k3_centi_rad >= lo->k3_centi_rad && def->k3_centi_rad <= hi->k3_centi_rad &&
+           cfg->adapt_min.env_hold_ms >= FW_CTL_HOLD_MIN_MS && cfg->adapt_max.env_hold_ms <= FW_CTL_HOLD_MAX_MS &&
+           cfg->adapt_max.k3_max_centi_rad <= (uint32_t)FW_CTL_K3_MAX &&
+           cfg->adapt_max.k3_release_pct <= FW_CTL_RELEASE_MAX_PCT &&
+           adapt_inside(&cfg->adapt_min, &cfg->adapt_max, &cfg->adapt_default);
 }
 
 bool fw_ctl_cfg_valid(const fw_ctl_cfg_t *cfg)
@@ -77,6 +137,7 @@ fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg)
     const uint64_t dt = cfg->tracker.dt_us;
     fw_scale_t q31_per_milli, fade, wc_per_q31, f_per_q31, slew;
     fw_scale_t k3_t;
+    schedule_t schedule;
     /* pi ~ 355/113 (8.5e-8 relative) for the flutter frequency f = wc / pi.  None of these can
      * fail on a configuration fw_ctl_cfg_valid accepts (dt, fade and K3 in their ranges): one
      * check for all, every factor formed either way (&, not &&) */
@@ -85,7 +146,8 @@ fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg)
                         fw_scale_make(UINT64_C(1000000000), dt * FW_CTL_Q31_SCALE, false, &wc_per_q31) &
                         fw_scale_make(UINT64_C(113000000000), 355u * dt * FW_CTL_Q31_SCALE, false, &f_per_q31) &
                         fw_scale_make(dt * dt * FW_CTL_Q31_SCALE, UINT64_C(1000000000000000), false, &slew) &
-                        k3_factor(&cfg->gains_default, cfg->tracker.dt_us, &k3_t);
+                        k3_factor(cfg->gains_default.k3_centi_rad, cfg->tracker.dt_us, &k3_t) &
+                        schedule_factors(&cfg->gains_default, &cfg->adapt_default, cfg->tracker.dt_us, &schedule);
     if (!formed) {
         return FW_CTL_ERR_ARG;
     }
@@ -107,7 +169,11 @@ fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg)
     self->f_mhz_per_q31 = f_per_q31;
     self->gains_min = cfg->gains_min;
     self->gains_max = cfg->gains_max;
-    apply_gains(self, &cfg->gains_default, k3_t);
+    self->adapt_min = cfg->adapt_min;
+    self->adapt_max = cfg->adapt_max;
+    self->adapt = cfg->adapt_default;
+    fw_env_init(&self->env, bucket_length(cfg->adapt_default.env_hold_ms, self->dt_us));
+    apply_gains(self, &cfg->gains_default, k3_t, &schedule);
     fw_osc_init(&self->osc, 0);
     return FW_CTL_OK;
 }
@@ -118,11 +184,90 @@ fw_ctl_status_t fw_ctl_set_gains(fw_ctl_t *self, const fw_ctl_gains_t *gains)
         return FW_CTL_ERR_ARG;
     }
     fw_scale_t k3_t;
-    if (!gains_inside(self, gains) || !k3_factor(gains, self->dt_us, &k3_t)) {
+    schedule_t schedule;
+    if (!gains_inside(self, gains) || !k3_factor(gains->k3_centi_rad, self->dt_us, &k3_t) ||
+        !schedule_factors(gains, &self->adapt, self->dt_us, &schedule)) {
         return FW_CTL_ERR_BOUNDS;
     }
-    apply_gains(self, gains, k3_t);
+    apply_gains(self, gains, k3_t, &schedule);
     return FW_CTL_OK;
+}
+
+fw_ctl_status_t fw_ctl_set_adapt(fw_ctl_t *self, const fw_ctl_adapt_t *adapt)
+{
+    if (self == NULL || adapt == NULL) {
+        return FW_CTL_ERR_ARG;
+    }
+    schedule_t schedule;
+    if (!adapt_inside(&self->adapt_min, &self->adapt_max, adapt) ||
+        !schedule_factors(&self->gains, adapt, self->dt_us, &schedule)) {
+        return FW_CTL_ERR_BOUNDS;
+    }
+    self->adapt = *adapt;
+    apply_schedule(self, &schedule);
+    fw_env_set_length(&self->env, bucket_length(adapt->env_hold_ms, self->dt_us));
+    return FW_CTL_OK;
+}
+
+/* a < b for factors >= 0 (normalised: a larger value has the smaller shift, or the same and a larger mult) */
+static bool factor_less(fw_scale_t a, fw_scale_t b)
+{
+    if (a.mult == 0 || b.mult == 0) {
+        return a.mult < b.mult;
+    }
+    return (a.shift > b.shift) || (a.shift == b.shift && a.mult < b.mult);
+}
+
+/* A new period's coefficient: a series (fw_osc_theta_q31), ~100 instructions. */
+static void retune(fw_ctl_t *self)
+{
+    self->theta_track_q31 = fw_osc_theta_q31(fw_zc_theta_q31(&self->zc), self->mu_t_q31);
+    self->retune = false;
+}
+
+/* ADAPTIVE's gain for a completed bucket: one division, two factor products. */
+static void adapt(fw_ctl_t *self)
+{
+    self->adapt_due = false;
+    if (self->mode != FW_CTL_ADAPTIVE) {
+        return;
+    }
+    const uint32_t a_q8 = self->env.last_q8;
+    self->a_ref_q8 = (a_q8 > self->a_ref_q8) ? a_q8 : self->a_ref_q8;
+    /* A_ref / A (>= 1), or the ceiling when there is no envelope to divide by */
+    fw_scale_t ratio = self->ratio_max_t;
+    if (a_q8 == 0u || !fw_scale_make(self->a_ref_q8, a_q8, false, &ratio)) {
+        ratio = self->ratio_max_t;
+    }
+    fw_scale_t kept; /* (1 - K3_release) r: r <= 32767, so it cannot fail */
+    if (fw_scale_times(self->ratio_t, self->keep_t, &kept) && factor_less(ratio, kept)) {
+        ratio = kept;
+    }
+    fw_scale_t k3_use_t;
+    if (!factor_less(ratio, self->ratio_max_t) || !fw_scale_times(self->k3_t, ratio, &k3_use_t)) {
+        const int32_t k3_max = (int32_t)self->adapt.k3_max_centi_rad;
+        self->ratio_t = self->ratio_max_t;
+        self->k3_use_t = self->k3_max_t;
+        self->k3_use_centi_rad = (self->gains.k3_centi_rad < 0) ? -k3_max : k3_max;
+    } else {
+        self->ratio_t = ratio;
+        self->k3_use_t = k3_use_t;
+        self->k3_use_centi_rad = fw_scale_apply(ratio, self->gains.k3_centi_rad);
+    }
+    fw_count_u32(&self->gain_updates);
+}
+
+void fw_ctl_poll(fw_ctl_t *self)
+{
+    if (self == NULL) {
+        return;
+    }
+    if (self->retune) {
+        retune(self);
+    }
+    if (self->adapt_due) {
+        adapt(self);
+    }
 }
 
 static fw_q31_t theta_target(const fw_ctl_t *self)
@@ -142,6 +287,12 @@ fw_ctl_status_t fw_ctl_set_mode(fw_ctl_t *self, fw_ctl_mode_t mode, uint32_t now
     if (self == NULL || (mode != FW_CTL_OFF && !active(mode))) {
         return FW_CTL_ERR_ARG;
     }
+    if (mode == FW_CTL_ADAPTIVE && self->mode != FW_CTL_ADAPTIVE) {
+        self->a_ref_q8 = fw_env_peak_q8(&self->env); /* the schedule's reference: the flutter now */
+    }
+    if (mode != self->mode) {
+        unschedule(self); /* ADAPTIVE starts from the configured K3, the others keep to it */
+    }
     if (active(mode) && !active(self->mode)) {
         /* from rest: seed V (bumpless when a fade is still under way and larger) */
         const fw_q31_t left = self->v_q31;
@@ -155,7 +306,7 @@ fw_ctl_status_t fw_ctl_set_mode(fw_ctl_t *self, fw_ctl_mode_t mode, uint32_t now
         start_fade(self, now_us);
         self->mode = FW_CTL_OFF;
     } else {
-        self->mode = mode; /* FIXED <-> TRACKING (slewed), or no change */
+        self->mode = mode; /* between active modes (slewed), or no change */
     }
     return FW_CTL_OK;
 }
@@ -195,11 +346,16 @@ int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint3
 {
     const uint32_t d = (d_samples < 1u) ? 1u : (d_samples > FW_CTL_D_MAX) ? FW_CTL_D_MAX : d_samples;
     /* a new period's coefficient one sample after the tracker's pi / P: the last stage of a
-     * crossing's work, kept off the sample that divides (fw_zc.h) */
+     * crossing's work, kept off the sample that divides (fw_zc.h), and formed by the poll
+     * between the two samples when there is one (fw_ctl_poll) */
     if (self->retune) {
-        self->theta_track_q31 = fw_osc_theta_q31(fw_zc_theta_q31(&self->zc), self->mu_t_q31);
+        retune(self); /* no poll since the tracker moved: the step does it (fw_ctl_poll) */
     }
     self->retune = fw_zc_step(&self->zc, y2_urad, d);
+    /* a completed bucket is fw_ctl_poll's work (in ADAPTIVE; it checks) */
+    if (fw_env_step(&self->env, (uint32_t)self->zc.magnitude_q8)) { /* |x| >= 0 */
+        self->adapt_due = true;
+    }
     if (!active(self->mode)) {
         self->clamped = false;
         advance_fade(self, now_us);
@@ -212,7 +368,7 @@ int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint3
     change = (change > max_change) ? max_change : (change < -max_change) ? -max_change : change;
     self->theta_q31 += change;
 
-    const fw_q31_t g_q31 = fw_q31_sub(fw_scale_apply(self->k3_t, y2dot_urad_s), self->mu_t_q31);
+    const fw_q31_t g_q31 = fw_q31_sub(fw_scale_apply(self->k3_use_t, y2dot_urad_s), self->mu_t_q31);
     if (d == 1u) {
         self->v_q31 = fw_osc_step(&self->osc, self->theta_q31, g_q31);
     } else {
@@ -253,6 +409,22 @@ uint32_t fw_ctl_wc_mrad_s(const fw_ctl_t *self)
 uint32_t fw_ctl_f_flutter_mhz(const fw_ctl_t *self)
 {
     return (uint32_t)fw_scale_apply(self->f_mhz_per_q31, fw_zc_theta_q31(&self->zc));
+}
+
+int32_t fw_ctl_k3_centi_rad(const fw_ctl_t *self)
+{
+    return self->k3_use_centi_rad;
+}
+
+int32_t fw_ctl_envelope_urad(const fw_ctl_t *self)
+{
+    const uint32_t urad = fw_env_peak_q8(&self->env) >> 8u; /* < 2^24 */
+    return (int32_t)urad;
+}
+
+bool fw_ctl_active(const fw_ctl_t *self)
+{
+    return active(self->mode);
 }
 
 bool fw_ctl_output_live(const fw_ctl_t *self)

@@ -28,11 +28,25 @@
  *             is valid.
  *   FAILSAFE  V ramps linearly to 0 within fade_us, then stays 0 until a
  *             new mode is set (fw_ctl_set_mode re-arms).
- * Entering FIXED or TRACKING from rest seeds V with v0 (V = 0 is an
+ *   ADAPTIVE  TRACKING with K3 scheduled on the flutter's envelope A (fw_env:
+ *             the peak of |y2 - its moving mean| over a bucket of half the
+ *             configured hold), once a bucket:
+ *                 r = max(A_ref / A, (1 - K3_release) r),
+ *                 K3 = sign(K3) min(K3_max, |K3| r),
+ *             A_ref the largest envelope since ADAPTIVE was entered (at
+ *             entry, the limit cycle's): K3 rises as fast as the flutter
+ *             falls, and falls slowly when a gust raises it.  firmware/README.md derives it from
+ *             the slow flow.  The step only marks a completed bucket;
+ *             fw_ctl_poll, called from the poll, forms the new factor (the
+ *             ratio A_ref / A is a division) and the step after it uses it:
+ *             with the poll every millisecond and samples 3.7 ms apart, the
+ *             sample right after the bucket's end.
+ * Entering an active mode from rest seeds V with v0 (V = 0 is an
  * equilibrium of Eq. 18: control would never start), or with the value V
  * is still fading from when that is larger.  Leaving an active mode for OFF
- * fades like FAILSAFE.  Switching FIXED <-> TRACKING keeps the state and
- * slews wc at the configured rate: no step in V or in its frequency.
+ * fades like FAILSAFE.  Switching between FIXED, TRACKING and ADAPTIVE keeps
+ * the state and slews wc at the configured rate: no step in V or in its
+ * frequency; K3 restarts from the configured gain.
  *
  * Sign convention for K3: energy flows from the flutter mode into the
  * controller only when K3 has the sign of alpha_2 K1 K2 (alpha_2: the
@@ -52,7 +66,9 @@
  *   theta_fixed = 2 sin(wc dt / 2) (1 - mu_c dt / 4) 2^31, from wc dt 2^31 / 1e9
  *   mu_t = mu_c dt 2^31 / 1e9
  *   g_K3 = y2dot_urad_s * (K3_centi dt_us 2^31 / 1e14)
- * so the step does three multiplies and no division.
+ * so the step does three multiplies and no division.  ADAPTIVE's K3 factor
+ * is g_K3 times the ratio r (fw_scale_times), or the factor of K3_max
+ * once r reaches K3_max / |K3|; r is an fw_scale factor in [1, 32767].
  *
  * Scaling and overflow: the factors are formed in uint64_t (K3 dt 2^31 <
  * 32767 * 65535 * 2^31 < 2^63) and fw_scale_apply saturates its result to
@@ -75,6 +91,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "fw_env.h"
 #include "fw_osc.h"
 #include "fw_q31.h"
 #include "fw_scale.h"
@@ -85,6 +102,7 @@ typedef enum {
     FW_CTL_FIXED = 1,
     FW_CTL_TRACKING = 2,
     FW_CTL_FAILSAFE = 3,
+    FW_CTL_ADAPTIVE = 4,
 } fw_ctl_mode_t;
 
 typedef enum {
@@ -100,6 +118,13 @@ typedef struct {
     int32_t k3_centi_rad;      /* K3, 10^-2 1/rad (signed: see the convention above) */
 } fw_ctl_gains_t;
 
+/* ADAPTIVE's schedule, in the bus's units. */
+typedef struct {
+    uint32_t k3_max_centi_rad; /* the largest |K3| the schedule reaches, 10^-2 1/rad, <= 32767 */
+    uint32_t env_hold_ms;      /* the envelope's hold, 10..60000 ms: buckets of half of it */
+    uint32_t k3_release_pct;   /* the most |K3| may fall in one bucket, percent, 0..99 */
+} fw_ctl_adapt_t;
+
 typedef struct {
     fw_zc_cfg_t tracker;           /* band, default, hysteresis; tracker.dt_us is the sample period */
     int32_t v_max_uv;              /* V_max: full scale and clamp, 1..1e8 uV */
@@ -109,6 +134,7 @@ typedef struct {
     fw_ctl_gains_t gains_min;      /* CTRL_MODE gains accepted inside [min, max], each field */
     fw_ctl_gains_t gains_max;      /* wc_fixed_max dt < pi/4 rad; |K3| <= 32767 */
     fw_ctl_gains_t gains_default;  /* in force until set_gains; inside the bounds */
+    fw_ctl_adapt_t adapt_min, adapt_max, adapt_default; /* as the gains, for CTRL_ADAPT */
 } fw_ctl_cfg_t;
 
 typedef struct {
@@ -131,6 +157,18 @@ typedef struct {
     fw_q31_t theta_fixed_q31;      /* the oscillator's coefficient for wc_fixed (fw_osc_theta_q31) */
     fw_q31_t mu_t_q31;             /* mu_c dt */
     fw_scale_t k3_t;               /* Q31 of g per urad/s of y2dot: K3 dt 2^31 / 1e14 */
+    /* ADAPTIVE */
+    fw_ctl_adapt_t adapt_min, adapt_max, adapt;
+    fw_scale_t k3_max_t;           /* the factor of sign(K3) K3_max */
+    fw_scale_t ratio_max_t;        /* K3_max / |K3|: the schedule's ceiling as a ratio */
+    fw_scale_t keep_t;             /* 1 - K3_release: the least a bucket keeps of the ratio */
+    fw_scale_t ratio_t;            /* the scheduled K3 / K3 in force (1 outside ADAPTIVE) */
+    fw_scale_t k3_use_t;           /* the factor the step uses: k3_t, or ADAPTIVE's scheduled one */
+    int32_t k3_use_centi_rad;      /* the K3 it stands for, 10^-2 1/rad (telemetry) */
+    fw_env_t env;                  /* the envelope, every mode (warm when ADAPTIVE starts) */
+    uint32_t a_ref_q8;             /* the largest envelope since ADAPTIVE was entered, urad Q8 */
+    bool adapt_due;                /* a bucket completed: fw_ctl_poll has ADAPTIVE's work */
+    uint32_t gain_updates;         /* schedule updates, saturating */
     /* running state */
     fw_q31_t theta_track_q31;      /* the coefficient for wc = pi / (P dt), P the tracked period */
     bool retune;                   /* the tracker moved: theta_track follows at the next sample */
@@ -152,7 +190,19 @@ FW_CHECK_RESULT fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *
 /* New gains, applied from the next step; FW_CTL_ERR_BOUNDS leaves everything as it was. */
 FW_CHECK_RESULT fw_ctl_status_t fw_ctl_set_gains(fw_ctl_t *self, const fw_ctl_gains_t *gains);
 
-/* OFF, FIXED or TRACKING (FAILSAFE only through fw_ctl_failsafe); re-arms from FAILSAFE. */
+/* ADAPTIVE's schedule, from the next bucket; FW_CTL_ERR_BOUNDS leaves everything as it was. */
+FW_CHECK_RESULT fw_ctl_status_t fw_ctl_set_adapt(fw_ctl_t *self, const fw_ctl_adapt_t *adapt);
+
+/*
+ * The slow work between two samples, if any: a new tracked period's
+ * oscillator coefficient (a series; the next step does it itself when no
+ * poll ran in between, so the law is the same either way) and ADAPTIVE's
+ * gain for a completed bucket (a division: only here).  Bounded: ~300
+ * instructions at most.
+ */
+void fw_ctl_poll(fw_ctl_t *self);
+
+/* OFF, FIXED, TRACKING or ADAPTIVE (FAILSAFE only through fw_ctl_failsafe); re-arms from FAILSAFE. */
 FW_CHECK_RESULT fw_ctl_status_t fw_ctl_set_mode(fw_ctl_t *self, fw_ctl_mode_t mode, uint32_t now_us);
 
 /* Enter FAILSAFE: V fades to 0 within fade_us from now_us. */
@@ -176,6 +226,15 @@ uint32_t fw_ctl_wc_mrad_s(const fw_ctl_t *self);
 
 /* The tracked flutter frequency (the default until valid), mHz. */
 uint32_t fw_ctl_f_flutter_mhz(const fw_ctl_t *self);
+
+/* The K3 the step uses, 10^-2 1/rad. */
+int32_t fw_ctl_k3_centi_rad(const fw_ctl_t *self);
+
+/* The flutter's envelope (fw_env_peak_q8), urad. */
+int32_t fw_ctl_envelope_urad(const fw_ctl_t *self);
+
+/* true in FIXED, TRACKING or ADAPTIVE. */
+bool fw_ctl_active(const fw_ctl_t *self);
 
 /* true while V is not at rest: fading toward 0 or an active mode. */
 bool fw_ctl_output_live(const fw_ctl_t *self);

@@ -37,6 +37,14 @@ typedef int32_t fw_q31_t;
 #define FW_INLINE static inline
 #endif
 
+/* The opposite, for a function whose frame must not stack on its caller's callees (a board's stack
+ * budget is 512 B: fw_app's telemetry, five messages' worth of locals, beside the poll's gain update). */
+#if defined(__GNUC__)
+#define FW_NOINLINE __attribute__((noinline))
+#else
+#define FW_NOINLINE
+#endif
+
 #define FW_Q31_MAX INT32_MAX
 #define FW_Q31_MIN INT32_MIN
 #define FW_Q31_HALF_LSB (INT64_C(1) << 30)

@@ -42,3 +42,36 @@ bool fw_scale_make(uint64_t num, uint64_t den, bool negative, fw_scale_t *out)
     out->shift = shift;
     return true;
 }
+
+bool fw_scale_times(fw_scale_t a, fw_scale_t b, fw_scale_t *out)
+{
+    if (out == NULL) {
+        return false;
+    }
+    if (a.mult == 0 || b.mult == 0) {
+        *out = (fw_scale_t){.mult = 0, .shift = 0u};
+        return true;
+    }
+    const bool negative = (a.mult < 0) != (b.mult < 0);
+    const uint64_t ma = (uint64_t)((a.mult < 0) ? -(int64_t)a.mult : (int64_t)a.mult);
+    const uint64_t mb = (uint64_t)((b.mult < 0) ? -(int64_t)b.mult : (int64_t)b.mult);
+    const uint64_t product = ma * mb; /* [2^60, 2^62) */
+    /* keep 31 bits: drop 31 when the product reaches 2^61, else 30 */
+    uint32_t drop = 30u;
+    if (product >= (UINT64_C(1) << 61)) {
+        drop = 31u;
+    }
+    uint64_t mult = (product + (UINT64_C(1) << (drop - 1u))) >> drop;
+    if (mult == FW_SCALE_LIMIT) { /* rounded up to 2^31: one bit fewer */
+        mult >>= 1u;
+        drop++;
+    }
+    const int shift = (int)a.shift + (int)b.shift - (int)drop;
+    if (shift < 0 || shift > (int)FW_SCALE_MAX_SHIFT) {
+        return false;
+    }
+    const int32_t magnitude = (int32_t)mult;
+    out->mult = negative ? -magnitude : magnitude;
+    out->shift = (uint8_t)shift;
+    return true;
+}

@@ -40,6 +40,14 @@ typedef struct {
  */
 FW_CHECK_RESULT bool fw_scale_make(uint64_t num, uint64_t den, bool negative, fw_scale_t *out);
 
+/*
+ * The product a * b of two factors, rounded to 31 significant bits (a
+ * factor of a factor: ADAPTIVE's K3 as the base K3's factor times the
+ * envelope's ratio).  false (and *out untouched) when it is 2^31 or more or
+ * needs a shift beyond 62.  Constant work: one 32 x 32 multiply.
+ */
+FW_CHECK_RESULT bool fw_scale_times(fw_scale_t a, fw_scale_t b, fw_scale_t *out);
+
 /* round(x * c), saturated to int32_t.  Constant time (SMULL, adds, a shift). */
 FW_INLINE int32_t fw_scale_apply(fw_scale_t c, int32_t x)
 {

@@ -172,9 +172,9 @@ static int32_t level_shift_q16(int32_t delta_q8, int32_t slope_q8)
 
 /*
  * The rest of a crossing's work, one stage a sample so no sample does it
- * all: the period's level correction, band check and the estimate (trimmed
- * mean), then pi / P and the mean's time constant.  Returns true when theta
- * moved.
+ * all: the period's level correction and band check, then the estimate
+ * (trimmed mean), then pi / P and the mean's time constant.  Returns true
+ * when theta moved.
  */
 static bool advance_pipeline(fw_zc_t *self)
 {
@@ -187,6 +187,10 @@ static bool advance_pipeline(fw_zc_t *self)
             self->stage = (uint8_t)FW_ZC_STAGE_IDLE;
             return false;
         }
+        self->stage = (uint8_t)FW_ZC_STAGE_MEAN;
+        return false;
+    }
+    if (self->stage == FW_ZC_STAGE_MEAN) {
         self->period_q16 = trimmed_mean(self);
         self->stage = (uint8_t)FW_ZC_STAGE_THETA;
         return false;
@@ -229,7 +233,7 @@ bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)
             self->slope_then_q8 = self->cross_slope_q8;
             self->stage = (uint8_t)FW_ZC_STAGE_ESTIMATE;
         } else if (self->have_crossing) {
-            /* the last period's estimate is still under way: < 3 steps apart, i.e. below
+            /* the last period's estimate is still under way: < 4 steps apart, i.e. below
              * the band unless frames were lost; dropped and counted */
             fw_count_u32(&self->rejected);
         } else {
@@ -249,6 +253,7 @@ bool fw_zc_step(fw_zc_t *self, int32_t y_urad, uint32_t d_samples)
         self->peak_q8 = 0;
     }
     const int32_t magnitude = (x < 0) ? -x : x;
+    self->magnitude_q8 = magnitude;
     if (magnitude > self->peak_q8) {
         self->peak_q8 = magnitude;
         if (!self->have_crossing && (magnitude >> self->hyst_shift) > self->threshold_q8) {

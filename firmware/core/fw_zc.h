@@ -48,8 +48,9 @@
  * P <= 512 samples.
  *
  * Work per sample: constant, plus at most one stage of a crossing's work:
- * the interpolation (one division), the level correction and the trimmed
- * mean (two), or pi / P (four).  No heap, no recursion; all loops bounded by constants.
+ * the interpolation (one division), the level correction and band check
+ * (one), the trimmed mean (one), or pi / P (four): four samples, which the
+ * band's four samples a period leave for it.  No heap, no recursion; all loops bounded by constants.
  */
 #ifndef FW_ZC_H
 #define FW_ZC_H
@@ -66,7 +67,8 @@
 /* fw_zc_t.stage: where a crossing's work has got to (fw_zc_step) */
 #define FW_ZC_STAGE_IDLE 0u
 #define FW_ZC_STAGE_ESTIMATE 1u
-#define FW_ZC_STAGE_THETA 2u
+#define FW_ZC_STAGE_MEAN 2u
+#define FW_ZC_STAGE_THETA 3u
 
 typedef struct {
     uint16_t dt_us;            /* nominal sample period, 100..65535 us */
@@ -100,6 +102,7 @@ typedef struct {
     int32_t cross_level_q8;                  /* the mean at the last crossing, urad Q8 */
     int32_t cross_slope_q8;                  /* the rise per sample there, urad Q8, >= 1 */
     int32_t peak_q8;                         /* largest |x| since the last crossing */
+    int32_t magnitude_q8;                    /* |x| of the last sample (the envelope's input, fw_env) */
     int32_t threshold_q8;                    /* current re-arm threshold, > 0 */
     /* periods */
     uint32_t window_q16[FW_ZC_WINDOW];       /* last accepted periods, ring */

@@ -208,13 +208,13 @@ static sf_frame_t raw_frame(uint32_t id, uint64_t word)
 static void test_rejects_out_of_range_values(void **state)
 {
     (void)state;
-    /* CTRL_MODE.mode is 4 bits wide but only 0..2 are modes. */
+    /* CTRL_MODE.mode is 4 bits wide but only 0..4 are modes (3, FAILSAFE, is the firmware's to refuse). */
     sf_ctrl_mode_t out;
     memset(&out, 0x3C, sizeof out);
     const sf_ctrl_mode_t sentinel = out;
     sf_seq_t seq;
     assert_int_equal(sf_seq_init(&seq, 1), SF_OK);
-    sf_frame_t f = raw_frame(SF_ID_CTRL_MODE, (uint64_t)3u << 12);
+    sf_frame_t f = raw_frame(SF_ID_CTRL_MODE, (uint64_t)5u << 12);
     assert_int_equal(sf_ctrl_mode_unpack(&f, &seq, &out), SF_ERR_RANGE);
     assert_memory_equal(&out, &sentinel, sizeof out);
     /* WING_SENSE.y2 raw -524288 (x 4 urad) is below -2 rad. */

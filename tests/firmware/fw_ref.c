@@ -24,6 +24,9 @@ void fw_ref_init(fw_ref_t *r, const fw_ref_cfg_t *cfg)
     r->theta_target = M_PI / r->period;
     r->theta = 2.0 * sin(0.5 * r->theta_target) * (1.0 - 0.25 * cfg->mu_c * cfg->dt_s);
     r->v = cfg->v0 / cfg->v_max;
+    r->env_left = cfg->bucket;
+    r->ratio = 1.0;
+    r->k3 = r->k3_next = cfg->k3;
 }
 
 static bool accept_period(fw_ref_t *r, double period)
@@ -61,13 +64,13 @@ void fw_ref_track(fw_ref_t *r, double y, int d)
     /* the firmware's pipeline: one stage of a crossing's work per sample */
     switch (r->stage) {
     case 1:
-        r->stage = 0;
-        if (accept_period(r, r->raw_period - r->level_delta / r->slope_then)) {
-            estimate(r);
-            r->stage = 2;
-        }
+        r->stage = accept_period(r, r->raw_period - r->level_delta / r->slope_then) ? 2 : 0;
         break;
     case 2:
+        estimate(r);
+        r->stage = 3;
+        break;
+    case 3:
         r->mean_shift = mean_shift_of(r->period);
         r->tracked_wt = M_PI / r->period;
         r->retune = true;
@@ -109,13 +112,43 @@ void fw_ref_track(fw_ref_t *r, double y, int d)
     r->prev = x;
 }
 
+/* The envelope of the offset-removed signal in buckets; at the end of each, ADAPTIVE's next K3. */
+static void follow_envelope(fw_ref_t *r)
+{
+    r->env_filling = fmax(r->env_filling, fabs(r->prev));
+    if (--r->env_left > 0) {
+        return;
+    }
+    r->env_left = r->cfg.bucket;
+    const double a = r->env_filling;
+    r->env_last = a;
+    r->env_filling = 0.0;
+    if (!r->adapting) {
+        return;
+    }
+    const double ratio_max = fabs(r->cfg.k3_max / r->cfg.k3);
+    r->a_ref = fmax(r->a_ref, a);
+    r->ratio = fmin(ratio_max, fmax((a > 0.0) ? r->a_ref / a : ratio_max, (1.0 - r->cfg.release) * r->ratio));
+    r->k3_next = copysign(fmin(r->cfg.k3_max, fabs(r->cfg.k3) * r->ratio), r->cfg.k3);
+}
+
+void fw_ref_enter_adaptive(fw_ref_t *r)
+{
+    r->adapting = true;
+    r->a_ref = fmax(r->env_filling, r->env_last);
+    r->ratio = 1.0;
+    r->k3 = r->k3_next = r->cfg.k3;
+}
+
 double fw_ref_step(fw_ref_t *r, double y, double ydot, int d)
 {
     if (r->retune) { /* the controller takes a new period one sample after the tracker (fw_ctl.c) */
         r->theta_target = r->tracked_wt;
         r->retune = false;
     }
+    r->k3 = r->k3_next;
     fw_ref_track(r, y, d);
+    follow_envelope(r);
     const double dt = r->cfg.dt_s;
     /* slewed as the firmware does, on the coefficient at which the scheme runs at the continuous
      * frequency (fw_osc.h): sin exact here, a series there */
@@ -126,7 +159,7 @@ double fw_ref_step(fw_ref_t *r, double y, double ydot, int d)
     while (d_osc > 1 && r->theta * d_osc > 0.25) {
         d_osc--;
     }
-    const double theta = r->theta * d_osc, g = d_osc * dt * (r->cfg.k3 * ydot - r->cfg.mu_c);
+    const double theta = r->theta * d_osc, g = d_osc * dt * (r->k3 * ydot - r->cfg.mu_c);
     r->u = r->u - theta * r->v + g * r->u;
     r->v = r->v + theta * r->u;
     r->clamped = fabs(r->v) > 1.0;

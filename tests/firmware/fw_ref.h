@@ -17,13 +17,17 @@ typedef struct {
     double v0;
     double wc_rate;              /* rad/s^2 */
     double k3, mu_c;             /* 1/(unit of y), 1/s */
+    /* ADAPTIVE, once entered: every bucket of `bucket` samples r = max(A_ref / A, (1 - release) r),
+     * K3 = sign(k3) min(k3_max, |k3| r), from the next sample (fw_ctl.h) */
+    int bucket;
+    double k3_max, release;
 } fw_ref_cfg_t;
 
 typedef struct {
     fw_ref_cfg_t cfg;
     /* tracker */
     bool primed, armed, have_crossing, valid;
-    int stage;                   /* the firmware's crossing pipeline: 0 idle, 1 period + estimate, 2 theta */
+    int stage;                   /* the firmware's crossing pipeline: 0 idle, 1 period, 2 estimate, 3 theta */
     double raw_period, level_delta, slope_then;
     double mean1, mean2, prev, elapsed, peak, threshold, cross_level, cross_slope;
     int mean_shift;
@@ -37,11 +41,18 @@ typedef struct {
     double theta;                /* the oscillator's coefficient in use, slewed (fw_osc_theta_q31) */
     double v, u;                 /* in units of v_max */
     bool clamped;
+    /* ADAPTIVE */
+    bool adapting;
+    double env_filling, env_last, a_ref, ratio, k3, k3_next;
+    int env_left;
 } fw_ref_t;
 
 void fw_ref_init(fw_ref_t *r, const fw_ref_cfg_t *cfg);
 
-/* One sample in TRACKING mode; returns V / v_max. */
+/* ADAPTIVE from the next sample: A_ref the envelope now, K3 from the configured gain. */
+void fw_ref_enter_adaptive(fw_ref_t *r);
+
+/* One sample in TRACKING (or, once entered, ADAPTIVE) mode; returns V / v_max. */
 double fw_ref_step(fw_ref_t *r, double y, double ydot, int d);
 
 /* The tracker alone. */

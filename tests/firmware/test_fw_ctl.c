@@ -44,18 +44,29 @@ static void lco_sample(lco_t *s, double t, double dt, int32_t *y_urad, int32_t *
     *ydot_urad_s = 50 * (int32_t)lround(amp * 2.0 * M_PI * f * cos(s->phase) / 50.0);
 }
 
+/* The double reference configured as the firmware is (fw_test_cfg.h), ADAPTIVE's schedule included. */
+static fw_ref_cfg_t ref_cfg_of(const fw_ctl_cfg_t *cfg)
+{
+    const double dt = cfg->tracker.dt_us * 1e-6;
+    const fw_ref_cfg_t rcfg = {
+        .dt_s = dt, .f_min_hz = 2.0, .f_max_hz = 30.0, .f_default_hz = 10.0,
+        .hyst_min = 100.0, .hyst_shift = 2,
+        .v_max = cfg->v_max_uv, .v0 = cfg->v0_uv, .wc_rate = cfg->wc_rate_mrad_s2 * 1e-3,
+        .k3 = cfg->gains_default.k3_centi_rad * 1e-2 * 1e-6, /* per urad */
+        .mu_c = cfg->gains_default.mu_c_milli_s * 1e-3,
+        .bucket = (int)lround(cfg->adapt_default.env_hold_ms * 1e-3 / (2.0 * dt)),
+        .k3_max = cfg->adapt_default.k3_max_centi_rad * 1e-2 * 1e-6,
+        .release = cfg->adapt_default.k3_release_pct * 1e-2,
+    };
+    return rcfg;
+}
+
 static void golden(double fs_hz)
 {
     fw_ctl_t ctl = make_ctl(fs_hz);
     const fw_ctl_cfg_t cfg = fw_test_ctl_cfg(fs_hz);
     const double dt = cfg.tracker.dt_us * 1e-6;
-    const fw_ref_cfg_t rcfg = {
-        .dt_s = dt, .f_min_hz = 2.0, .f_max_hz = 30.0, .f_default_hz = 10.0,
-        .hyst_min = 100.0, .hyst_shift = 2,
-        .v_max = cfg.v_max_uv, .v0 = cfg.v0_uv, .wc_rate = cfg.wc_rate_mrad_s2 * 1e-3,
-        .k3 = cfg.gains_default.k3_centi_rad * 1e-2 * 1e-6, /* per urad */
-        .mu_c = cfg.gains_default.mu_c_milli_s * 1e-3,
-    };
+    const fw_ref_cfg_t rcfg = ref_cfg_of(&cfg);
     fw_ref_t ref;
     fw_ref_init(&ref, &rcfg);
     assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
@@ -78,6 +89,55 @@ static void golden(double fs_hz)
                   fs_hz, gold.err_max, fw_golden_snr_db(&gold), v_peak, clamped, fw_ctl_wc_mrad_s(&ctl),
                   fw_ctl_f_flutter_mhz(&ctl));
     assert_true(v_peak > 0.05); /* the law did something worth comparing */
+    fw_golden_assert(&gold);
+}
+
+/*
+ * ADAPTIVE against the same reference with its schedule (fw_ref.h): TRACKING
+ * for 3 s, then ADAPTIVE while the flutter holds, falls to a tenth and is
+ * kicked back to half; the poll's slow work (fw_ctl_poll) runs after
+ * every sample, as fw_main's poll does between two.  The same bars as the
+ * TRACKING goldens for V, and K3 within 0.5 % of the reference's throughout.
+ */
+static void test_golden_adaptive(void **state)
+{
+    (void)state;
+    const double fs_hz = 1000.0;
+    fw_ctl_t ctl = make_ctl(fs_hz);
+    const fw_ctl_cfg_t cfg = fw_test_ctl_cfg(fs_hz);
+    const double dt = cfg.tracker.dt_us * 1e-6;
+    const fw_ref_cfg_t rcfg = ref_cfg_of(&cfg);
+    fw_ref_t ref;
+    fw_ref_init(&ref, &rcfg);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
+    lco_t sig = {0};
+    fw_golden_t gold = {0};
+    double k3_err = 0.0, k3_top = 0.0;
+    const long steps = lround(20.0 / dt);
+    for (long n = 0; n < steps; n++) {
+        const double t = (double)n * dt;
+        if (n == lround(3.0 / dt)) {
+            assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_ADAPTIVE, (uint32_t)n * cfg.tracker.dt_us), FW_CTL_OK);
+            fw_ref_enter_adaptive(&ref);
+        }
+        const double scale = (t < 6.0) ? 1.0 : (t < 12.0) ? 1.0 - 0.9 * (t - 6.0) / 6.0 : (t < 15.0) ? 0.1 : 0.5;
+        int32_t y, ydot;
+        lco_sample(&sig, t, dt, &y, &ydot);
+        y = (int32_t)lround(y * scale);
+        ydot = 50 * (int32_t)lround(ydot * scale / 50.0);
+        (void)fw_ctl_step(&ctl, y, ydot, 1, (uint32_t)n * cfg.tracker.dt_us);
+        fw_ctl_poll(&ctl);
+        fw_golden_add(&gold, v_fs(&ctl), fw_ref_step(&ref, y, ydot, 1));
+        const double k3_ref = ref.k3_next * 1e8; /* for the next sample, as the firmware's; per urad -> 10^-2 1/rad */
+        k3_err = fmax(k3_err, fabs(fw_ctl_k3_centi_rad(&ctl) - k3_ref) / k3_ref);
+        k3_top = fmax(k3_top, k3_ref);
+    }
+    print_message("ctl golden ADAPTIVE at 1 kHz, 20 s: max |V - V_ref| %.2e of full scale, SNR %.1f dB; K3 up to "
+                  "%.0f 1/rad (from %.0f, ceiling %.0f), worst K3 error %.2e; %u gain updates\n",
+                  gold.err_max, fw_golden_snr_db(&gold), k3_top * 1e-2, cfg.gains_default.k3_centi_rad * 1e-2,
+                  cfg.adapt_default.k3_max_centi_rad * 1e-2, k3_err, ctl.gain_updates);
+    assert_true(k3_top > 2.0 * cfg.gains_default.k3_centi_rad); /* the schedule did climb */
+    assert_true(k3_err < 1e-3);
     fw_golden_assert(&gold);
 }
 
@@ -601,6 +661,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_golden_330_hz),
         cmocka_unit_test(test_golden_1_khz),
+        cmocka_unit_test(test_golden_adaptive),
         cmocka_unit_test(test_k3_with_the_sign_of_alpha2_k1_k2_suppresses_flutter),
         cmocka_unit_test(test_off_outputs_zero_while_the_tracker_runs),
         cmocka_unit_test(test_activation_seeds_v0),

@@ -90,6 +90,43 @@ static void test_scale_factors_are_rounded(void **state)
     assert_true(worst <= ldexp(1.0, -31) * 1.0001);
 }
 
+/* A factor of a factor (ADAPTIVE's K3: the base factor times the envelope ratio): within 3 2^-31 of the
+ * product of the two exact ratios (each rounded to 2^-31, the product once more), signs multiply, and
+ * products past 2^31 or beyond a shift of 62 are refused. */
+static void test_scale_products(void **state)
+{
+    (void)state;
+    double worst = 0.0;
+    for (uint64_t den = 3; den < 5000; den += 97) {
+        for (uint64_t num = 1; num < 3 * den; num += 37) {
+            fw_scale_t a, b, p;
+            assert_true(fw_scale_make(num * 1000003u, den, num % 2u == 0u, &a));  /* ~1e6: a K3 factor's size */
+            assert_true(fw_scale_make(den + num, den, false, &b));               /* a ratio >= 1 */
+            assert_true(fw_scale_times(a, b, &p));
+            const double exact = (num % 2u == 0u ? -1.0 : 1.0) * (double)(num * 1000003u) / (double)den *
+                                 (double)(den + num) / (double)den;
+            const double got = ldexp((double)p.mult, -(int)p.shift);
+            worst = fmax(worst, fabs(got / exact - 1.0));
+            assert_true(p.mult == 0 || (labs(p.mult) >= (1L << 30) && labs(p.mult) < (1L << 31)));
+        }
+    }
+    print_message("scale: products of factors within %.3g of the exact (bound 3 2^-31 = %.3g)\n", worst,
+                  3.0 * ldexp(1.0, -31));
+    assert_true(worst <= 3.0 * ldexp(1.0, -31));
+    fw_scale_t big, p = {.mult = 5, .shift = 1};
+    assert_true(fw_scale_make(UINT64_C(1) << 30, 1, false, &big)); /* 2^30 */
+    assert_false(fw_scale_times(big, big, &p));                     /* 2^60: does not fit */
+    assert_int_equal(p.mult, 5);                                    /* untouched */
+    fw_scale_t tiny;
+    assert_true(fw_scale_make(1, UINT64_C(1) << 40, false, &tiny)); /* 2^-40 */
+    assert_false(fw_scale_times(tiny, tiny, &p));                   /* 2^-80: past a shift of 62 */
+    fw_scale_t zero;
+    assert_true(fw_scale_make(0, 1, false, &zero));
+    assert_true(fw_scale_times(zero, big, &p));
+    assert_int_equal(fw_scale_apply(p, 123456), 0);
+    assert_false(fw_scale_times(big, big, NULL));
+}
+
 /* Factors that cannot be held are refused, and a rounding that carries into a new bit is renormalised. */
 static void test_scale_factor_limits(void **state)
 {
@@ -294,6 +331,7 @@ int main(void)
         cmocka_unit_test(test_q31_primitives),
         cmocka_unit_test(test_counters_saturate),
         cmocka_unit_test(test_scale_factors_are_rounded),
+        cmocka_unit_test(test_scale_products),
         cmocka_unit_test(test_scale_factor_limits),
         cmocka_unit_test(test_zero_is_an_equilibrium),
         cmocka_unit_test(test_frequency_matches_the_scheme),

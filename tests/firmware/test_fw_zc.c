@@ -112,7 +112,9 @@ static outcome_t run_with(const signal_t *s, const fw_zc_cfg_t cfg, double settl
         /* settling counts from the start, and again from a step in frequency */
         const bool retuned = s->t_change_s >= 0.0 && t >= s->t_change_s && s->f1_hz != s->f0_hz;
         const double since = retuned ? t - s->t_change_s : t;
-        if (since * f >= settle_periods) {
+        /* ... plus the crossing pipeline's samples: the estimate lands three samples after the crossing
+         * that completes its last period (level correction, trimmed mean, pi / P: fw_zc.h) */
+        if (since * f >= settle_periods + 3.0 * dt * f) {
             const double f_est = 1e6 * 65536.0 / ((double)fw_zc_period_q16(&zc) * cfg.dt_us);
             out.worst_error = fmax(out.worst_error, fabs(f_est / f - 1.0));
             assert_true(fw_zc_valid(&zc));
@@ -204,7 +206,7 @@ static void test_frequency_steps(void **state)
         s.t_change_s = 2.0;
         s.seconds = 4.0;
         const outcome_t o = run(&s, 5.0, NULL);
-        print_message("zc: step 10 -> %4.1f Hz: worst error %.4f %% from 5 periods after\n", to[i],
+        print_message("zc: step 10 -> %4.1f Hz: worst error %.4f %% from 5 periods and 3 samples after\n", to[i],
                       100.0 * o.worst_error);
         assert_true(o.worst_error <= 1e-3);
         s.noise = 0.01;

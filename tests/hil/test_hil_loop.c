@@ -21,6 +21,12 @@
  * recorded inputs (hil-feed); its control step stays within 600
  * instructions in the loop (FW_PERF under -icount); no frame is lost on the
  * serial link; the watchdog would never have fired.
+ * Then ADAPTIVE (tests/hil/scenarios/short-adaptive, firmware/README.md) on
+ * the same wing from the same kick: every frame answered, the replay within
+ * 1e-3 of V_max (the scheduled K3 included), the suppression within 20 % of
+ * the reference's (measured 2.28 and 2.38 over 800 steps: ADAPTIVE starts
+ * gently, from the small base K3), and the schedule at work: the K3 the
+ * firmware reports (ADAPT_STATUS) rose above three times its base.
  * The fault scenario is not here: in real time on a busy machine the
  * harness's own tc and cangen processes fell up to 1.8 s behind the plant and
  * made a short version flaky (1 failure in 8), and in lockstep the slow plant
@@ -36,6 +42,8 @@
 #include <sys/wait.h>
 
 #define OUT SF_BUILD_DIR "/test-out/hil-loop"
+/* ADAPTIVE's short run: the flutter down at least this far (median window, 100 steps; measured 2.28) */
+#define SUPPRESSED_ADAPTIVE 2.0
 
 static char g_verdict[4096];
 
@@ -159,6 +167,23 @@ static void test_elf_step_link_and_watchdog(void **state)
     assert_true(field("elf_loop_max_ms") < 100.0);
 }
 
+static int setup_adaptive(void **state)
+{
+    (void)state;
+    return (run("SF_HIL_CONFIG=" OUT "/coarse.ini", "tests/hil/scenarios/short-adaptive", "adaptive") < 0) ? -1 : 0;
+}
+
+static void test_adaptive_follows_the_reference(void **state)
+{
+    (void)state;
+    test_every_sensor_frame_got_its_command(state);
+    test_the_log_decodes_to_the_history(state);
+    test_the_firmware_follows_the_reference_law(state);
+    assert_true(fabs(field("ratio_vs_reference")) <= 0.2);
+    assert_true(field("suppression_ratio") >= SUPPRESSED_ADAPTIVE);
+    assert_true(field("adapt_k3_max") >= 1.0); /* from 0.3 1/rad (measured 1.45) */
+}
+
 int main(void)
 {
     const struct CMUnitTest tracking[] = {
@@ -172,6 +197,10 @@ int main(void)
         cmocka_unit_test(test_elf_meets_the_loop_bars),
         cmocka_unit_test(test_elf_step_link_and_watchdog),
     };
-    const int failed = cmocka_run_group_tests_name("hil/loop", tracking, setup_tracking, NULL);
+    const struct CMUnitTest adaptive[] = {
+        cmocka_unit_test(test_adaptive_follows_the_reference),
+    };
+    const int failed = cmocka_run_group_tests_name("hil/loop", tracking, setup_tracking, NULL) +
+                       cmocka_run_group_tests_name("hil/loop adaptive", adaptive, setup_adaptive, NULL);
     return failed + cmocka_run_group_tests_name("hil/loop --firmware elf", elf, setup_elf, NULL);
 }

@@ -181,9 +181,12 @@ static void test_clamp_and_modes(void **state)
 
 /*
  * ADAPTIVE: the envelope is the peak of the oscillation about its mean over
- * the hold (two half-hold buckets), and once a bucket K3 becomes
- * sign(k3) min(|k3_max|, |k3| A_on / A): a 5 Hz tone of 0.2 rad on a 1 rad
- * offset, ADAPTIVE entered, then the tone drops to 0.05 and to 0.01 rad.
+ * a half-hold bucket, and once a bucket the ratio r = K3 / k3 becomes
+ * max(A_ref / A, (1 - release) r), K3 = sign(k3) min(|k3_max|, |k3| r): a
+ * 5 Hz tone of 0.2 rad on a 1 rad offset, ADAPTIVE entered, then the tone
+ * drops to 0.05 and 0.01 rad, and a gust brings it back to 0.1 rad: K3
+ * climbs 0.5 -> 2 -> 3 (capped), and falls back to 1 no faster than 20 % a
+ * bucket.
  */
 static void test_adaptive_schedules_k3_on_the_envelope(void **state)
 {
@@ -193,28 +196,33 @@ static void test_adaptive_schedules_k3_on_the_envelope(void **state)
         refctl_cfg_t cfg = base_cfg(1e-3);
         cfg.k3 = 0.5 * signs[s];
         cfg.k3_max = 3.0;
+        cfg.k3_release = 0.2;
         refctl_t c;
         char err[256];
         assert_int_equal(refctl_init(&c, &cfg, err, sizeof err), 0);
         const double w = 2.0 * M_PI * 5.0;
-        const double amp[] = {0.2, 0.05, 0.01};
-        const double want_k3[] = {0.5, 2.0, 3.0}; /* 0.5 x 4 = 2; 0.5 x 20 = 10, capped at 3 */
-        for (int phase = 0; phase < 3; phase++) {
+        const double amp[] = {0.2, 0.05, 0.01, 0.1};
+        const double want_k3[] = {0.5, 2.0, 3.0, 1.0}; /* x 4 = 2; x 20 = 10, capped at 3; x 2 = 1 */
+        for (int phase = 0; phase < 4; phase++) {
             for (int n = 0; n < 3000; n++) { /* 3 s: the mean settles, then a few holds */
                 const double t = (phase * 3000 + n) * 1e-3;
                 (void)refctl_step(&c, 1.0 + amp[phase] * sin(w * t), amp[phase] * w * cos(w * t));
+                if (phase == 3 && n == 250) { /* one bucket (200 samples) into the gust: one release */
+                    assert_in_range(lround(fabs(c.k3) * 1e3), 2350, 2450);
+                }
             }
             /* about the tracker's moving mean, whose own ripple at the tone adds up to 6 % */
             assert_double_near(refctl_envelope(&c), amp[phase], 0.06 * amp[phase]);
             if (phase == 0) {
                 assert_double_near(c.k3, cfg.k3, 0.0); /* not entered yet: the configured gain */
                 refctl_set_mode(&c, REFCTL_ADAPTIVE);
-                assert_double_near(c.a_on, 0.2, 0.012);
+                assert_double_near(c.a_ref, 0.2, 0.012);
             } else {
                 assert_double_near(c.k3, signs[s] * want_k3[phase], 0.06 * want_k3[phase]);
             }
         }
         refctl_set_mode(&c, REFCTL_TRACKING); /* leaving ADAPTIVE gives the configured gain back */
+        (void)refctl_step(&c, 1.0, 0.0);
         assert_double_near(c.k3, cfg.k3, 0.0);
     }
 }
@@ -225,8 +233,8 @@ static void test_bad_configurations_are_named(void **state)
     refctl_t c;
     char err[256];
     const refctl_cfg_t good = base_cfg(1e-3);
-    refctl_cfg_t bad[8];
-    for (int i = 0; i < 8; i++) {
+    refctl_cfg_t bad[9];
+    for (int i = 0; i < 9; i++) {
         bad[i] = good;
     }
     bad[0].dt_s = 0.0;
@@ -237,8 +245,9 @@ static void test_bad_configurations_are_named(void **state)
     bad[5].mu_c = -1.0;
     bad[6].k3_max = 10.0; /* below |K3| = 50 */
     bad[7].env_hold_s = 1e-3;
-    const char *names[] = {"dt", "V0", "band", "default", "hyst_shift", "mu_c", "K3_max", "envelope hold"};
-    for (int i = 0; i < 8; i++) {
+    bad[8].k3_release = 1.0;
+    const char *names[] = {"dt", "V0", "band", "default", "hyst_shift", "mu_c", "K3_max", "envelope hold", "release"};
+    for (int i = 0; i < 9; i++) {
         assert_int_equal(refctl_init(&c, &bad[i], err, sizeof err), -1);
         assert_non_null(strstr(err, names[i]));
     }

@@ -32,11 +32,9 @@ typedef struct {
     uint32_t can_btr;         /* the CAN1 bit timing for this clock (board_can_timing.h) */
 } board_clocks_t;
 
-/* Reset cause, fault record, clock (bounded waits), SysTick at 1 kHz; the reference configuration. */
+/* Reset cause, fault record, clock (bounded waits), SysTick at 1 kHz.  The transport defines
+ * fw_port_config: the reference configuration (fw_config.h) as a constant, in flash. */
 board_clocks_t board_init(void);
-
-/* The configuration fw_port_config returns; the transport may adjust it before fw_main_run. */
-fw_app_cfg_t *board_config(void);
 
 /* The independent watchdog: ~100 ms without fw_port_loop_alive resets the board. */
 void board_watchdog_start(void);

@@ -25,7 +25,6 @@
 #include "board.h"
 #include "board_can_timing.h"
 #include "board_clock.h"
-#include "fw_config.h"
 #include "fw_port.h"
 #include "stm32f4_regs.h"
 
@@ -59,7 +58,6 @@ static struct {
 } g_board;
 
 static volatile uint32_t g_ms;
-static fw_app_cfg_t g_cfg;
 
 void SysTick_Handler(void)
 {
@@ -77,16 +75,6 @@ void HardFault_Handler(void)
     g_fault_record.magic = FAULT_MAGIC;
     for (;;) { /* the watchdog, no longer fed, resets the board */
     }
-}
-
-const fw_app_cfg_t *fw_port_config(void)
-{
-    return &g_cfg;
-}
-
-fw_app_cfg_t *board_config(void)
-{
-    return &g_cfg;
 }
 
 typedef struct {
@@ -205,6 +193,5 @@ board_clocks_t board_init(void)
     SYST_RVR = g_board.systick_reload;
     SYST_CVR = 0u;
     SYST_CSR = SYST_CSR_ENABLE_TICKINT_CORE;
-    fw_config_reference(FW_CONFIG_DT_US, FW_CONFIG_K3_REFERENCE, &g_cfg);
     return g_board.clocks;
 }

@@ -4,15 +4,22 @@
  */
 #include "board.h"
 #include "bxcan.h"
+#include "fw_config.h"
 #include "fw_main.h"
 #include "fw_port.h"
 #include "stm32f4_regs.h"
 
 #define CAN_INIT_SPINS 100000u
 
+static const fw_app_cfg_t g_cfg = FW_CONFIG_REFERENCE(FW_CONFIG_DT_US, FW_CONFIG_K3_REFERENCE, FW_CONFIG_STALE_PERIODS);
 static fw_app_t g_app;
 static fw_app_tx_t g_tx;
 static fw_main_counts_t g_counts;
+
+const fw_app_cfg_t *fw_port_config(void)
+{
+    return &g_cfg;
+}
 
 fw_port_status_t fw_port_can_send(const sf_frame_t *frame)
 {

@@ -26,6 +26,7 @@
  */
 #include "board.h"
 #include "byte_ring.h"
+#include "fw_config.h"
 #include "fw_main.h"
 #include "fw_port.h"
 #include "slcan.h"
@@ -34,10 +35,17 @@
 #define SLCAN_BAUD 460800u
 #define SLCAN_STALE_PERIODS 255u
 
+/* the bench build: a stop of the QEMU guest holds the samples, so the supervisor waits longer */
+static const fw_app_cfg_t g_cfg = FW_CONFIG_REFERENCE(FW_CONFIG_DT_US, FW_CONFIG_K3_REFERENCE, SLCAN_STALE_PERIODS);
 static fw_app_t g_app;
 static fw_app_tx_t g_tx;
 static fw_main_counts_t g_counts;
 static slcan_link_t g_link;
+
+const fw_app_cfg_t *fw_port_config(void)
+{
+    return &g_cfg;
+}
 
 fw_port_status_t fw_port_can_send(const sf_frame_t *frame)
 {
@@ -103,7 +111,6 @@ void board_transport_silence(void)
 int main(void)
 {
     const board_clocks_t clocks = board_init();
-    board_config()->stale_periods = SLCAN_STALE_PERIODS;
     slcan_init(&g_link);
     usart_init(clocks.apb2_hz, SLCAN_BAUD);
     board_watchdog_start();

@@ -69,7 +69,7 @@ typedef struct {
     fw_app_tx_t tx;
     uint32_t now_us, dt_us;
     uint32_t step;
-    uint8_t sense_alive, mode_alive;
+    uint8_t sense_alive, mode_alive, adapt_alive;
     uint32_t hash;
     int32_t v_max_seen;
     int32_t last_v;
@@ -113,6 +113,9 @@ static fw_app_cfg_t rig_cfg(uint32_t dt_us)
             .gains_min = {.wc_fixed_mrad_s = 5000, .mu_c_milli_s = 0, .k3_centi_rad = 0},
             .gains_max = {.wc_fixed_mrad_s = 120000, .mu_c_milli_s = 20000, .k3_centi_rad = 30000},
             .gains_default = {.wc_fixed_mrad_s = 34558, .mu_c_milli_s = 1000, .k3_centi_rad = 3000},
+            .adapt_min = {.k3_max_centi_rad = 0, .env_hold_ms = 10, .k3_release_pct = 0},
+            .adapt_max = {.k3_max_centi_rad = 30000, .env_hold_ms = 10000, .k3_release_pct = 99},
+            .adapt_default = {.k3_max_centi_rad = 6000, .env_hold_ms = 400, .k3_release_pct = 20},
         },
         .stale_periods = 20, .error_streak_max = 5, .sense_max_delta = 3, .telemetry_us = 100000,
     };
@@ -173,23 +176,41 @@ static void send_mode(pil_rig_t *r, int32_t mode)
     deliver(r, &frame, false);
 }
 
+static void send_adapt(pil_rig_t *r, int32_t k3_max_centi_rad, int32_t hold_ms, int32_t release_pct)
+{
+    const sf_ctrl_adapt_t request = {.k3_max_centi_rad = k3_max_centi_rad, .env_hold_ms = hold_ms,
+                                     .k3_release_pct = release_pct};
+    sf_frame_t frame;
+    if (sf_pack(SF_MSG_CTRL_ADAPT, &request, r->adapt_alive, &frame) != SF_OK) {
+        r->broken = true;
+    }
+    r->adapt_alive = (uint8_t)((r->adapt_alive + 1u) % 16u);
+    deliver(r, &frame, false);
+}
+
 static void poll(pil_rig_t *r)
 {
     fw_app_poll(&r->app, r->now_us, &r->tx);
     fold(r);
 }
 
-/* One plant step of the generator's signal about a drifting deflection. */
-static void plant_step(pil_rig_t *r, pil_gen_t *g, int32_t dc_urad)
+/* One plant step of the generator's signal, times gain/256, about a drifting deflection. */
+static void plant_step_scaled(pil_rig_t *r, pil_gen_t *g, int32_t dc_urad, int32_t gain_q8)
 {
     gen_step(g);
-    const int32_t y = dc_urad + (int32_t)(g->y / 65536);
+    const int32_t y = dc_urad + (int32_t)(g->y / 65536 * gain_q8 / 256);
     /* ydot = x e / dt, rounded to the bus's 50 urad/s */
-    const int64_t ydot = (g->x / 65536) * g->e_q31 / (INT64_C(1) << 31) * 1000000 / (int64_t)r->dt_us;
+    const int64_t ydot =
+        (g->x / 65536 * gain_q8 / 256) * g->e_q31 / (INT64_C(1) << 31) * 1000000 / (int64_t)r->dt_us;
     const sf_frame_t frame = sense_frame(r, y, (int32_t)(ydot / 50 * 50));
     deliver(r, &frame, true);
     r->now_us += r->dt_us;
     poll(r);
+}
+
+static void plant_step(pil_rig_t *r, pil_gen_t *g, int32_t dc_urad)
+{
+    plant_step_scaled(r, g, dc_urad, 256);
 }
 
 /* ---- scenarios ---------------------------------------------------------------------------- */
@@ -262,6 +283,39 @@ static bool supervisor(pil_rig_t *r)
            r->app.counts.crc_errors == 5u && r->app.counts.ignored_frames == 1u && r->app.counts.stale_events == 1u;
 }
 
+/* ADAPTIVE entered on a steady flutter (TRACKING until then) that then decays to a tenth and is kicked
+ * back to half: the schedule climbs to K3_max (90 1/rad from 30) while it decays, and after the kick falls
+ * back to K3 A_ref / A = 60 1/rad. */
+static bool adaptive(pil_rig_t *r)
+{
+    if (!rig_init(r, 3030u)) {
+        return false;
+    }
+    send_adapt(r, 9000, 200, 20);
+    send_mode(r, SF_MODE_TRACKING);
+    pil_gen_t g;
+    gen_init(&g, 5000, 11000u, 3030u);
+    int32_t k3_top = 0;
+    for (int32_t n = 0; n < 3300; n++) {
+        if (n == 660) {
+            send_mode(r, SF_MODE_ADAPTIVE);
+        }
+        /* 2 s at full, 2 s more in ADAPTIVE, 4 s down to 1/10, 1 s there, then half */
+        const int32_t gain_q8 = (n < 1320)   ? 256
+                                : (n < 2640) ? 256 - (n - 1320) * 230 / 1320
+                                : (n < 2970) ? 26
+                                             : 128;
+        plant_step_scaled(r, &g, 1000, gain_q8);
+        if (n < 2970) {
+            const int32_t k3 = fw_ctl_k3_centi_rad(&r->app.ctl);
+            k3_top = (k3 > k3_top) ? k3 : k3_top;
+        }
+    }
+    const int32_t k3_after_kick = fw_ctl_k3_centi_rad(&r->app.ctl);
+    return r->last_mode == SF_MODE_ADAPTIVE && k3_top == 9000 && k3_after_kick > 5500 && k3_after_kick < 6500 &&
+           r->app.ctl.gain_updates > 20u && r->v_max_seen <= 1400000 && r->app.counts.rejected_cmds == 0u;
+}
+
 /* The tracker alone on tones: 2, 7.77 and 29 Hz at 1 kHz. */
 static bool tracker(pil_rig_t *r)
 {
@@ -305,6 +359,7 @@ static const pil_scenario_t scenarios[] = {
     {"golden_1khz", golden_1khz},
     {"supervisor", supervisor},
     {"tracker", tracker},
+    {"adaptive", adaptive},
 };
 #define PIL_SCENARIOS (sizeof scenarios / sizeof scenarios[0])
 
