@@ -118,7 +118,7 @@ refctl_cfg_t cli_controller_cfg(const wing_config_t *cfg, double dt)
         .f_min_hz = cfg->ctl_f_min, .f_max_hz = cfg->ctl_f_max, .f_default_hz = cfg->ctl_f_default,
         .hyst_min = cfg->ctl_hyst_min, .hyst_shift = cfg->ctl_hyst_shift,
         .k3_max = cfg->ctl_k3_max, .env_hold_s = cfg->ctl_env_hold,
-        .k3_release = cfg->ctl_k3_release,
+        .k3_release = cfg->ctl_k3_release, .v_limit = cfg->ctl_v_limit, .mu_limit = cfg->ctl_mu_limit,
     };
     return c;
 }

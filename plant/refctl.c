@@ -27,6 +27,8 @@ int refctl_init(refctl_t *c, const refctl_cfg_t *cfg, char *err, size_t err_size
                       : !(cfg->env_hold_s >= 2.0 * cfg->dt_s && cfg->env_hold_s <= 100.0)
                           ? "the envelope hold must be 2 dt .. 100 s"
                       : !(cfg->k3_release >= 0.0 && cfg->k3_release <= 0.99) ? "the K3 release must be 0 .. 0.99"
+                      : !(cfg->v_limit > 0.0 && cfg->v_limit <= cfg->v_max) ? "V_limit must be in (0, V_max]"
+                      : !(cfg->mu_limit >= 0.0 && cfg->mu_limit <= 1e3) ? "mu_limit must be 0 .. 1000 1/s"
                                                                           : NULL;
     if (bad != NULL) {
         snprintf(err, err_size, "reference controller: %s", bad);
@@ -181,11 +183,25 @@ static void follow_envelope(refctl_t *c, double x)
     }
 }
 
+/* The law's damping at (V, Vdot): mu_c, plus ADAPTIVE's limiter past v_limit, ramped in over
+ * REFCTL_LIMIT_RAMP of v_limit^2 (continuous: a switch would make two implementations of it part
+ * ways wherever one sample lands on either side of the threshold). */
+#define REFCTL_LIMIT_RAMP 0.125
+static double damping(const refctl_t *c, double v, double vdot)
+{
+    if (c->mode != REFCTL_ADAPTIVE) {
+        return c->cfg.mu_c;
+    }
+    const double u = vdot / c->wc, lim2 = c->cfg.v_limit * c->cfg.v_limit;
+    const double over = (v * v + u * u - lim2) / (REFCTL_LIMIT_RAMP * lim2);
+    return c->cfg.mu_c + c->cfg.mu_limit * fmax(0.0, fmin(1.0, over));
+}
+
 /* Eq. (18) as a first-order system, y2dot held. */
 static void law(const refctl_t *c, double y2dot, const double s[2], double ds[2])
 {
     ds[0] = s[1];
-    ds[1] = -c->cfg.mu_c * s[1] - c->wc * c->wc * s[0] + c->k3 * y2dot * s[1];
+    ds[1] = -damping(c, s[0], s[1]) * s[1] - c->wc * c->wc * s[0] + c->k3 * y2dot * s[1];
 }
 
 double refctl_step(refctl_t *c, double y2, double y2dot)
@@ -202,7 +218,7 @@ double refctl_step(refctl_t *c, double y2, double y2dot)
     if (c->cfg.firmware_scheme) {
         const double t = c->cfg.dt_s;
         const double theta = 2.0 * sin(0.5 * c->wc * t) * (1.0 - 0.25 * c->cfg.mu_c * t);
-        c->u = c->u - theta * c->v + t * (c->k3 * y2dot - c->cfg.mu_c) * c->u;
+        c->u = c->u - theta * c->v + t * (c->k3 * y2dot - damping(c, c->v, c->u * c->wc)) * c->u;
         c->v += theta * c->u;
         c->vdot = c->u * c->wc;
         if (fabs(c->v) > c->cfg.v_max) {

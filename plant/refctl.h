@@ -26,7 +26,12 @@
  *             until K3 reaches k3_max, which sets the level held; starting
  *             at k3 from the full limit cycle keeps V off the clamp where a
  *             large K3 would drive it at once; the release keeps K3 up
- *             through a gust's short rise of A (firmware/README.md).
+ *             through a gust's short rise of A (firmware/README.md).  And
+ *             an amplitude limiter: past v_limit, V's amplitude
+ *             sqrt(V^2 + (Vdot / wc)^2) adds mu_limit to the law's damping,
+ *             ramped in over an eighth of v_limit^2 (V stays a sinusoid
+ *             below the clamp instead of being pinned to it, where its
+ *             torque turns static).
  * It shares no code with the firmware (the plant never includes firmware
  * headers): an independent implementation of the same rules.
  *
@@ -66,6 +71,8 @@ typedef struct {
     double k3_max;            /* 1/rad, ADAPTIVE: the largest |K3| the schedule reaches (>= |k3|) */
     double env_hold_s;        /* s, ADAPTIVE: the envelope's peak-hold window */
     double k3_release;        /* ADAPTIVE: the most |K3| falls in one bucket, 0 .. 0.99 */
+    double v_limit;           /* V, ADAPTIVE: the amplitude past which the limiter damps, 0 < v_limit <= v_max */
+    double mu_limit;          /* 1/s, ADAPTIVE: the limiter's added damping (0: none) */
 } refctl_cfg_t;
 
 typedef struct {

@@ -92,6 +92,8 @@ static const cfg_key_t keys[] = {
     {"controller", "K3_max", KEY_DOUBLE, F(ctl_k3_max), 0, 1e4, false, false, 8.0, "1/rad"},
     {"controller", "envelope_hold", KEY_DOUBLE, F(ctl_env_hold), 0, 100, true, false, 0.2, "s"},
     {"controller", "K3_release", KEY_DOUBLE, F(ctl_k3_release), 0, 0.99, false, false, 0.2, ""},
+    {"controller", "V_limit", KEY_DOUBLE, F(ctl_v_limit), 0, 1e6, true, false, 1.13137085, "V"},
+    {"controller", "mu_limit", KEY_DOUBLE, F(ctl_mu_limit), 0, 1e3, false, false, 20.0, "1/s"},
 };
 #undef F
 #define N_KEYS (sizeof keys / sizeof keys[0])

@@ -83,6 +83,8 @@ typedef struct {
     int ctl_hyst_shift;
     double ctl_k3_max;            /* 1/rad: ADAPTIVE's largest |K3| */
     double ctl_k3_release;        /* ADAPTIVE: the most |K3| falls in a half hold, fraction */
+    double ctl_v_limit;           /* V, ADAPTIVE: the amplitude limiter's threshold */
+    double ctl_mu_limit;          /* 1/s, ADAPTIVE: the limiter's added damping */
     double ctl_env_hold;          /* s: ADAPTIVE's envelope peak-hold window */
 } wing_config_t;
 

@@ -183,10 +183,12 @@ static void on_adapt(fw_app_t *self, const sf_frame_t *frame)
     if (!operator_frame_ok(self, sf_ctrl_adapt_unpack(frame, &self->adapt_seq, &request))) {
         return;
     }
-    const fw_ctl_adapt_t adapt = {
-        .k3_max_centi_rad = (uint32_t)request.k3_max_centi_rad, /* the table bounds both to >= 0 */
-        .env_hold_ms = (uint32_t)request.env_hold_ms,
-        .k3_release_pct = (uint32_t)request.k3_release_pct,
+    const fw_ctl_adapt_t adapt = { /* the table bounds each field to its type's range (sf_msg_table.h) */
+        .k3_max_centi_rad = (uint16_t)request.k3_max_centi_rad,
+        .env_hold_ms = (uint16_t)request.env_hold_ms,
+        .k3_release_pct = (uint8_t)request.k3_release_pct,
+        .v_limit_pct = (uint8_t)request.v_limit_pct,
+        .mu_limit_s = (uint8_t)request.mu_limit_s,
     };
     if (fw_ctl_set_adapt(&self->ctl, &adapt) != FW_CTL_OK) {
         fw_count_u32(&self->counts.rejected_cmds);

@@ -19,6 +19,10 @@
 #define FW_CTL_HOLD_MAX_MS 60000u
 #define FW_CTL_BUCKET_MAX 65535u
 #define FW_CTL_RELEASE_MAX_PCT 99u
+#define FW_CTL_LIMIT_MAX_PCT 100u
+#define FW_CTL_MU_LIMIT_MAX 63u
+/* the limiter ramps in over threshold / 2^3 (V's amplitude from V_limit to 1.06 V_limit) */
+#define FW_CTL_LIMIT_RAMP_SHIFT 3u
 static const fw_scale_t fw_ctl_unity = {.mult = INT32_C(1) << 30, .shift = 30u};
 
 /* FIXED, TRACKING or ADAPTIVE: a bit mask, one test (it runs in every control step) */
@@ -51,7 +55,56 @@ static bool adapt_inside(const fw_ctl_adapt_t *lo, const fw_ctl_adapt_t *hi, con
 {
     return a->k3_max_centi_rad >= lo->k3_max_centi_rad && a->k3_max_centi_rad <= hi->k3_max_centi_rad &&
            a->env_hold_ms >= lo->env_hold_ms && a->env_hold_ms <= hi->env_hold_ms &&
-           a->k3_release_pct >= lo->k3_release_pct && a->k3_release_pct <= hi->k3_release_pct;
+           a->k3_release_pct >= lo->k3_release_pct && a->k3_release_pct <= hi->k3_release_pct &&
+           a->v_limit_pct >= lo->v_limit_pct && a->v_limit_pct <= hi->v_limit_pct &&
+           a->mu_limit_s >= lo->mu_limit_s && a->mu_limit_s <= hi->mu_limit_s;
+}
+
+/* The limiter's threshold on V^2 + u^2: L = (pct 2^28 / 100)^2, Q56 of V_max^2. */
+static int64_t limit_of(const fw_ctl_adapt_t *a)
+{
+    const int64_t limit_q28 = ((int64_t)a->v_limit_pct << 28) / 100; /* 2^28 / 100 .. 2^28 */
+    return limit_q28 * limit_q28;
+}
+
+/*
+ * The slope of the limiter's ramp, when the schedule is set (a division): mu_limit dt over the excess
+ * L / 8, applied to the excess >> 26 (<= L / 8 >> 26 <= 2^27).  Cannot fail: mu_limit dt 2^29 < 2^60
+ * over L >= (2^28 / 100)^2 is a factor below 2^18.
+ */
+static void shape_limiter(fw_ctl_t *self)
+{
+    const fw_q31_t mu_limit_t = fw_scale_apply(self->q31_per_milli, (int32_t)self->adapt.mu_limit_s * 1000);
+    if (!fw_scale_make((uint64_t)mu_limit_t << (26u + FW_CTL_LIMIT_RAMP_SHIFT), (uint64_t)limit_of(&self->adapt), false,
+                       &self->limit_slope)) {
+        self->limit_slope = (fw_scale_t){.mult = 0, .shift = 0u}; /* unreachable (above): no added damping */
+    }
+}
+
+/* The limiter in force: ADAPTIVE's threshold, else off (INT64_MAX: V^2 + u^2 - L is never positive). */
+static void arm_limiter(fw_ctl_t *self)
+{
+    self->limit_q56 = (self->mode == FW_CTL_ADAPTIVE) ? limit_of(&self->adapt) : INT64_MAX;
+    self->limit_g_q31 = 0;
+    self->limit_due = self->limit_q56 != INT64_MAX;
+}
+
+/*
+ * The limiter's damping (Q31 of g) for the oscillator's state now: V^2 + u^2 in Q56 (|V| <= 1, |u| < 8:
+ * below 2^63) past the threshold adds mu_limit dt, ramped in over an eighth of it (continuous, as the
+ * reference's).  The poll's work between samples (fw_ctl_poll); ~40 instructions.
+ */
+static fw_q31_t limiter_damping(fw_ctl_t *self)
+{
+    self->limit_due = false;
+    const int32_t v_q28 = self->osc.v_q31 >> 3, u_q28 = self->osc.u_q28; /* 32 x 32 -> 64: SMULL, SMLAL */
+    const int64_t excess_q56 = (int64_t)v_q28 * v_q28 + (int64_t)u_q28 * u_q28 - self->limit_q56;
+    if (excess_q56 <= 0) {
+        return 0;
+    }
+    const int64_t ramp_q56 = self->limit_q56 >> FW_CTL_LIMIT_RAMP_SHIFT;
+    const int64_t ramped = (excess_q56 < ramp_q56) ? excess_q56 : ramp_q56;
+    return fw_scale_apply(self->limit_slope, (int32_t)(ramped >> 26));
 }
 
 /* Samples a bucket, half the hold: round(hold / (2 dt)), 1..65535. */
@@ -77,27 +130,18 @@ static bool schedule_factors(const fw_ctl_gains_t *g, const fw_ctl_adapt_t *a, u
            fw_scale_make(100u - (uint64_t)a->k3_release_pct, 100u, false, &out->keep_t);
 }
 
-static void apply_schedule(fw_ctl_t *self, const schedule_t *f)
-{
-    self->k3_max_t = f->k3_max_t;
-    self->ratio_max_t = f->ratio_max_t;
-    self->keep_t = f->keep_t;
-}
-
 /* K3 back to the configured gain: every mode but ADAPTIVE, and ADAPTIVE until its first bucket. */
 static void unschedule(fw_ctl_t *self)
 {
     self->k3_use_t = self->k3_t;
-    self->k3_use_centi_rad = self->gains.k3_centi_rad;
     self->ratio_t = fw_ctl_unity;
     self->adapt_due = false;
 }
 
-static void apply_gains(fw_ctl_t *self, const fw_ctl_gains_t *g, fw_scale_t k3_t, const schedule_t *f)
+static void apply_gains(fw_ctl_t *self, const fw_ctl_gains_t *g, fw_scale_t k3_t)
 {
     self->gains = *g;
     self->k3_t = k3_t;
-    apply_schedule(self, f);
     unschedule(self);
     self->mu_t_q31 = fw_scale_apply(self->q31_per_milli, (int32_t)g->mu_c_milli_s);
     self->theta_fixed_q31 =
@@ -117,7 +161,8 @@ static bool bounds_valid(const fw_ctl_cfg_t *cfg)
            def->k3_centi_rad >= lo->k3_centi_rad && def->k3_centi_rad <= hi->k3_centi_rad &&
            cfg->adapt_min.env_hold_ms >= FW_CTL_HOLD_MIN_MS && cfg->adapt_max.env_hold_ms <= FW_CTL_HOLD_MAX_MS &&
            cfg->adapt_max.k3_max_centi_rad <= (uint32_t)FW_CTL_K3_MAX &&
-           cfg->adapt_max.k3_release_pct <= FW_CTL_RELEASE_MAX_PCT &&
+           cfg->adapt_max.k3_release_pct <= FW_CTL_RELEASE_MAX_PCT && cfg->adapt_min.v_limit_pct >= 1u &&
+           cfg->adapt_max.v_limit_pct <= FW_CTL_LIMIT_MAX_PCT && cfg->adapt_max.mu_limit_s <= FW_CTL_MU_LIMIT_MAX &&
            adapt_inside(&cfg->adapt_min, &cfg->adapt_max, &cfg->adapt_default);
 }
 
@@ -173,7 +218,9 @@ fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg)
     self->adapt_max = cfg->adapt_max;
     self->adapt = cfg->adapt_default;
     fw_env_init(&self->env, bucket_length(cfg->adapt_default.env_hold_ms, self->dt_us));
-    apply_gains(self, &cfg->gains_default, k3_t, &schedule);
+    shape_limiter(self);
+    arm_limiter(self);
+    apply_gains(self, &cfg->gains_default, k3_t);
     fw_osc_init(&self->osc, 0);
     return FW_CTL_OK;
 }
@@ -189,7 +236,7 @@ fw_ctl_status_t fw_ctl_set_gains(fw_ctl_t *self, const fw_ctl_gains_t *gains)
         !schedule_factors(gains, &self->adapt, self->dt_us, &schedule)) {
         return FW_CTL_ERR_BOUNDS;
     }
-    apply_gains(self, gains, k3_t, &schedule);
+    apply_gains(self, gains, k3_t);
     return FW_CTL_OK;
 }
 
@@ -204,7 +251,8 @@ fw_ctl_status_t fw_ctl_set_adapt(fw_ctl_t *self, const fw_ctl_adapt_t *adapt)
         return FW_CTL_ERR_BOUNDS;
     }
     self->adapt = *adapt;
-    apply_schedule(self, &schedule);
+    shape_limiter(self);
+    arm_limiter(self);
     fw_env_set_length(&self->env, bucket_length(adapt->env_hold_ms, self->dt_us));
     return FW_CTL_OK;
 }
@@ -234,25 +282,28 @@ static void adapt(fw_ctl_t *self)
     }
     const uint32_t a_q8 = self->env.last_q8;
     self->a_ref_q8 = (a_q8 > self->a_ref_q8) ? a_q8 : self->a_ref_q8;
+    /* the ceiling and the release, formed here (RAM is scarcer than the poll's time); they cannot fail
+     * on gains and a schedule set_gains and set_adapt accepted */
+    schedule_t f;
+    if (!schedule_factors(&self->gains, &self->adapt, self->dt_us, &f)) {
+        return;
+    }
     /* A_ref / A (>= 1), or the ceiling when there is no envelope to divide by */
-    fw_scale_t ratio = self->ratio_max_t;
+    fw_scale_t ratio = f.ratio_max_t;
     if (a_q8 == 0u || !fw_scale_make(self->a_ref_q8, a_q8, false, &ratio)) {
-        ratio = self->ratio_max_t;
+        ratio = f.ratio_max_t;
     }
     fw_scale_t kept; /* (1 - K3_release) r: r <= 32767, so it cannot fail */
-    if (fw_scale_times(self->ratio_t, self->keep_t, &kept) && factor_less(ratio, kept)) {
+    if (fw_scale_times(self->ratio_t, f.keep_t, &kept) && factor_less(ratio, kept)) {
         ratio = kept;
     }
     fw_scale_t k3_use_t;
-    if (!factor_less(ratio, self->ratio_max_t) || !fw_scale_times(self->k3_t, ratio, &k3_use_t)) {
-        const int32_t k3_max = (int32_t)self->adapt.k3_max_centi_rad;
-        self->ratio_t = self->ratio_max_t;
-        self->k3_use_t = self->k3_max_t;
-        self->k3_use_centi_rad = (self->gains.k3_centi_rad < 0) ? -k3_max : k3_max;
+    if (!factor_less(ratio, f.ratio_max_t) || !fw_scale_times(self->k3_t, ratio, &k3_use_t)) {
+        self->ratio_t = f.ratio_max_t;
+        self->k3_use_t = f.k3_max_t;
     } else {
         self->ratio_t = ratio;
         self->k3_use_t = k3_use_t;
-        self->k3_use_centi_rad = fw_scale_apply(ratio, self->gains.k3_centi_rad);
     }
     fw_count_u32(&self->gain_updates);
 }
@@ -264,6 +315,9 @@ void fw_ctl_poll(fw_ctl_t *self)
     }
     if (self->retune) {
         retune(self);
+    }
+    if (self->limit_due) {
+        self->limit_g_q31 = limiter_damping(self);
     }
     if (self->adapt_due) {
         adapt(self);
@@ -308,6 +362,7 @@ fw_ctl_status_t fw_ctl_set_mode(fw_ctl_t *self, fw_ctl_mode_t mode, uint32_t now
     } else {
         self->mode = mode; /* between active modes (slewed), or no change */
     }
+    arm_limiter(self);
     return FW_CTL_OK;
 }
 
@@ -316,6 +371,9 @@ void fw_ctl_failsafe(fw_ctl_t *self, uint32_t now_us)
     if (self->mode != FW_CTL_FAILSAFE) {
         start_fade(self, now_us);
         self->mode = FW_CTL_FAILSAFE;
+        self->limit_q56 = INT64_MAX; /* the limiter off, without arm_limiter's multiply on a sample's path */
+        self->limit_g_q31 = 0;
+        self->limit_due = false;
     }
 }
 
@@ -368,7 +426,11 @@ int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint3
     change = (change > max_change) ? max_change : (change < -max_change) ? -max_change : change;
     self->theta_q31 += change;
 
-    const fw_q31_t g_q31 = fw_q31_sub(fw_scale_apply(self->k3_use_t, y2dot_urad_s), self->mu_t_q31);
+    if (self->limit_due) {
+        self->limit_g_q31 = limiter_damping(self); /* no poll since the last sample: the step does it */
+    }
+    const fw_q31_t g_q31 =
+        fw_q31_sub(fw_q31_sub(fw_scale_apply(self->k3_use_t, y2dot_urad_s), self->mu_t_q31), self->limit_g_q31);
     if (d == 1u) {
         self->v_q31 = fw_osc_step(&self->osc, self->theta_q31, g_q31);
     } else {
@@ -379,6 +441,7 @@ int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint3
         }
         self->v_q31 = fw_osc_step(&self->osc, times_d(self->theta_q31, d_osc), times_d(g_q31, d_osc));
     }
+    self->limit_due = self->limit_q56 != INT64_MAX; /* the limiter's damping for the new state: the poll's */
     self->clamped = self->osc.clamped;
     if (self->clamped) {
         fw_count_u32(&self->clamp_steps);
@@ -413,7 +476,8 @@ uint32_t fw_ctl_f_flutter_mhz(const fw_ctl_t *self)
 
 int32_t fw_ctl_k3_centi_rad(const fw_ctl_t *self)
 {
-    return self->k3_use_centi_rad;
+    /* K3 r: r is 1 outside ADAPTIVE, and K3_max / |K3| at the ceiling (to 31 bits: exact in 0.01 1/rad) */
+    return fw_scale_apply(self->ratio_t, self->gains.k3_centi_rad);
 }
 
 int32_t fw_ctl_envelope_urad(const fw_ctl_t *self)

@@ -35,7 +35,11 @@
  *                 K3 = sign(K3) min(K3_max, |K3| r),
  *             A_ref the largest envelope since ADAPTIVE was entered (at
  *             entry, the limit cycle's): K3 rises as fast as the flutter
- *             falls, and falls slowly when a gust raises it.  firmware/README.md derives it from
+ *             falls, and falls slowly when a gust raises it.  And past
+ *             V_limit, V's amplitude sqrt(V^2 + u^2) (u = Vdot / wc) adds
+ *             mu_limit to the damping, ramped in over an eighth of
+ *             V_limit^2: V stays a sinusoid below its clamp instead of
+ *             being pinned to it.  firmware/README.md derives it from
  *             the slow flow.  The step only marks a completed bucket;
  *             fw_ctl_poll, called from the poll, forms the new factor (the
  *             ratio A_ref / A is a division) and the step after it uses it:
@@ -120,9 +124,11 @@ typedef struct {
 
 /* ADAPTIVE's schedule, in the bus's units. */
 typedef struct {
-    uint32_t k3_max_centi_rad; /* the largest |K3| the schedule reaches, 10^-2 1/rad, <= 32767 */
-    uint32_t env_hold_ms;      /* the envelope's hold, 10..60000 ms: buckets of half of it */
-    uint32_t k3_release_pct;   /* the most |K3| may fall in one bucket, percent, 0..99 */
+    uint16_t k3_max_centi_rad; /* the largest |K3| the schedule reaches, 10^-2 1/rad, <= 32767 */
+    uint16_t env_hold_ms;      /* the envelope's hold, 10..60000 ms: buckets of half of it */
+    uint8_t k3_release_pct;    /* the most |K3| may fall in one bucket, percent, 0..99 */
+    uint8_t v_limit_pct;       /* V's amplitude past which the limiter damps, percent of V_max, 1..100 */
+    uint8_t mu_limit_s;        /* the limiter's added damping, 1/s, 0..63 */
 } fw_ctl_adapt_t;
 
 typedef struct {
@@ -159,12 +165,12 @@ typedef struct {
     fw_scale_t k3_t;               /* Q31 of g per urad/s of y2dot: K3 dt 2^31 / 1e14 */
     /* ADAPTIVE */
     fw_ctl_adapt_t adapt_min, adapt_max, adapt;
-    fw_scale_t k3_max_t;           /* the factor of sign(K3) K3_max */
-    fw_scale_t ratio_max_t;        /* K3_max / |K3|: the schedule's ceiling as a ratio */
-    fw_scale_t keep_t;             /* 1 - K3_release: the least a bucket keeps of the ratio */
     fw_scale_t ratio_t;            /* the scheduled K3 / K3 in force (1 outside ADAPTIVE) */
     fw_scale_t k3_use_t;           /* the factor the step uses: k3_t, or ADAPTIVE's scheduled one */
-    int32_t k3_use_centi_rad;      /* the K3 it stands for, 10^-2 1/rad (telemetry) */
+    int64_t limit_q56;             /* the limiter's threshold on V^2 + u^2 (Q56 of V_max^2), INT64_MAX off */
+    fw_scale_t limit_slope;        /* Q31 of g per (excess >> 26): mu_limit dt over the ramp (threshold / 8) >> 26 */
+    fw_q31_t limit_g_q31;          /* the limiter's damping for the next sample (Q31 of g), 0 when off */
+    bool limit_due;                /* a sample moved the state: limit_g follows (fw_ctl_poll, or the next step) */
     fw_env_t env;                  /* the envelope, every mode (warm when ADAPTIVE starts) */
     uint32_t a_ref_q8;             /* the largest envelope since ADAPTIVE was entered, urad Q8 */
     bool adapt_due;                /* a bucket completed: fw_ctl_poll has ADAPTIVE's work */
@@ -195,10 +201,11 @@ FW_CHECK_RESULT fw_ctl_status_t fw_ctl_set_adapt(fw_ctl_t *self, const fw_ctl_ad
 
 /*
  * The slow work between two samples, if any: a new tracked period's
- * oscillator coefficient (a series; the next step does it itself when no
- * poll ran in between, so the law is the same either way) and ADAPTIVE's
- * gain for a completed bucket (a division: only here).  Bounded: ~300
- * instructions at most.
+ * oscillator coefficient (a series) and ADAPTIVE's limiter damping for the
+ * state the last sample left (two 64-bit products and a scale), both of
+ * which the next step does itself when no poll ran in between, so the law
+ * is the same either way; and ADAPTIVE's gain for a completed bucket (a
+ * division: only here).  Bounded: ~500 instructions at most.
  */
 void fw_ctl_poll(fw_ctl_t *self);
 

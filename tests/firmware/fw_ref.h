@@ -21,6 +21,8 @@ typedef struct {
      * K3 = sign(k3) min(k3_max, |k3| r), from the next sample (fw_ctl.h) */
     int bucket;
     double k3_max, release;
+    double v_limit, mu_limit;    /* the amplitude limiter: past v_limit (of v_max) mu_limit more damping, ramped
+                                    in over v_limit^2 / 8 */
 } fw_ref_cfg_t;
 
 typedef struct {

@@ -57,6 +57,7 @@ static fw_ref_cfg_t ref_cfg_of(const fw_ctl_cfg_t *cfg)
         .bucket = (int)lround(cfg->adapt_default.env_hold_ms * 1e-3 / (2.0 * dt)),
         .k3_max = cfg->adapt_default.k3_max_centi_rad * 1e-2 * 1e-6,
         .release = cfg->adapt_default.k3_release_pct * 1e-2,
+        .v_limit = cfg->adapt_default.v_limit_pct * 1e-2, .mu_limit = cfg->adapt_default.mu_limit_s,
     };
     return rcfg;
 }
@@ -112,7 +113,8 @@ static void test_golden_adaptive(void **state)
     assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
     lco_t sig = {0};
     fw_golden_t gold = {0};
-    double k3_err = 0.0, k3_top = 0.0;
+    double k3_err = 0.0, k3_top = 0.0, v_peak = 0.0;
+    int limited = 0;
     const long steps = lround(20.0 / dt);
     for (long n = 0; n < steps; n++) {
         const double t = (double)n * dt;
@@ -127,18 +129,53 @@ static void test_golden_adaptive(void **state)
         ydot = 50 * (int32_t)lround(ydot * scale / 50.0);
         (void)fw_ctl_step(&ctl, y, ydot, 1, (uint32_t)n * cfg.tracker.dt_us);
         fw_ctl_poll(&ctl);
+        limited += ref.adapting && ref.v * ref.v + ref.u * ref.u > rcfg.v_limit * rcfg.v_limit;
         fw_golden_add(&gold, v_fs(&ctl), fw_ref_step(&ref, y, ydot, 1));
+        v_peak = fmax(v_peak, fabs(ref.v));
         const double k3_ref = ref.k3_next * 1e8; /* for the next sample, as the firmware's; per urad -> 10^-2 1/rad */
         k3_err = fmax(k3_err, fabs(fw_ctl_k3_centi_rad(&ctl) - k3_ref) / k3_ref);
         k3_top = fmax(k3_top, k3_ref);
     }
     print_message("ctl golden ADAPTIVE at 1 kHz, 20 s: max |V - V_ref| %.2e of full scale, SNR %.1f dB; K3 up to "
-                  "%.0f 1/rad (from %.0f, ceiling %.0f), worst K3 error %.2e; %u gain updates\n",
+                  "%.0f 1/rad (from %.0f, ceiling %.0f), worst K3 error %.2e; %u gain updates; peak |V| %.2f FS, "
+                  "%d steps past the limiter's %.2f\n",
                   gold.err_max, fw_golden_snr_db(&gold), k3_top * 1e-2, cfg.gains_default.k3_centi_rad * 1e-2,
-                  cfg.adapt_default.k3_max_centi_rad * 1e-2, k3_err, ctl.gain_updates);
+                  cfg.adapt_default.k3_max_centi_rad * 1e-2, k3_err, ctl.gain_updates, v_peak, limited, rcfg.v_limit);
+    assert_true(limited > 100); /* the limiter was exercised */
     assert_true(k3_top > 2.0 * cfg.gains_default.k3_centi_rad); /* the schedule did climb */
     assert_true(k3_err < 1e-3);
     fw_golden_assert(&gold);
+}
+
+/*
+ * The poll's slow work is the step's when no poll ran: a controller polled after every sample and one
+ * never polled give the same V, bit for bit, through TRACKING's retunes and ADAPTIVE's limiter (the
+ * gain schedule itself is the poll's alone: without polls K3 stays at its base, so both stay in
+ * TRACKING's K3 here by giving ADAPTIVE a ceiling equal to its base).
+ */
+static void test_the_poll_changes_no_sample(void **state)
+{
+    (void)state;
+    fw_ctl_cfg_t cfg = fw_test_ctl_cfg(1000.0);
+    cfg.adapt_default.k3_max_centi_rad = (uint16_t)cfg.gains_default.k3_centi_rad;
+    fw_ctl_t polled, unpolled;
+    assert_int_equal(fw_ctl_init(&polled, &cfg), FW_CTL_OK);
+    assert_int_equal(fw_ctl_init(&unpolled, &cfg), FW_CTL_OK);
+    assert_int_equal(fw_ctl_set_mode(&polled, FW_CTL_ADAPTIVE, 0), FW_CTL_OK);
+    assert_int_equal(fw_ctl_set_mode(&unpolled, FW_CTL_ADAPTIVE, 0), FW_CTL_OK);
+    lco_t a = {0}, b = {0};
+    int limited = 0;
+    for (long n = 0; n < 10000; n++) {
+        int32_t y, ydot;
+        lco_sample(&a, (double)n * 1e-3, 1e-3, &y, &ydot);
+        const int32_t v1 = fw_ctl_step(&polled, y, ydot, 1, (uint32_t)n * 1000u);
+        fw_ctl_poll(&polled);
+        limited += polled.limit_g_q31 > 0;
+        lco_sample(&b, (double)n * 1e-3, 1e-3, &y, &ydot);
+        const int32_t v2 = fw_ctl_step(&unpolled, y, ydot, 1, (uint32_t)n * 1000u);
+        assert_int_equal(v1, v2);
+    }
+    assert_true(limited > 100 && polled.zc.accepted > 10u); /* both paths were exercised */
 }
 
 static void test_golden_330_hz(void **state)
@@ -662,6 +699,7 @@ int main(void)
         cmocka_unit_test(test_golden_330_hz),
         cmocka_unit_test(test_golden_1_khz),
         cmocka_unit_test(test_golden_adaptive),
+        cmocka_unit_test(test_the_poll_changes_no_sample),
         cmocka_unit_test(test_k3_with_the_sign_of_alpha2_k1_k2_suppresses_flutter),
         cmocka_unit_test(test_off_outputs_zero_while_the_tracker_runs),
         cmocka_unit_test(test_activation_seeds_v0),

@@ -17,7 +17,8 @@ static refctl_cfg_t base_cfg(double dt)
 {
     const refctl_cfg_t cfg = {.dt_s = dt, .mu_c = 2.0, .k3 = 50.0, .wc_fixed = M_PI * 5.0, .v_max = 100.0,
                               .v0 = 1e-3, .wc_rate = 50.0, .f_min_hz = 2.0, .f_max_hz = 30.0, .f_default_hz = 4.9,
-                              .hyst_min = 1e-5, .hyst_shift = 2, .k3_max = 150.0, .env_hold_s = 0.4};
+                              .hyst_min = 1e-5, .hyst_shift = 2, .k3_max = 150.0, .env_hold_s = 0.4,
+                              .v_limit = 100.0};
     return cfg;
 }
 
@@ -156,6 +157,7 @@ static void test_clamp_and_modes(void **state)
     (void)state;
     refctl_cfg_t cfg = base_cfg(1e-3);
     cfg.v_max = 0.5;
+    cfg.v_limit = 0.5;
     cfg.v0 = 0.1;
     cfg.mu_c = 0.0;
     refctl_t c;
@@ -227,14 +229,54 @@ static void test_adaptive_schedules_k3_on_the_envelope(void **state)
     }
 }
 
+/*
+ * ADAPTIVE's amplitude limiter: a tone that pumps V (K3 y2dot well above
+ * mu_c at twice V's frequency) drives TRACKING's V onto its clamp; in
+ * ADAPTIVE the added damping past v_limit holds V's amplitude near v_limit,
+ * a sinusoid below the clamp.
+ */
+static void test_adaptive_limits_the_amplitude_of_v(void **state)
+{
+    (void)state;
+    const refctl_mode_t modes[] = {REFCTL_TRACKING, REFCTL_ADAPTIVE};
+    double peak[2] = {0.0, 0.0};
+    bool clamped[2] = {false, false};
+    for (int m = 0; m < 2; m++) {
+        refctl_cfg_t cfg = base_cfg(1e-3);
+        cfg.k3_max = cfg.k3; /* the schedule held at K3: only the limiter differs */
+        cfg.v_limit = 40.0;
+        cfg.mu_limit = 60.0;
+        refctl_t c;
+        char err[256];
+        assert_int_equal(refctl_init(&c, &cfg, err, sizeof err), 0);
+        const double w = 2.0 * M_PI * 5.0;
+        for (int n = 0; n < 20000; n++) {
+            const double t = n * 1e-3;
+            if (n == 2000) {
+                refctl_set_mode(&c, modes[m]);
+            }
+            const double v = refctl_step(&c, 0.01 * sin(w * t), 0.01 * w * cos(w * t));
+            clamped[m] = clamped[m] || c.clamped;
+            if (n >= 15000) {
+                peak[m] = fmax(peak[m], fabs(v));
+            }
+        }
+    }
+    print_message("refctl: pumped V, last 5 s: TRACKING peak %.1f (clamp 100), ADAPTIVE peak %.1f (limit 40)\n",
+                  peak[0], peak[1]);
+    assert_true(clamped[0] && peak[0] >= 99.0);
+    assert_false(clamped[1]);
+    assert_in_range(lround(peak[1]), 30, 48);
+}
+
 static void test_bad_configurations_are_named(void **state)
 {
     (void)state;
     refctl_t c;
     char err[256];
     const refctl_cfg_t good = base_cfg(1e-3);
-    refctl_cfg_t bad[9];
-    for (int i = 0; i < 9; i++) {
+    refctl_cfg_t bad[11];
+    for (int i = 0; i < 11; i++) {
         bad[i] = good;
     }
     bad[0].dt_s = 0.0;
@@ -246,8 +288,11 @@ static void test_bad_configurations_are_named(void **state)
     bad[6].k3_max = 10.0; /* below |K3| = 50 */
     bad[7].env_hold_s = 1e-3;
     bad[8].k3_release = 1.0;
-    const char *names[] = {"dt", "V0", "band", "default", "hyst_shift", "mu_c", "K3_max", "envelope hold", "release"};
-    for (int i = 0; i < 9; i++) {
+    bad[9].v_limit = 200.0;
+    bad[10].mu_limit = -1.0;
+    const char *names[] = {"dt", "V0", "band", "default", "hyst_shift", "mu_c", "K3_max", "envelope hold", "release",
+                           "V_limit", "mu_limit"};
+    for (int i = 0; i < 11; i++) {
         assert_int_equal(refctl_init(&c, &bad[i], err, sizeof err), -1);
         assert_non_null(strstr(err, names[i]));
     }
@@ -261,6 +306,7 @@ int main(void)
         cmocka_unit_test(test_tracking_follows_half_the_flutter_frequency),
         cmocka_unit_test(test_clamp_and_modes),
         cmocka_unit_test(test_adaptive_schedules_k3_on_the_envelope),
+        cmocka_unit_test(test_adaptive_limits_the_amplitude_of_v),
         cmocka_unit_test(test_bad_configurations_are_named),
     };
     return cmocka_run_group_tests_name("plant/refctl", tests, NULL, NULL);
