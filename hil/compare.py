@@ -64,11 +64,13 @@ def read_history(path):
     return cols
 
 
-def figures(h, on, kicks):
+def figures(h, on, kicks, steps):
     y, n = h["y2"], len(h["y2"])
+    after = max([on] + kicks) + WINDOW
+    if n < steps + 1 or n < after + WINDOW:
+        return None  # a run that stopped short (or is still running)
     dt = (h["t_s"][-1] - h["t_s"][0]) / max(1, n - 1)
     lco = ac_rms(y, on - WINDOW, on)
-    after = max([on] + kicks) + WINDOW
     wins = [ac_rms(y, lo, lo + WINDOW) for lo in range(after, n - WINDOW + 1, WINDOW)]
     if not wins or lco <= 0.0:
         return None
@@ -140,6 +142,7 @@ def main():
     d = directives(sys.argv[1])
     out = sys.argv[2]
     on = int(d["on"][0])
+    steps = int(d["steps"][0])
     kicks = [int(k[0]) for k in d["disturb"]]
     base = float(d["speed"][0])
     uf = float(d["flutter_speed"][0])
@@ -155,7 +158,7 @@ def main():
                              "history.csv")
             if not os.path.exists(p):
                 p = os.path.join(out, "plant", f"{law}-{v}", "history.csv")
-            f = figures(read_history(p), on, kicks) if os.path.exists(p) else None
+            f = figures(read_history(p), on, kicks, steps) if os.path.exists(p) else None
             by_speed[(law, v)] = f
             label = law.upper() + f" (plant, {v / uf:.2f} U_F)"
             table.append(row(label, f"{v:g}", f))
@@ -165,7 +168,7 @@ def main():
     for tag, label in [(f"can-{law}-loss", f"{law.upper()} (firmware over CAN, {loss} loss)") for law in laws] + \
                       [("can-adaptive", "ADAPTIVE (firmware over CAN)")]:
         p = os.path.join(out, tag, "history.csv")
-        f = figures(read_history(p), on, kicks) if os.path.exists(p) else None
+        f = figures(read_history(p), on, kicks, steps) if os.path.exists(p) else None
         can[tag] = f
         table.append(row(label, f"{base:g}", f))
         if tag == "can-adaptive" and f is not None:

@@ -171,7 +171,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "satctl: cannot open %s: %s\n", iface, sf_sock_status_name(opened));
         return 1;
     }
-    const uint32_t ids[] = {SF_ID_WING_SENSE, SF_ID_CTRL_MODE};
+    const uint32_t ids[] = {SF_ID_WING_SENSE, SF_ID_CTRL_MODE, SF_ID_CTRL_ADAPT};
     if (sf_sock_set_filter(&g_sock, ids, sizeof ids / sizeof ids[0]) != SF_SOCK_OK) {
         fprintf(stderr, "satctl: cannot set the receive filter on %s\n", iface);
         sf_sock_close(&g_sock);
