@@ -27,8 +27,10 @@ import statistics
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plant", "tools"))
-from windows import ac_rms  # noqa: E402
+from evaluate import read_history, scenario_lines  # noqa: E402
+from windows import ac_rms, first_below, window_rms  # noqa: E402
 
 WINDOW = 500
 TWO_CYCLES = 110
@@ -36,32 +38,14 @@ BAR_WORST = 20.0
 
 
 def directives(path):
+    """The scenario's lines by their first word; "law" and "disturb" may repeat."""
     d = {"law": [], "disturb": []}
-    with open(path) as f:
-        for line in f:
-            w = line.split("#")[0].split()
-            if not w:
-                continue
-            if w[0] in ("law", "disturb"):
-                d[w[0]].append(w[1:])
-            else:
-                d[w[0]] = w[1:]
+    for w in scenario_lines(path):
+        if w[0] in ("law", "disturb"):
+            d[w[0]].append(w[1:])
+        else:
+            d[w[0]] = w[1:]
     return d
-
-
-def read_history(path):
-    cols = {}
-    with open(path) as f:
-        names = f.readline().strip().split(",")
-        for n in names:
-            cols[n] = []
-        for line in f:
-            v = line.strip().split(",")
-            if len(v) != len(names):
-                continue
-            for n, x in zip(names, v):
-                cols[n].append(float(x))
-    return cols
 
 
 def figures(h, on, kicks, steps):
@@ -71,15 +55,13 @@ def figures(h, on, kicks, steps):
         return None  # a run that stopped short (or is still running)
     dt = (h["t_s"][-1] - h["t_s"][0]) / max(1, n - 1)
     lco = ac_rms(y, on - WINDOW, on)
-    wins = [ac_rms(y, lo, lo + WINDOW) for lo in range(after, n - WINDOW + 1, WINDOW)]
+    wins = window_rms(y, after, WINDOW)
     if not wins or lco <= 0.0:
         return None
 
-    def first_below(start, level):
-        for k in range(start, n - TWO_CYCLES):
-            if ac_rms(y, k, k + TWO_CYCLES) < level:
-                return (k - start) * dt
-        return math.inf
+    def seconds_below(start, level):
+        steps_below = first_below(y, start, TWO_CYCLES, level)
+        return math.inf if steps_below is None else steps_below * dt
 
     lco_mean = sum(y[on - WINDOW:on]) / WINDOW
     tail_mean = sum(y[after:]) / len(y[after:])
@@ -87,8 +69,8 @@ def figures(h, on, kicks, steps):
         "lco": lco,
         "worst": lco / max(wins),
         "median": lco / statistics.median(wins),
-        "suppress_s": first_below(on, lco / 5.0),
-        "recovery_s": [first_below(k, lco / 10.0) for k in kicks if k > on],
+        "suppress_s": seconds_below(on, lco / 5.0),
+        "recovery_s": [seconds_below(k, lco / 10.0) for k in kicks if k > on],
         "peak_T": max(abs(q) for q in h["torque"][on:]),
         "peak_V": max(abs(v) for v in h["V"][on:]),
         "static_T": sum(h["torque"][after:]) / len(h["torque"][after:]),

@@ -29,7 +29,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plant", "tools"))
-from windows import ac_rms, envelope  # noqa: E402
+from windows import ac_rms, envelope, first_below, window_rms  # noqa: E402
 
 # SF_HIL_WINDOW shortens the windows for the short runs of make test (tests/hil/test_hil_loop.c).
 WINDOW = int(os.environ.get("SF_HIL_WINDOW", "500"))
@@ -37,10 +37,14 @@ TRANSIENT = WINDOW
 TWO_CYCLES = 110
 
 
+HISTORY_COLUMNS = ("step", "t_s", "y2", "V", "torque")
+
+
 def read_history(path):
+    """The history's columns; a row still being written (a field missing) is left out."""
     with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in ("step", "t_s", "y2", "V", "torque")}
+        rows = [r for r in csv.DictReader(f) if all(r.get(k) for k in HISTORY_COLUMNS)]
+    return {k: [float(r[k]) for r in rows] for k in HISTORY_COLUMNS}
 
 
 def scenario_lines(path):
@@ -65,15 +69,10 @@ def activation(path):
 
 def suppression(h, on):
     y = h["y2"]
-    n = len(y)
     lco = ac_rms(y, on - WINDOW, on)
-    wins = [ac_rms(y, lo, lo + WINDOW) for lo in range(on + TRANSIENT, n - WINDOW + 1, WINDOW)]
+    wins = window_rms(y, on + TRANSIENT, WINDOW)
     typical = statistics.median(wins) if wins else math.nan
-    steps = None
-    for k in range(on, n - TWO_CYCLES):
-        if ac_rms(y, k, k + TWO_CYCLES) < lco / 5.0:
-            steps = k - on
-            break
+    steps = first_below(y, on, TWO_CYCLES, lco / 5.0)
     return {"lco_rms": lco, "suppression_ratio": lco / typical if typical > 0 else math.inf,
             "worst_window_ratio": lco / max(wins) if wins else math.nan,
             "steps_to_suppress": steps if steps is not None else -1,
@@ -378,7 +377,7 @@ def main():
             if max(kicks, default=0) > on:
                 after = max(kicks) + WINDOW
                 y = h["y2"]
-                wins = [ac_rms(y, lo, lo + WINDOW) for lo in range(after, len(y) - WINDOW + 1, WINDOW)]
+                wins = window_rms(y, after, WINDOW)
                 worst = s["lco_rms"] / max(wins) if wins else math.nan
                 fields.append(("worst_window_after_kicks", f"{worst:.2f}"))
                 bars.append((f"ADAPTIVE: every window from step {after} <= 1/20 of the LCO", worst >= 20.0))

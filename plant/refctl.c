@@ -6,6 +6,12 @@
 
 #define REFCTL_SUBSTEPS 4
 
+/* Samples an envelope bucket: half the hold, at least one. */
+static int bucket_length(const refctl_cfg_t *cfg)
+{
+    return (int)fmax(1.0, round(0.5 * cfg->env_hold_s / cfg->dt_s));
+}
+
 int refctl_init(refctl_t *c, const refctl_cfg_t *cfg, char *err, size_t err_size)
 {
     const char *bad = !(cfg->dt_s > 0.0)                                  ? "dt must be > 0"
@@ -40,7 +46,7 @@ int refctl_init(refctl_t *c, const refctl_cfg_t *cfg, char *err, size_t err_size
     c->threshold = cfg->hyst_min;
     c->period = 1.0 / (cfg->f_default_hz * cfg->dt_s);
     c->wc = M_PI / (c->period * cfg->dt_s);
-    c->env_len = (int)fmax(1.0, round(0.5 * cfg->env_hold_s / cfg->dt_s));
+    c->env_len = bucket_length(cfg);
     c->k3 = c->k3_next = cfg->k3;
     c->ratio = 1.0;
     return 0;
@@ -81,7 +87,7 @@ void refctl_set_schedule(refctl_t *c, double k3_max, double env_hold_s, double k
     c->cfg.k3_max = copysign(k3_max, c->cfg.k3);
     c->cfg.env_hold_s = env_hold_s;
     c->cfg.k3_release = k3_release;
-    c->env_len = (int)fmax(1.0, round(0.5 * env_hold_s / c->cfg.dt_s));
+    c->env_len = bucket_length(&c->cfg);
 }
 
 void refctl_set_state(refctl_t *c, double v, double vdot)

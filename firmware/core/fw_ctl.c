@@ -371,9 +371,7 @@ void fw_ctl_failsafe(fw_ctl_t *self, uint32_t now_us)
     if (self->mode != FW_CTL_FAILSAFE) {
         start_fade(self, now_us);
         self->mode = FW_CTL_FAILSAFE;
-        self->limit_q56 = INT64_MAX; /* the limiter off, without arm_limiter's multiply on a sample's path */
-        self->limit_g_q31 = 0;
-        self->limit_due = false;
+        arm_limiter(self); /* off: outside ADAPTIVE it forms no threshold, so no multiply on a sample's path */
     }
 }
 

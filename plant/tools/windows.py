@@ -52,6 +52,19 @@ def ac_rms(y, lo, hi):
     mean = sum(seg) / len(seg)
     return math.sqrt(sum((x - mean) ** 2 for x in seg) / len(seg))
 
+def window_rms(y, start, window):
+    """ac_rms of each whole window of `window` samples from `start` to the end."""
+    return [ac_rms(y, lo, lo + window) for lo in range(start, len(y) - window + 1, window)]
+
+
+def first_below(y, start, window, level):
+    """Steps from `start` until the ac_rms over the next `window` samples first falls below `level`; None if never."""
+    for k in range(start, len(y) - window):
+        if ac_rms(y, k, k + window) < level:
+            return k - start
+    return None
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("history")

@@ -62,33 +62,47 @@ static fw_ref_cfg_t ref_cfg_of(const fw_ctl_cfg_t *cfg)
     return rcfg;
 }
 
+/* A golden run's two controllers at fs_hz, both in TRACKING: the firmware's and its double reference. */
+typedef struct {
+    fw_ctl_cfg_t cfg;
+    double dt;
+    fw_ctl_t ctl;
+    fw_ref_cfg_t rcfg;
+    fw_ref_t ref;
+} golden_rig_t;
+
+static void golden_rig(golden_rig_t *g, double fs_hz)
+{
+    g->cfg = fw_test_ctl_cfg(fs_hz);
+    g->dt = g->cfg.tracker.dt_us * 1e-6;
+    assert_int_equal(fw_ctl_init(&g->ctl, &g->cfg), FW_CTL_OK);
+    g->rcfg = ref_cfg_of(&g->cfg);
+    fw_ref_init(&g->ref, &g->rcfg);
+    assert_int_equal(fw_ctl_set_mode(&g->ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
+}
+
 static void golden(double fs_hz)
 {
-    fw_ctl_t ctl = make_ctl(fs_hz);
-    const fw_ctl_cfg_t cfg = fw_test_ctl_cfg(fs_hz);
-    const double dt = cfg.tracker.dt_us * 1e-6;
-    const fw_ref_cfg_t rcfg = ref_cfg_of(&cfg);
-    fw_ref_t ref;
-    fw_ref_init(&ref, &rcfg);
-    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
+    golden_rig_t g;
+    golden_rig(&g, fs_hz);
     lco_t sig = {0};
     fw_golden_t gold = {0};
     double v_peak = 0.0;
-    const long steps = lround(10.0 / dt);
+    const long steps = lround(10.0 / g.dt);
     int clamped = 0;
     for (long n = 0; n < steps; n++) {
         int32_t y, ydot;
-        lco_sample(&sig, (double)n * dt, dt, &y, &ydot);
-        (void)fw_ctl_step(&ctl, y, ydot, 1, (uint32_t)n * cfg.tracker.dt_us);
-        const double r = fw_ref_step(&ref, y, ydot, 1);
-        fw_golden_add(&gold, v_fs(&ctl), r);
+        lco_sample(&sig, (double)n * g.dt, g.dt, &y, &ydot);
+        (void)fw_ctl_step(&g.ctl, y, ydot, 1, (uint32_t)n * g.cfg.tracker.dt_us);
+        const double r = fw_ref_step(&g.ref, y, ydot, 1);
+        fw_golden_add(&gold, v_fs(&g.ctl), r);
         v_peak = fmax(v_peak, fabs(r));
-        clamped += ctl.clamped;
+        clamped += g.ctl.clamped;
     }
     print_message("ctl golden at %4.0f Hz, 10 s TRACKING: max |V - V_ref| %.2e of full scale, SNR %.1f dB "
                   "(peak |V| %.3f FS, %d clamped steps); wc %u mrad/s, tracked %u mHz\n",
-                  fs_hz, gold.err_max, fw_golden_snr_db(&gold), v_peak, clamped, fw_ctl_wc_mrad_s(&ctl),
-                  fw_ctl_f_flutter_mhz(&ctl));
+                  fs_hz, gold.err_max, fw_golden_snr_db(&gold), v_peak, clamped, fw_ctl_wc_mrad_s(&g.ctl),
+                  fw_ctl_f_flutter_mhz(&g.ctl));
     assert_true(v_peak > 0.05); /* the law did something worth comparing */
     fw_golden_assert(&gold);
 }
@@ -104,45 +118,41 @@ static void test_golden_adaptive(void **state)
 {
     (void)state;
     const double fs_hz = 1000.0;
-    fw_ctl_t ctl = make_ctl(fs_hz);
-    const fw_ctl_cfg_t cfg = fw_test_ctl_cfg(fs_hz);
-    const double dt = cfg.tracker.dt_us * 1e-6;
-    const fw_ref_cfg_t rcfg = ref_cfg_of(&cfg);
-    fw_ref_t ref;
-    fw_ref_init(&ref, &rcfg);
-    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
+    golden_rig_t g;
+    golden_rig(&g, fs_hz);
     lco_t sig = {0};
     fw_golden_t gold = {0};
     double k3_err = 0.0, k3_top = 0.0, v_peak = 0.0;
     int limited = 0;
-    const long steps = lround(20.0 / dt);
+    const long steps = lround(20.0 / g.dt);
     for (long n = 0; n < steps; n++) {
-        const double t = (double)n * dt;
-        if (n == lround(3.0 / dt)) {
-            assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_ADAPTIVE, (uint32_t)n * cfg.tracker.dt_us), FW_CTL_OK);
-            fw_ref_enter_adaptive(&ref);
+        const double t = (double)n * g.dt;
+        if (n == lround(3.0 / g.dt)) {
+            assert_int_equal(fw_ctl_set_mode(&g.ctl, FW_CTL_ADAPTIVE, (uint32_t)n * g.cfg.tracker.dt_us), FW_CTL_OK);
+            fw_ref_enter_adaptive(&g.ref);
         }
         const double scale = (t < 6.0) ? 1.0 : (t < 12.0) ? 1.0 - 0.9 * (t - 6.0) / 6.0 : (t < 15.0) ? 0.1 : 0.5;
         int32_t y, ydot;
-        lco_sample(&sig, t, dt, &y, &ydot);
+        lco_sample(&sig, t, g.dt, &y, &ydot);
         y = (int32_t)lround(y * scale);
         ydot = 50 * (int32_t)lround(ydot * scale / 50.0);
-        (void)fw_ctl_step(&ctl, y, ydot, 1, (uint32_t)n * cfg.tracker.dt_us);
-        fw_ctl_poll(&ctl);
-        limited += ref.adapting && ref.v * ref.v + ref.u * ref.u > rcfg.v_limit * rcfg.v_limit;
-        fw_golden_add(&gold, v_fs(&ctl), fw_ref_step(&ref, y, ydot, 1));
-        v_peak = fmax(v_peak, fabs(ref.v));
-        const double k3_ref = ref.k3_next * 1e8; /* for the next sample, as the firmware's; per urad -> 10^-2 1/rad */
-        k3_err = fmax(k3_err, fabs(fw_ctl_k3_centi_rad(&ctl) - k3_ref) / k3_ref);
+        (void)fw_ctl_step(&g.ctl, y, ydot, 1, (uint32_t)n * g.cfg.tracker.dt_us);
+        fw_ctl_poll(&g.ctl);
+        limited += g.ref.adapting && g.ref.v * g.ref.v + g.ref.u * g.ref.u > g.rcfg.v_limit * g.rcfg.v_limit;
+        fw_golden_add(&gold, v_fs(&g.ctl), fw_ref_step(&g.ref, y, ydot, 1));
+        v_peak = fmax(v_peak, fabs(g.ref.v));
+        const double k3_ref = g.ref.k3_next * 1e8; /* for the next sample, as the firmware's; per urad -> 10^-2 1/rad */
+        k3_err = fmax(k3_err, fabs(fw_ctl_k3_centi_rad(&g.ctl) - k3_ref) / k3_ref);
         k3_top = fmax(k3_top, k3_ref);
     }
     print_message("ctl golden ADAPTIVE at 1 kHz, 20 s: max |V - V_ref| %.2e of full scale, SNR %.1f dB; K3 up to "
                   "%.0f 1/rad (from %.0f, ceiling %.0f), worst K3 error %.2e; %u gain updates; peak |V| %.2f FS, "
                   "%d steps past the limiter's %.2f\n",
-                  gold.err_max, fw_golden_snr_db(&gold), k3_top * 1e-2, cfg.gains_default.k3_centi_rad * 1e-2,
-                  cfg.adapt_default.k3_max_centi_rad * 1e-2, k3_err, ctl.gain_updates, v_peak, limited, rcfg.v_limit);
+                  gold.err_max, fw_golden_snr_db(&gold), k3_top * 1e-2, g.cfg.gains_default.k3_centi_rad * 1e-2,
+                  g.cfg.adapt_default.k3_max_centi_rad * 1e-2, k3_err, g.ctl.gain_updates, v_peak, limited,
+                  g.rcfg.v_limit);
     assert_true(limited > 100); /* the limiter was exercised */
-    assert_true(k3_top > 2.0 * cfg.gains_default.k3_centi_rad); /* the schedule did climb */
+    assert_true(k3_top > 2.0 * g.cfg.gains_default.k3_centi_rad); /* the schedule did climb */
     assert_true(k3_err < 1e-3);
     fw_golden_assert(&gold);
 }
