@@ -78,15 +78,18 @@ void refctl_set_mode(refctl_t *c, refctl_mode_t mode)
     c->mode = mode;
 }
 
-void refctl_set_schedule(refctl_t *c, double k3_max, double env_hold_s, double k3_release)
+void refctl_set_schedule(refctl_t *c, double k3_max, double env_hold_s, double k3_release, double v_limit,
+                         double mu_limit)
 {
     if (!(k3_max >= 0.0 && env_hold_s >= 2.0 * c->cfg.dt_s && env_hold_s <= 100.0 && k3_release >= 0.0 &&
-          k3_release <= 0.99)) {
+          k3_release <= 0.99 && v_limit > 0.0 && v_limit <= c->cfg.v_max && mu_limit >= 0.0 && mu_limit <= 1e3)) {
         return;
     }
     c->cfg.k3_max = copysign(k3_max, c->cfg.k3);
     c->cfg.env_hold_s = env_hold_s;
     c->cfg.k3_release = k3_release;
+    c->cfg.v_limit = v_limit;
+    c->cfg.mu_limit = mu_limit;
     c->env_len = bucket_length(&c->cfg);
 }
 

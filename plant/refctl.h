@@ -107,9 +107,11 @@ void refctl_set_mode(refctl_t *c, refctl_mode_t mode);
 /* The sample of this step in, V for the next step out (0 in OFF; the tracker runs in every mode). */
 double refctl_step(refctl_t *c, double y2, double y2dot);
 
-/* ADAPTIVE's schedule from now on (a CTRL_ADAPT the firmware took); values outside refctl_init's
- * ranges leave it as it was.  The bucket filling keeps its samples. */
-void refctl_set_schedule(refctl_t *c, double k3_max, double env_hold_s, double k3_release);
+/* ADAPTIVE's schedule and limiter from now on (a CTRL_ADAPT the firmware took: |K3_max|, the hold,
+ * the release, V_limit in V, mu_limit); a value out of its range leaves everything as it was.  The
+ * bucket filling keeps its samples. */
+void refctl_set_schedule(refctl_t *c, double k3_max, double env_hold_s, double k3_release, double v_limit,
+                         double mu_limit);
 
 /* Put the law's state (V, Vdot) where another controller's is: a one-step check of that controller. */
 void refctl_set_state(refctl_t *c, double v, double vdot);

@@ -269,6 +269,26 @@ static void test_adaptive_limits_the_amplitude_of_v(void **state)
     assert_in_range(lround(peak[1]), 30, 48);
 }
 
+/* A CTRL_ADAPT the firmware took, into the reference: all five fields, or none when one is out of range. */
+static void test_set_schedule_takes_the_whole_frame(void **state)
+{
+    (void)state;
+    const refctl_cfg_t cfg = base_cfg(1e-3);
+    refctl_t c;
+    char err[256];
+    assert_int_equal(refctl_init(&c, &cfg, err, sizeof err), 0);
+    refctl_set_schedule(&c, 70.0, 0.3, 0.1, 60.0, 25.0);
+    assert_double_near(c.cfg.k3_max, 70.0, 0.0);
+    assert_double_near(c.cfg.env_hold_s, 0.3, 0.0);
+    assert_double_near(c.cfg.k3_release, 0.1, 0.0);
+    assert_double_near(c.cfg.v_limit, 60.0, 0.0);
+    assert_double_near(c.cfg.mu_limit, 25.0, 0.0);
+    assert_int_equal(c.env_len, 150);
+    refctl_set_schedule(&c, 80.0, 0.3, 0.1, 200.0, 25.0); /* V_limit past V_max: nothing changes */
+    assert_double_near(c.cfg.k3_max, 70.0, 0.0);
+    assert_double_near(c.cfg.v_limit, 60.0, 0.0);
+}
+
 static void test_bad_configurations_are_named(void **state)
 {
     (void)state;
@@ -307,6 +327,7 @@ int main(void)
         cmocka_unit_test(test_clamp_and_modes),
         cmocka_unit_test(test_adaptive_schedules_k3_on_the_envelope),
         cmocka_unit_test(test_adaptive_limits_the_amplitude_of_v),
+        cmocka_unit_test(test_set_schedule_takes_the_whole_frame),
         cmocka_unit_test(test_bad_configurations_are_named),
     };
     return cmocka_run_group_tests_name("plant/refctl", tests, NULL, NULL);
