@@ -289,7 +289,7 @@ static void adapt(fw_ctl_t *self)
         return;
     }
     /* A_ref / A (>= 1), or the ceiling when there is no envelope to divide by */
-    fw_scale_t ratio = f.ratio_max_t;
+    fw_scale_t ratio;
     if (a_q8 == 0u || !fw_scale_make(self->a_ref_q8, a_q8, false, &ratio)) {
         ratio = f.ratio_max_t;
     }
