@@ -4,7 +4,7 @@ PLANT_CFLAGS = $(shell pkg-config --cflags $(PLANT_PKGS) 2>/dev/null) -D_GNU_SOU
 PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 
 # The library part (everything but main), linked by wingsim and the tests.
-PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c plant/vortex.c plant/uvlm.c \
+PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c plant/vortex.c plant/vortex_far.c plant/uvlm.c \
                  plant/hamming.c plant/transfer.c plant/aeroelastic.c plant/flutter.c plant/refctl.c \
                  plant/steady.c plant/vtk.c plant/cli.c plant/classics.c plant/can_node.c plant/spectrum.c
 PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/cmd_run.c plant/cmd_flutter.c plant/cmd_sweep.c plant/cmd_lift.c plant/cmd_replay.c plant/cmd_fft.c \
@@ -26,7 +26,7 @@ $(WINGSIM): $(PLANT_CLI_SRC:%.c=$(BUILD)/%.o) $(PLANT_LIB_OBJ)
 # The Biot-Savart kernel: -O3 and the two flags that let its selects and
 # square roots vectorise.  Neither changes a result: nothing here reads errno
 # or unmasks floating-point traps (no -ffast-math: sums keep their order).
-$(BUILD)/plant/vortex.o $(BUILD)/san/plant/vortex.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -ffp-contract=fast
+$(BUILD)/plant/vortex.o $(BUILD)/san/plant/vortex.o $(BUILD)/plant/vortex_far.o $(BUILD)/san/plant/vortex_far.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -ffp-contract=fast
 
 BENCH_COUPLED := $(BUILD)/bench-coupled
 $(BENCH_COUPLED): $(BUILD)/plant/bench/bench_coupled.o $(PLANT_LIB_OBJ)

@@ -175,6 +175,7 @@ void uvlm_destroy(uvlm_t *u)
         return;
     }
     free(u->block);
+    vortex_far_destroy(u->far);
     la_lu_destroy(u->lu);
     vortex_segs_free(&u->segs);
     free(u);
@@ -220,7 +221,12 @@ int uvlm_create(const wing_config_t *cfg, const airfoil_t *airfoil, size_t wake_
     const size_t max_segs = 2 * (lattice_segments(u->nc, u->ns) + lattice_segments(wake_rows_max, u->ns) +
                                  3 * u->ns + 2);
     u->lu = la_lu_create(n);
-    if (u->block == NULL || u->lu == NULL || vortex_segs_init(&u->segs, max_segs) != 0) {
+    if (cfg->far_wake_theta > 0.0) {
+        u->far = vortex_far_create(max_segs, (wake_nodes > n) ? wake_nodes : n, UVLM_FAR_CELL * u->panel_chord,
+                                   cfg->far_wake_theta);
+    }
+    if (u->block == NULL || u->lu == NULL || vortex_segs_init(&u->segs, max_segs) != 0 ||
+        (cfg->far_wake_theta > 0.0 && u->far == NULL)) {
         snprintf(err, err_size, "uvlm: out of memory for %zu panels and %zu wake rows", n, wake_rows_max);
         uvlm_destroy(u);
         return -1;
@@ -393,6 +399,20 @@ static void attach_wake_to_trailing_edge(uvlm_t *u)
     }
 }
 
+/* The velocity of u->segs (wing and wake) at the np wake nodes, added to (vu, vv, vw): the far cells
+ * expanded when the config asks for it. */
+static void induce_at_wake(uvlm_t *u, size_t np, double core2)
+{
+    if (u->far != NULL && vortex_far_induce(u->far, &u->segs, np, u->wx, u->wy, u->wz, core2, u->vu, u->vv, u->vw) == 0) {
+        size_t direct, expansions;
+        vortex_far_counts(u->far, &direct, &expansions);
+        u->seg_evals += direct;
+        return;
+    }
+    vortex_induce(&u->segs, np, u->wx, u->wy, u->wz, core2, u->vu, u->vv, u->vw);
+    u->seg_evals += (uint64_t)u->segs.n * np;
+}
+
 /* Move every wake node with the local velocity, then shed a new row at the trailing edge. */
 static void convect_and_shed(uvlm_t *u, const double vinf[3], double dt)
 {
@@ -408,8 +428,7 @@ static void convect_and_shed(uvlm_t *u, const double vinf[3], double dt)
             u->vw[k] = vinf[2];
         }
         const double core2 = pow(UVLM_CORE_WAKE * u->panel_chord, 2);
-        vortex_induce(&u->segs, nodes, u->wx, u->wy, u->wz, core2, u->vu, u->vv, u->vw);
-        u->seg_evals += (uint64_t)u->segs.n * nodes;
+        induce_at_wake(u, nodes, core2);
         for (size_t k = 0; k < nodes; k++) {
             u->wx[k] += u->vu[k] * dt;
             u->wy[k] += u->vv[k] * dt;

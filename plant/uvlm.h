@@ -27,6 +27,14 @@
  * trailing edge carrying the trailing-edge rings' circulation (Kutta); drop
  * rows beyond `wake_rows_max`.
  *
+ * Far wake ([aero] far_wake = theta > 0): the velocities that convect the
+ * wake's nodes take distant cells of segments, UVLM_FAR_CELL panel chords
+ * on a side, from their multipole expansion (vortex_far.h).  The wing's
+ * own solve (influence matrix, the wake's velocity at the control points)
+ * stays exact: there an expansion's error enters the loads directly (CL
+ * moved 1e-4 at theta 0.3), while in the wake it only moves distant nodes
+ * a little (2.7e-7 at 0.3; `make bench` holds it to 1e-6).
+ *
  * Cores (vortex.h): rc_bound = 1e-6 panel chords at control points (the
  * singular law, only guarded), rc_wake = 0.1 panel chord for wake-node
  * velocities, where vortex lines meet nodes; 0.05-0.3 is the usual range.
@@ -41,10 +49,12 @@
 #include "airfoil.h"
 #include "linalg.h"
 #include "vortex.h"
+#include "vortex_far.h"
 #include "wing_config.h"
 
 #define UVLM_CORE_BOUND 1e-6 /* panel chords */
 #define UVLM_CORE_WAKE 0.1   /* panel chords */
+#define UVLM_FAR_CELL 4.0    /* panel chords: vortex_far's cells */
 
 typedef struct uvlm {
     size_t nc, ns;            /* chordwise, spanwise panels of the half wing */
@@ -91,6 +101,7 @@ typedef struct uvlm {
     double *block;            /* the one allocation every array above lives in */
     la_lu_t *lu;
     vortex_segs_t segs;
+    vortex_far_t *far;        /* [aero] far_wake > 0: the wake's velocities with far cells expanded */
 } uvlm_t;
 
 /*

@@ -382,6 +382,12 @@ int vortex_induce_on(const char *kernel_name, const vortex_segs_t *s, size_t np,
     return 0;
 }
 
+void vortex_sweep_block(const vortex_segs_t *s, size_t m, const double *qx, const double *qy, const double *qz,
+                        double core2, double *u, double *v, double *w)
+{
+    chosen_kernel()->sweep(s, m, qx, qy, qz, core2, u, v, w);
+}
+
 void vortex_induce(const vortex_segs_t *s, size_t np, const double *px, const double *py, const double *pz,
                    double core2, double *u, double *v, double *w)
 {

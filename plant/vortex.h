@@ -47,6 +47,16 @@ void vortex_induce(const vortex_segs_t *s, size_t np, const double *px, const do
                    double core2, double *u, double *v, double *w);
 
 /*
+ * vortex_induce()'s inner work on the calling thread, for callers that
+ * split the points themselves (vortex_far): the velocity of every segment
+ * at m points added to (u, v, w).  Every array holds m rounded up to a
+ * multiple of 4 entries (the vector kernels read whole vectors; padding
+ * points give values the caller drops).
+ */
+void vortex_sweep_block(const vortex_segs_t *s, size_t m, const double *qx, const double *qy, const double *qz,
+                        double core2, double *u, double *v, double *w);
+
+/*
  * out[k*np + i] = (velocity of segment k with unit circulation, plus with
  * mirror that of its image about y = 0 carrying -1, at point i) . normal i.
  * Work: s->n * np evaluations (twice with mirror), over the OpenMP threads.

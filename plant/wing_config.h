@@ -58,6 +58,7 @@ typedef struct {
     double rho;                   /* kg/m^3 */
     bool symmetric;
     bool cosine_spacing;          /* panels clustered at LE/TE and toward the tip (else uniform) */
+    double far_wake_theta;        /* 0: every wake velocity segment by segment; else vortex_far's acceptance */
 
     /* [flight] */
     double speed;                 /* m/s */

@@ -11,7 +11,7 @@ TEST_CPPFLAGS := -Itests -DSF_SOURCE_DIR=\"$(CURDIR)\" -DSF_BUILD_DIR=\"$(CURDIR
 TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog \
                tests/common/test_dbc
 TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
-               tests/plant/test_uvlm tests/plant/test_wingsim tests/plant/test_hamming tests/plant/test_transfer \
+               tests/plant/test_uvlm tests/plant/test_vortex_far tests/plant/test_wingsim tests/plant/test_hamming tests/plant/test_transfer \
                tests/plant/test_aeroelastic tests/plant/test_refctl tests/plant/test_flutter \
                tests/plant/test_replay tests/plant/test_spectrum tests/hil/test_uml_numbers
 TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_env tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \

@@ -43,6 +43,40 @@ static void test_impulsive_start_bends_the_wing_up(void **state)
 }
 
 /*
+ * The shipped far wake ([aero] far_wake: distant cells of the wake's
+ * vorticity expanded when the wake convects) against every velocity summed
+ * segment by segment, over an impulsive start that fills the 10-chord wake
+ * and truncates it: CL within the 1e-6 `make bench` holds it to at every
+ * step, for well under the work.
+ */
+static void test_the_far_wake_keeps_the_loads(void **state)
+{
+    (void)state;
+    wing_config_t cfg, exact;
+    char err[1024];
+    assert_int_equal(wing_config_load(SF_SOURCE_DIR "/plant/configs/hale.ini", &cfg, err, sizeof err), 0);
+    assert_true(cfg.far_wake_theta > 0.0);
+    exact = cfg;
+    exact.far_wake_theta = 0.0;
+    ae_t *far, *full;
+    assert_int_equal(ae_create(&cfg, 65.0, cfg.alpha_deg, &far, err, sizeof err), 0);
+    assert_int_equal(ae_create(&exact, 65.0, cfg.alpha_deg, &full, err, sizeof err), 0);
+    double moved = 0.0;
+    for (int k = 0; k < 70; k++) {
+        assert_int_equal(ae_step(far, 0.0), 0);
+        assert_int_equal(ae_step(full, 0.0), 0);
+        moved = fmax(moved, fabs(far->uvlm->cl - full->uvlm->cl) / fabs(full->uvlm->cl));
+    }
+    const double work = (double)far->uvlm->seg_evals / (double)full->uvlm->seg_evals;
+    print_message("far wake: CL moved by %.2e at most, %.0f %% of the direct evaluations\n", moved, 100.0 * work);
+    assert_true(full->uvlm->wake_truncated);
+    assert_true(moved > 0.0 && moved <= 1e-6);
+    assert_true(work < 0.7);
+    ae_destroy(far);
+    ae_destroy(full);
+}
+
+/*
  * The structure's integration alone (rho ~ 0: no loads to speak of): every
  * kept mode, kicked, keeps its energy to 1e-4 in amplitude per cycle of its
  * own, with 2, 3 and 4 modes, at the lowest and highest speeds of the
@@ -163,6 +197,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_impulsive_start_bends_the_wing_up),
+        cmocka_unit_test(test_the_far_wake_keeps_the_loads),
         cmocka_unit_test(test_every_kept_mode_keeps_its_energy),
         cmocka_unit_test(test_the_actuator_torque_reaches_the_modes),
         cmocka_unit_test(test_bad_configuration_is_reported),

@@ -1,0 +1,219 @@
+/*
+ * vortex_far against the direct Biot-Savart sum: the expansion's error
+ * falls with distance at the order its truncation says (a wrong or missing
+ * moment changes the order), the near cells stay exact, the answer does
+ * not depend on how the work is split, and bad sizes are refused.
+ */
+#include "sf_test.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "vortex.h"
+#include "vortex_far.h"
+
+#define SEGS 40
+
+/* A fixed pseudo-random stream in [-1, 1) (no libc rand: the same numbers everywhere). */
+static double uniform(unsigned *state)
+{
+    *state = *state * 1664525u + 1013904223u;
+    return (double)(*state >> 8) / (double)(1u << 23) - 1.0;
+}
+
+/* SEGS random segments of random circulation inside a ball of radius ~0.3 about the origin. */
+static void random_cluster(vortex_segs_t *s, unsigned seed, bool closed)
+{
+    unsigned st = seed;
+    s->n = 0;
+    for (size_t k = 0; k < SEGS; k++) {
+        const double a[3] = {0.15 * uniform(&st), 0.15 * uniform(&st), 0.15 * uniform(&st)};
+        const double b[3] = {a[0] + 0.1 * uniform(&st), a[1] + 0.1 * uniform(&st), a[2] + 0.1 * uniform(&st)};
+        const double g = uniform(&st);
+        vortex_segs_add(s, a, b, g);
+        if (closed) { /* back along a bent path: a closed triangle, no monopole */
+            const double c[3] = {a[0] + 0.05, a[1] - 0.05, a[2] + 0.02};
+            vortex_segs_add(s, b, c, g);
+            vortex_segs_add(s, c, a, g);
+        }
+    }
+}
+
+/* The largest error of the expansion, relative to the largest direct speed, at points D away in 6 directions. */
+static double far_error(const vortex_segs_t *s, double distance)
+{
+    const double dirs[6][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.6, 0.8, 0}, {0, -0.6, 0.8}, {-0.48, 0.6, 0.64}};
+    double px[6], py[6], pz[6];
+    for (size_t i = 0; i < 6; i++) {
+        px[i] = distance * dirs[i][0];
+        py[i] = distance * dirs[i][1];
+        pz[i] = distance * dirs[i][2];
+    }
+    double u[6] = {0}, v[6] = {0}, w[6] = {0}, ue[6] = {0}, ve[6] = {0}, we[6] = {0};
+    vortex_far_t *f = vortex_far_create(3 * SEGS, 6, 1.0, 0.5);
+    assert_non_null(f);
+    assert_int_equal(vortex_far_induce(f, s, 6, px, py, pz, 0.0, u, v, w), 0);
+    size_t direct, expansions;
+    vortex_far_counts(f, &direct, &expansions);
+    assert_int_equal(direct, 0); /* every point took the expansions (of one or two cells: the grid may split the cluster) */
+    assert_true(expansions >= 6);
+    vortex_far_destroy(f);
+    vortex_induce(s, 6, px, py, pz, 0.0, ue, ve, we);
+    double err = 0.0, scale = 0.0;
+    for (size_t i = 0; i < 6; i++) {
+        err = fmax(err, sqrt(pow(u[i] - ue[i], 2) + pow(v[i] - ve[i], 2) + pow(w[i] - we[i], 2)));
+        scale = fmax(scale, sqrt(ue[i] * ue[i] + ve[i] * ve[i] + we[i] * we[i]));
+    }
+    return err / scale;
+}
+
+/* Open segments: the field starts at the monopole (1/D^2), the first term left out is 1/D^5: 3 orders down. */
+static void test_open_segments_error_falls_as_distance_cubed(void **state)
+{
+    (void)state;
+    vortex_segs_t s;
+    assert_int_equal(vortex_segs_init(&s, 3 * SEGS), 0);
+    random_cluster(&s, 7u, false);
+    const double e2 = far_error(&s, 2.0), e4 = far_error(&s, 4.0), e8 = far_error(&s, 8.0);
+    print_message("# open cluster, relative error at D = 2, 4, 8: %.2e %.2e %.2e\n", e2, e4, e8);
+    assert_true(e2 < 2e-3);
+    assert_true(e2 / e4 > 6.0 && e2 / e4 < 11.0); /* 2^3 */
+    assert_true(e4 / e8 > 6.0 && e4 / e8 < 11.0);
+    vortex_segs_free(&s);
+}
+
+/* Closed loops (a wake of rings): the field starts at the dipole (1/D^3), the error is 1/D^5: 2 orders down. */
+static void test_closed_loops_error_falls_as_distance_squared(void **state)
+{
+    (void)state;
+    vortex_segs_t s;
+    assert_int_equal(vortex_segs_init(&s, 3 * SEGS), 0);
+    random_cluster(&s, 11u, true);
+    const double e2 = far_error(&s, 2.0), e4 = far_error(&s, 4.0), e8 = far_error(&s, 8.0);
+    print_message("# closed loops, relative error at D = 2, 4, 8: %.2e %.2e %.2e\n", e2, e4, e8);
+    assert_true(e2 < 0.15);
+    assert_true(e2 / e4 > 3.0 && e2 / e4 < 6.0); /* 2^2 */
+    assert_true(e4 / e8 > 3.0 && e4 / e8 < 6.0);
+    vortex_segs_free(&s);
+}
+
+/* A sheet of rings 10 x 20 on a side with targets among and beyond it: near cells are summed directly. */
+static void sheet(vortex_segs_t *s, double *px, double *py, double *pz, size_t *np)
+{
+    unsigned st = 3u;
+    s->n = 0;
+    *np = 0;
+    for (size_t i = 0; i < 10; i++) {
+        for (size_t j = 0; j < 20; j++) {
+            const double x = 0.3 * (double)i, y = 0.3 * (double)j, z = 0.02 * uniform(&st), g = uniform(&st);
+            const double c[4][3] = {{x, y, z}, {x, y + 0.3, z}, {x + 0.3, y + 0.3, z}, {x + 0.3, y, z}};
+            for (size_t k = 0; k < 4; k++) {
+                vortex_segs_add(s, c[k], c[(k + 1) % 4], g);
+            }
+            px[*np] = x + 0.1;
+            py[*np] = y + 0.2;
+            pz[*np] = 0.05 * uniform(&st);
+            (*np)++;
+        }
+    }
+}
+
+static void test_the_sheet_near_and_far_against_the_direct_sum(void **state)
+{
+    (void)state;
+    vortex_segs_t s;
+    double px[200], py[200], pz[200];
+    size_t np;
+    assert_int_equal(vortex_segs_init(&s, 800), 0);
+    sheet(&s, px, py, pz, &np);
+    const double core2 = 1e-4;
+    double ue[200] = {0}, ve[200] = {0}, we[200] = {0};
+    vortex_induce(&s, np, px, py, pz, core2, ue, ve, we);
+    double scale = 0.0;
+    for (size_t i = 0; i < np; i++) {
+        scale = fmax(scale, sqrt(ue[i] * ue[i] + ve[i] * ve[i] + we[i] * we[i]));
+    }
+    const double thetas[3] = {0.1, 0.2, 0.4};
+    double errs[3];
+    for (size_t t = 0; t < 3; t++) {
+        vortex_far_t *f = vortex_far_create(800, 200, 0.9, thetas[t]);
+        assert_non_null(f);
+        double u[200] = {0}, v[200] = {0}, w[200] = {0};
+        assert_int_equal(vortex_far_induce(f, &s, np, px, py, pz, core2, u, v, w), 0);
+        size_t direct, expansions;
+        vortex_far_counts(f, &direct, &expansions);
+        assert_true(direct > 0 && direct < s.n * np); /* both kinds of cell */
+        assert_true(expansions > 0);
+        errs[t] = 0.0;
+        for (size_t i = 0; i < np; i++) {
+            errs[t] = fmax(errs[t], sqrt(pow(u[i] - ue[i], 2) + pow(v[i] - ve[i], 2) + pow(w[i] - we[i], 2)));
+        }
+        errs[t] /= scale;
+        vortex_far_destroy(f);
+    }
+    print_message("# sheet, relative error at theta 0.1, 0.2, 0.4: %.2e %.2e %.2e\n", errs[0], errs[1], errs[2]);
+    assert_true(errs[0] < errs[1] && errs[1] < errs[2]);
+    assert_true(errs[0] < 1e-4);
+    assert_true(errs[2] < 1e-2);
+    vortex_segs_free(&s);
+}
+
+/* Each target's sums run on one thread in a fixed order: one thread and two give the same bits. */
+static void test_the_answer_does_not_depend_on_the_threads(void **state)
+{
+    (void)state;
+    vortex_segs_t s;
+    double px[200], py[200], pz[200];
+    size_t np;
+    assert_int_equal(vortex_segs_init(&s, 800), 0);
+    sheet(&s, px, py, pz, &np);
+    double u1[200] = {0}, v1[200] = {0}, w1[200] = {0}, u2[200] = {0}, v2[200] = {0}, w2[200] = {0};
+    vortex_far_t *f = vortex_far_create(800, 200, 0.9, 0.3);
+    assert_non_null(f);
+    omp_set_num_threads(1);
+    assert_int_equal(vortex_far_induce(f, &s, np, px, py, pz, 1e-4, u1, v1, w1), 0);
+    omp_set_num_threads(2);
+    assert_int_equal(vortex_far_induce(f, &s, np, px, py, pz, 1e-4, u2, v2, w2), 0);
+    assert_memory_equal(u1, u2, sizeof u1);
+    assert_memory_equal(v1, v2, sizeof v1);
+    assert_memory_equal(w1, w2, sizeof w1);
+    vortex_far_destroy(f);
+    vortex_segs_free(&s);
+}
+
+static void test_sizes_past_the_room_are_refused(void **state)
+{
+    (void)state;
+    vortex_segs_t s;
+    double px[200], py[200], pz[200];
+    size_t np;
+    assert_int_equal(vortex_segs_init(&s, 800), 0);
+    sheet(&s, px, py, pz, &np);
+    double u[200] = {0}, v[200] = {0}, w[200] = {0};
+    vortex_far_t *few_segs = vortex_far_create(799, 200, 0.9, 0.3), *few_points = vortex_far_create(800, 199, 0.9, 0.3);
+    assert_int_equal(vortex_far_induce(few_segs, &s, np, px, py, pz, 1e-4, u, v, w), -1);
+    assert_int_equal(vortex_far_induce(few_points, &s, np, px, py, pz, 1e-4, u, v, w), -1);
+    for (size_t i = 0; i < np; i++) {
+        assert_true(u[i] == 0.0 && v[i] == 0.0 && w[i] == 0.0); /* nothing added */
+    }
+    assert_null(vortex_far_create(10, 10, 0.0, 0.3));
+    assert_null(vortex_far_create(10, 10, 1.0, 1.0));
+    assert_null(vortex_far_create(10, 10, 1.0, 0.0));
+    vortex_far_destroy(few_segs);
+    vortex_far_destroy(few_points);
+    vortex_segs_free(&s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_open_segments_error_falls_as_distance_cubed),
+        cmocka_unit_test(test_closed_loops_error_falls_as_distance_squared),
+        cmocka_unit_test(test_the_sheet_near_and_far_against_the_direct_sum),
+        cmocka_unit_test(test_the_answer_does_not_depend_on_the_threads),
+        cmocka_unit_test(test_sizes_past_the_room_are_refused),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
