@@ -309,19 +309,11 @@ double ae_time(const ae_t *ae)
 
 void ae_tip(const ae_t *ae, double *deflection_m, double *twist_rad)
 {
-    double w_tip = 0.0, alpha_tip = 0.0;
-    for (size_t j = 0; j < ae->m; j++) {
-        double w, slope, alpha;
-        beam_shape_at(ae->beam, j, ae->beam->span_m, &w, &slope, &alpha);
-        w_tip += ae_q(ae)[j] * w;
-        alpha_tip += ae_q(ae)[j] * alpha;
-    }
-    *deflection_m = w_tip;
-    *twist_rad = alpha_tip;
+    beam_deformation_at(ae->beam, ae_q(ae), ae->beam->span_m, deflection_m, twist_rad);
 }
 
-int ae_mean_over(const wing_config_t *cfg, double speed, double alpha_deg, long steps, ae_mean_t *out, char *err,
-                 size_t err_size)
+int ae_mean_over(const wing_config_t *cfg, double speed, double alpha_deg, long steps, ae_mean_t *out,
+                 double *q_mean, char *err, size_t err_size)
 {
     ae_t *ae;
     if (steps < 2 || ae_create(cfg, speed, alpha_deg, &ae, err, err_size) != 0) {
@@ -332,6 +324,9 @@ int ae_mean_over(const wing_config_t *cfg, double speed, double alpha_deg, long 
     }
     ae_mean_t sum = {0};
     long counted = 0;
+    if (q_mean != NULL) {
+        memset(q_mean, 0, ae->m * sizeof *q_mean);
+    }
     for (long k = 0; k < steps; k++) {
         if (ae_step(ae, 0.0) != 0) {
             snprintf(err, err_size, "%.4g m/s, %.3g deg: step %ld: the state is no longer finite", speed, alpha_deg,
@@ -346,11 +341,17 @@ int ae_mean_over(const wing_config_t *cfg, double speed, double alpha_deg, long 
             sum.cl += ae->uvlm->cl;
             sum.tip_deflection_m += w;
             sum.tip_twist_rad += a;
+            for (size_t j = 0; q_mean != NULL && j < ae->m; j++) {
+                q_mean[j] += ae_q(ae)[j];
+            }
             counted++;
         }
     }
-    ae_destroy(ae);
     const double n = (double)counted;
+    for (size_t j = 0; q_mean != NULL && j < ae->m; j++) {
+        q_mean[j] /= n;
+    }
+    ae_destroy(ae);
     out->lift_n = sum.lift_n / n;
     out->cl = sum.cl / n;
     out->tip_deflection_m = sum.tip_deflection_m / n;

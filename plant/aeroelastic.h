@@ -111,9 +111,14 @@ typedef struct {
     double lift_n, cl, tip_deflection_m, tip_twist_rad;
 } ae_mean_t;
 
-/* cfg's wing from rest at speed and alpha, `steps` steps with V = 0.  0, or -1 with the reason in err. */
-int ae_mean_over(const wing_config_t *cfg, double speed, double alpha_deg, long steps, ae_mean_t *out, char *err,
-                 size_t err_size);
+/*
+ * cfg's wing from rest at speed and alpha, `steps` steps with V = 0; with
+ * q_mean (cfg->modes values, or NULL) the modal coordinates' means too, the
+ * settled shape.  0, or -1 with the reason in err.
+ */
+int ae_mean_over(const wing_config_t *cfg, double speed, double alpha_deg, long steps, ae_mean_t *out,
+                 double *q_mean, char *err, size_t err_size);
+
 
 /* Modal coordinates q (m values) and their rates, after the last step. */
 const double *ae_q(const ae_t *ae);

@@ -265,3 +265,16 @@ int beam_static(const beam_t *beam, const double *f, double *x)
     la_lu_destroy(lu);
     return status;
 }
+
+void beam_deformation_at(const beam_t *beam, const double *q, double y_m, double *w, double *alpha)
+{
+    double w_sum = 0.0, alpha_sum = 0.0;
+    for (size_t j = 0; j < beam->n_modes; j++) {
+        double wj, slope, alpha_j;
+        beam_shape_at(beam, j, y_m, &wj, &slope, &alpha_j);
+        w_sum += q[j] * wj;
+        alpha_sum += q[j] * alpha_j;
+    }
+    *w = w_sum;
+    *alpha = alpha_sum;
+}

@@ -66,6 +66,9 @@ double beam_frequency_hz(const beam_t *beam, size_t mode);
  */
 void beam_shape_at(const beam_t *beam, size_t mode, double y_m, double *w, double *slope, double *alpha);
 
+/* The shape of modal coordinates q (n_modes values) at y: deflection w [m, up], twist alpha [rad, nose-up]. */
+void beam_deformation_at(const beam_t *beam, const double *q, double y_m, double *w, double *alpha);
+
 /*
  * Static response to nodal loads f (n_dof: forces [N] on w DOFs, moments
  * [N m] on w' and alpha DOFs): solves K x = f into x.  0, or -1 when K is

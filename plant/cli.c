@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 int cli_load_config(const char *path, wing_config_t *cfg)
 {
@@ -121,4 +122,31 @@ refctl_cfg_t cli_controller_cfg(const wing_config_t *cfg, double dt)
         .k3_release = cfg->ctl_k3_release, .v_limit = cfg->ctl_v_limit, .mu_limit = cfg->ctl_mu_limit,
     };
     return c;
+}
+
+#define CLI_BAR_WIDTH 30
+
+void cli_progress(const char *command, const char *label, long done, long total)
+{
+    static int last_percent = -1;
+    if (total <= 0 || !isatty(STDERR_FILENO)) {
+        return;
+    }
+    if (done >= total) {
+        fputs("\r\033[K", stderr); /* erase the bar: the command's own report follows on a clean line */
+        last_percent = -1;
+        return;
+    }
+    const int percent = (int)(100 * done / total);
+    if (percent == last_percent) {
+        return;
+    }
+    last_percent = percent;
+    char bar[CLI_BAR_WIDTH + 1];
+    const int filled = percent * CLI_BAR_WIDTH / 100;
+    for (int i = 0; i < CLI_BAR_WIDTH; i++) {
+        bar[i] = (i < filled) ? '#' : '.';
+    }
+    bar[CLI_BAR_WIDTH] = '\0';
+    fprintf(stderr, "\rwingsim %s: %s [%s] %3d %%", command, label, bar, percent);
 }

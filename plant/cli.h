@@ -56,6 +56,13 @@ int cli_load_flight(const char *path, wing_config_t *cfg, int have_alpha, double
 /* The reference controller's configuration from [controller] at the plant's step dt. */
 refctl_cfg_t cli_controller_cfg(const wing_config_t *cfg, double dt);
 
+/*
+ * A progress bar on stderr when it is a terminal (nothing otherwise):
+ * "wingsim COMMAND: LABEL [#####.....] 50 %", redrawn when the percentage
+ * moves, erased at done == total so the next line starts clean.
+ */
+void cli_progress(const char *command, const char *label, long done, long total);
+
 /* Pipe a gnuplot script; 0 when gnuplot ran and succeeded. */
 int cli_gnuplot(const char *script);
 

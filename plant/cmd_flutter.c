@@ -7,7 +7,7 @@
  * regula falsi until it is narrower than DV (1 m/s) or R runs (8) have
  * been made.  Prints flutter_speed_m_s,flutter_frequency_hz (the zero
  * of the growth interpolated in the last bracket); each run and the wall
- * time on stderr, and says so when the bracket did not close.  Each run is N
+ * time on stderr (a progress bar through each run when stderr is a terminal), and says so when the bracket did not close.  Each run is N
  * steps (1300) of the coupled wing: tens of seconds.
  */
 #include <math.h>
@@ -29,6 +29,14 @@ static void report(const flutter_sample_t *s, void *user)
         fprintf(stderr, " %+.4f", s->mode_growth[j]);
     }
     fprintf(stderr, "; %.1f s\n", s->wall_s);
+}
+
+static void progress(double speed, long step, long steps, void *user)
+{
+    (void)user;
+    char label[32];
+    snprintf(label, sizeof label, "%.4g m/s", speed);
+    cli_progress("flutter", label, step, steps);
 }
 
 int cmd_flutter(int argc, char **argv)
@@ -61,7 +69,8 @@ int cmd_flutter(int argc, char **argv)
     clock_gettime(CLOCK_MONOTONIC, &t0);
     flutter_result_t res;
     char err[1024];
-    if (flutter_search(&cfg, vmin, vmax, tol, steps, (int)runs, report, &cfg, &res, err, sizeof err) != 0) {
+    if (flutter_search(&cfg, vmin, vmax, tol, steps, (int)runs, &(flutter_hooks_t){report, progress, &cfg}, &res, err,
+                       sizeof err) != 0) {
         fprintf(stderr, "wingsim flutter: %s\n", err);
         return CLI_EXIT_NUMERIC;
     }

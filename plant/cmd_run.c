@@ -2,7 +2,7 @@
  * wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG]
  *             [--controller none|fixed|tracking|adaptive] [--controller-on STEP]
  *             [--mu-c PER_S] [--k3 PER_RAD] [--wc-fixed RAD_S] [--scheme continuous|firmware]
- *             [--disturb STEP:MODE:AMP]...
+ *             [--disturb STEP:MODE:AMP]... [--plot] [--vtk DIR [--vtk-every K]]
  *             [--can IFACE [--lockstep | --realtime] [--cmd-timeout-ms N] [--deadline-us N]
  *              [--on-miss hold|zero]]
  *
@@ -28,7 +28,10 @@
  * node's counters (missing, late, duplicate and bad commands, deadline
  * misses, round trips) end the run on stderr and in DIR/plant_can.txt.  --plot draws DIR/modes.png (modal
  * amplitudes and V against step: Figs. 5a, 6a) and DIR/frequencies.png
- * (modes 2 and 3 and the controller's wc / pi: Fig. 5b) with gnuplot.  Exit 0; 2 bad
+ * (modes 2 and 3 and the controller's wc / pi: Fig. 5b) with gnuplot.
+ * --vtk DIR writes the deformed lattice and its wake every K steps (10) as
+ * a ParaView series (vtk.h: DIR/lattice.pvd, rewritten after each frame),
+ * the last step's too, and DIR/wake.png.  Exit 0; 2 bad
  * usage or configuration; 3 when the state stops being finite (the step and
  * the quantity named); 130 on SIGINT or SIGTERM (the step finishes first).
  */
@@ -37,18 +40,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "aeroelastic.h"
 #include "cli.h"
 #include "can_node.h"
 #include "refctl.h"
+#include "vtk.h"
 
 static const char usage[] =
     "usage: wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking|adaptive]\n"
     "                   [--controller-on STEP] [--mu-c X] [--k3 X] [--k3-max X] [--wc-fixed X]\n"
     "                   [--scheme continuous|firmware]\n"
-    "                   [--disturb STEP:MODE:AMP]... [--plot]\n"
+    "                   [--disturb STEP:MODE:AMP]... [--plot] [--vtk DIR [--vtk-every K]]\n"
     "                   [--can IFACE [--lockstep|--realtime] [--cmd-timeout-ms N] [--deadline-us N] [--on-miss hold|zero]]\n";
 
 #define RUN_MAX_DISTURBANCES 16
@@ -222,7 +225,8 @@ int cmd_run(int argc, char **argv)
     double speed = -1.0, alpha = 0.0;
     long steps = -1, controller_on = 0;
     int have_alpha = 0, want_plot = 0;
-    const char *can_iface = NULL, *on_miss = "hold", *scheme = "continuous";
+    const char *can_iface = NULL, *on_miss = "hold", *scheme = "continuous", *vtk_dir = NULL;
+    long vtk_every = 10;
     int lockstep = 0, realtime = 0, have_deadline = 0;
     long cmd_timeout_ms = 100, deadline_us = 0;
     double gain_mu_c = 0.0, gain_k3 = 0.0, gain_wc = 0.0, gain_k3_max = 0.0;
@@ -235,6 +239,8 @@ int cmd_run(int argc, char **argv)
         {"--controller", CLI_STRING, &controller, NULL},
         {"--controller-on", CLI_LONG, &controller_on, NULL},
         {"--plot", CLI_FLAG, &want_plot, NULL},
+        {"--vtk", CLI_STRING, &vtk_dir, NULL},
+        {"--vtk-every", CLI_LONG, &vtk_every, NULL},
         {"--mu-c", CLI_DOUBLE, &gain_mu_c, &have_mu_c},
         {"--k3", CLI_DOUBLE, &gain_k3, &have_k3},
         {"--wc-fixed", CLI_DOUBLE, &gain_wc, &have_wc},
@@ -269,9 +275,9 @@ int cmd_run(int argc, char **argv)
     }
     const int mode = controller_mode(controller);
     if (config == NULL || out_dir == NULL || !(speed > 0.0 && speed <= 1000.0) || steps < 1 ||
-        !(alpha >= -45.0 && alpha <= 45.0) || mode < 0 || controller_on < 0) {
+        !(alpha >= -45.0 && alpha <= 45.0) || mode < 0 || controller_on < 0 || vtk_every < 1) {
         fprintf(stderr, "wingsim run: need CONFIG, 0 < --speed <= 1000 m/s, --steps >= 1, --out DIR, "
-                        "--controller none|fixed|tracking|adaptive, --controller-on >= 0\n%s", usage);
+                        "--controller none|fixed|tracking|adaptive, --controller-on >= 0, --vtk-every >= 1\n%s", usage);
         return CLI_EXIT_USAGE;
     }
     if (can_iface != NULL && (mode != (int)REFCTL_OFF || (lockstep && realtime) ||
@@ -351,11 +357,17 @@ int cmd_run(int argc, char **argv)
             return CLI_EXIT_USAGE;
         }
     }
-    FILE *history = (cli_make_dir(out_dir) == 0) ? cli_create_in(out_dir, "history.csv") : NULL;
+    vtk_series_t vtk = {0};
+    const int have_out = cli_make_dir(out_dir) == 0;
+    const int have_vtk = have_out && vtk_dir != NULL && vtk_series_open(&vtk, vtk_dir) == 0;
+    FILE *history = (have_out && (vtk_dir == NULL || have_vtk)) ? cli_create_in(out_dir, "history.csv") : NULL;
     FILE *freqs = (history != NULL) ? cli_create_in(out_dir, "frequencies.csv") : NULL;
     if (history == NULL || freqs == NULL) {
         if (history != NULL) {
             fclose(history);
+        }
+        if (have_vtk) {
+            vtk_series_close(&vtk);
         }
         if (can_iface != NULL) {
             can_node_close(&node);
@@ -369,6 +381,9 @@ int cmd_run(int argc, char **argv)
         fprintf(stderr, "wingsim run: out of memory\n");
         fclose(history);
         fclose(freqs);
+        if (have_vtk) {
+            vtk_series_close(&vtk);
+        }
         if (can_iface != NULL) {
             can_node_close(&node);
         }
@@ -382,7 +397,6 @@ int cmd_run(int argc, char **argv)
     action.sa_handler = on_signal;
     (void)sigaction(SIGINT, &action, NULL);
     (void)sigaction(SIGTERM, &action, NULL);
-    const int progress = isatty(STDERR_FILENO);
     write_header(history, ae->m);
     write_row(history, 0, ae, 0.0, 0.0);
     rc = CLI_EXIT_OK;
@@ -413,20 +427,30 @@ int cmd_run(int argc, char **argv)
         fflush(history);
         note_crossings(&crossings, freqs, ae);
         done = k;
-        if (progress && (k % 50 == 0 || k == steps)) {
-            fprintf(stderr, "\rwingsim run: step %ld of %ld (%.0f %%)", k, steps, 100.0 * (double)k / (double)steps);
+        if (have_vtk && k % vtk_every == 0 && vtk_series_write(&vtk, ae->uvlm) != 0) {
+            rc = CLI_EXIT_USAGE; /* the disk, not the physics: the message is out, the CSV files are kept */
+            break;
         }
+        cli_progress("run", "steps", k, steps);
         if (g_interrupted) {
             rc = RUN_EXIT_INTERRUPTED;
             break;
         }
     }
-    if (progress) {
-        fprintf(stderr, "\n");
-    }
+    cli_progress("run", "steps", steps, steps); /* an interrupted or failed run erases its bar too */
     fclose(history);
     fclose(freqs);
     free(crossing_block);
+    if (have_vtk) {
+        if (done % vtk_every != 0 && rc != CLI_EXIT_USAGE) {
+            (void)vtk_series_write(&vtk, ae->uvlm); /* the last step, however the run ended */
+        }
+        if (vtk_wake_png(vtk_dir, ae->uvlm) != 0) {
+            fprintf(stderr, "wingsim run: gnuplot failed: no wake.png (the VTK files are written)\n");
+        }
+        fprintf(stderr, "wingsim run: %zu VTK frames in %s (lattice.pvd)\n", vtk.frames, vtk_dir);
+        vtk_series_close(&vtk);
+    }
     fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s/history.csv\n", done, ae->dt, speed,
             rc == RUN_EXIT_INTERRUPTED ? " (interrupted)" : "", out_dir);
     if (can_iface != NULL) {

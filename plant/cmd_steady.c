@@ -1,17 +1,21 @@
 /*
- * wingsim steady CONFIG --speed V [--alpha DEG] [--rigid] [--history FILE] [--steps N]
+ * wingsim steady CONFIG --speed V [--alpha DEG] [--rigid] [--history FILE] [--steps N] [--plot DIR]
  *
  * Rigid: impulsive start, marched until CL settles (steady.h).  Flexible
  * (the default): the coupled wing from rest, N steps (2000), averaged over
  * the second half (aeroelastic.h, ae_mean_over): the static equilibrium
  * below the flutter speed, the mean about the oscillation above it; CDi is
- * not computed there (nan).  Prints
+ * not computed there (nan); --plot DIR writes that mean shape along the span
+ * to DIR/shape.csv (y_m,deflection_m,twist_deg) and draws DIR/shape.png.
+ * Prints
  * speed_m_s,alpha_deg,CL,CDi,lift_N,tip_deflection_m,tip_twist_deg.
  */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "aeroelastic.h"
+#include "beam.h"
 #include "cli.h"
 #include "steady.h"
 #include "uvlm.h"
@@ -38,11 +42,54 @@ static int write_frames(const uvlm_t *u, void *user)
 }
 
 static const char usage[] = "usage: wingsim steady CONFIG --speed V [--alpha DEG] [--rigid] [--history FILE] [--steps N]\n"
-                            "                      [--vtk DIR [--vtk-every K]]\n";
+                            "                      [--vtk DIR [--vtk-every K]] [--plot DIR]\n";
+
+#define STEADY_SHAPE_STATIONS 51
+
+/* The settled wing's deflection and twist along the span: DIR/shape.csv and DIR/shape.png.  0 or -1. */
+static int plot_shape(const wing_config_t *cfg, const double *q_mean, double speed, double alpha, const char *dir)
+{
+    beam_t *beam;
+    char err[1024];
+    if (beam_create(cfg, &beam, err, sizeof err) != 0) {
+        fprintf(stderr, "wingsim steady: %s\n", err);
+        return -1;
+    }
+    FILE *f = (cli_make_dir(dir) == 0) ? cli_create_in(dir, "shape.csv") : NULL;
+    if (f == NULL) {
+        beam_destroy(beam);
+        return -1;
+    }
+    fprintf(f, "y_m,deflection_m,twist_deg\n");
+    for (int k = 0; k < STEADY_SHAPE_STATIONS; k++) {
+        const double y = beam->span_m * (double)k / (STEADY_SHAPE_STATIONS - 1);
+        double w, alpha;
+        beam_deformation_at(beam, q_mean, y, &w, &alpha);
+        fprintf(f, "%.6f,%.6e,%.6e\n", y, w, alpha * 180.0 / M_PI);
+    }
+    beam_destroy(beam);
+    if (fclose(f) != 0) {
+        fprintf(stderr, "wingsim steady: %s/shape.csv: write failed\n", dir);
+        return -1;
+    }
+    char script[2048];
+    snprintf(script, sizeof script,
+             "set terminal pngcairo size 900,700\nset datafile separator ','\nset output '%s/shape.png'\n"
+             "set multiplot layout 2,1 title 'the settled wing at %.4g m/s, root %.3g deg'\nset xlabel 'span station [m]'\n"
+             "set ylabel 'deflection [m]'\nplot '%s/shape.csv' using 1:2 skip 1 with lines lw 2 notitle\n"
+             "set ylabel 'twist [deg, nose-up]'\nplot '%s/shape.csv' using 1:3 skip 1 with lines lw 2 notitle\n"
+             "unset multiplot\n",
+             dir, speed, alpha, dir, dir);
+    if (cli_gnuplot(script) != 0) {
+        fprintf(stderr, "wingsim steady: gnuplot failed: no shape.png (shape.csv is written)\n");
+        return -1;
+    }
+    return 0;
+}
 
 int cmd_steady(int argc, char **argv)
 {
-    const char *config = NULL, *history_path = NULL, *vtk_dir = NULL;
+    const char *config = NULL, *history_path = NULL, *vtk_dir = NULL, *plot_dir = NULL;
     long vtk_every = 10, flexible_steps = 2000;
     double speed = -1.0, alpha = 0.0;
     int have_alpha = 0, rigid = 0;
@@ -50,7 +97,7 @@ int cmd_steady(int argc, char **argv)
         {"--speed", CLI_DOUBLE, &speed, NULL},       {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
         {"--rigid", CLI_FLAG, &rigid, NULL},         {"--history", CLI_STRING, &history_path, NULL},
         {"--vtk", CLI_STRING, &vtk_dir, NULL},       {"--vtk-every", CLI_LONG, &vtk_every, NULL},
-        {"--steps", CLI_LONG, &flexible_steps, NULL},
+        {"--steps", CLI_LONG, &flexible_steps, NULL}, {"--plot", CLI_STRING, &plot_dir, NULL},
     };
     if (cli_parse("steady", usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config) != CLI_EXIT_OK) {
         return CLI_EXIT_USAGE;
@@ -74,16 +121,28 @@ int cmd_steady(int argc, char **argv)
         }
         ae_mean_t mean;
         char err[1024];
-        if (ae_mean_over(&cfg, speed, alpha, flexible_steps, &mean, err, sizeof err) != 0) {
+        double *q_mean = calloc((size_t)cfg.modes, sizeof *q_mean);
+        if (q_mean == NULL) {
+            fprintf(stderr, "wingsim steady: out of memory\n");
+            return CLI_EXIT_USAGE;
+        }
+        if (ae_mean_over(&cfg, speed, alpha, flexible_steps, &mean, q_mean, err, sizeof err) != 0) {
             fprintf(stderr, "wingsim steady: %s\n", err);
+            free(q_mean);
             return CLI_EXIT_NUMERIC;
         }
+        const int plotted = (plot_dir == NULL) ? 0 : plot_shape(&cfg, q_mean, speed, alpha, plot_dir);
+        free(q_mean);
         fprintf(stderr, "wingsim steady: the flexible wing, mean over steps %ld-%ld from rest\n", flexible_steps / 2,
                 flexible_steps);
         printf("speed_m_s,alpha_deg,CL,CDi,lift_N,tip_deflection_m,tip_twist_deg\n");
         printf("%.6g,%.6g,%.6f,%s,%.3f,%.6f,%.6f\n", speed, alpha, mean.cl, "nan", mean.lift_n,
                mean.tip_deflection_m, mean.tip_twist_rad * 180.0 / M_PI);
-        return CLI_EXIT_OK;
+        return (plotted == 0) ? CLI_EXIT_OK : CLI_EXIT_USAGE;
+    }
+    if (plot_dir != NULL) {
+        fputs("wingsim steady: --plot draws the flexible wing's shape; with --rigid use --vtk DIR\n", stderr);
+        return CLI_EXIT_USAGE;
     }
     FILE *history = NULL;
     if (history_path != NULL && (history = fopen(history_path, "w")) == NULL) {

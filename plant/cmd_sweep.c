@@ -27,6 +27,14 @@ static const char usage[] = "usage: wingsim sweep CONFIG --speeds V1,V2,... --ou
 
 #define SWEEP_MAX_SPEEDS 32
 
+static void progress(double speed, long step, long steps, void *user)
+{
+    (void)user;
+    char label[32];
+    snprintf(label, sizeof label, "%.4g m/s", speed);
+    cli_progress("sweep", label, step, steps);
+}
+
 int cmd_sweep(int argc, char **argv)
 {
     const char *config = NULL, *speeds_text = NULL, *out_dir = NULL;
@@ -80,7 +88,8 @@ int cmd_sweep(int argc, char **argv)
     for (int s = 0; s < n_speeds; s++) {
         char err[1024];
         double dt = 0.0;
-        const long failed = flutter_record(&cfg, speeds[s], steps, m, y, &dt, err, sizeof err);
+        const long failed = flutter_record(&cfg, speeds[s], steps, m, y, &dt, &(flutter_hooks_t){NULL, progress, NULL},
+                                           err, sizeof err);
         if (failed != 0) {
             fprintf(stderr, "wingsim sweep: %s\n", err);
             rc = (failed < 0) ? CLI_EXIT_USAGE : CLI_EXIT_NUMERIC;

@@ -62,8 +62,8 @@ static int fit_cycles(const double *y, size_t from, size_t to, double dt, double
     return 0;
 }
 
-long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m, double *y, double *dt, char *err,
-                    size_t err_size)
+long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m, double *y, double *dt,
+                    const flutter_hooks_t *hooks, char *err, size_t err_size)
 {
     ae_t *ae;
     if (ae_create(cfg, speed, cfg->alpha_deg, &ae, err, err_size) != 0) {
@@ -84,13 +84,16 @@ long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m
         for (size_t j = 0; j < m && j < ae->m; j++) {
             y[j * (size_t)steps + (size_t)k] = ae_q(ae)[j];
         }
+        if (hooks != NULL && hooks->progress != NULL) {
+            hooks->progress(speed, k + 1, steps, hooks->user);
+        }
     }
     ae_destroy(ae);
     return 0;
 }
 
-int flutter_growth(const wing_config_t *cfg, double speed, long steps, flutter_sample_t *out, char *err,
-                   size_t err_size)
+int flutter_growth(const wing_config_t *cfg, double speed, long steps, const flutter_hooks_t *hooks,
+                   flutter_sample_t *out, char *err, size_t err_size)
 {
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
@@ -108,7 +111,7 @@ int flutter_growth(const wing_config_t *cfg, double speed, long steps, flutter_s
         return -1;
     }
     double dt = 0.0;
-    int rc = (flutter_record(cfg, speed, steps, m, y, &dt, err, err_size) == 0) ? 0 : -1;
+    int rc = (flutter_record(cfg, speed, steps, m, y, &dt, hooks, err, err_size) == 0) ? 0 : -1;
     out->speed = speed;
     out->growth = -INFINITY;
     out->mode = 0;
@@ -138,16 +141,18 @@ int flutter_growth(const wing_config_t *cfg, double speed, long steps, flutter_s
 }
 
 int flutter_search(const wing_config_t *cfg, double vmin, double vmax, double tol, long steps, int max_runs,
-                   flutter_report_t report, void *user, flutter_result_t *out, char *err, size_t err_size)
+                   const flutter_hooks_t *hooks, flutter_result_t *out, char *err, size_t err_size)
 {
+    void (*report)(const flutter_sample_t *, void *) = (hooks != NULL) ? hooks->report : NULL;
+    void *user = (hooks != NULL) ? hooks->user : NULL;
     flutter_sample_t lo, hi;
-    if (flutter_growth(cfg, vmin, steps, &lo, err, err_size) != 0) {
+    if (flutter_growth(cfg, vmin, steps, hooks, &lo, err, err_size) != 0) {
         return -1;
     }
     if (report != NULL) {
         report(&lo, user);
     }
-    if (flutter_growth(cfg, vmax, steps, &hi, err, err_size) != 0) {
+    if (flutter_growth(cfg, vmax, steps, hooks, &hi, err, err_size) != 0) {
         return -1;
     }
     if (report != NULL) {
@@ -163,7 +168,7 @@ int flutter_search(const wing_config_t *cfg, double vmin, double vmax, double to
     while (runs < max_runs && hi.speed - lo.speed > tol) {
         const double ga = w_lo * lo.growth, gb = w_hi * hi.growth;
         flutter_sample_t mid;
-        if (flutter_growth(cfg, lo.speed + (hi.speed - lo.speed) * (-ga) / (gb - ga), steps, &mid, err, err_size) !=
+        if (flutter_growth(cfg, lo.speed + (hi.speed - lo.speed) * (-ga) / (gb - ga), steps, hooks, &mid, err, err_size) !=
             0) {
             return -1;
         }

@@ -48,6 +48,13 @@ typedef struct {
     bool closed;                   /* the bracket narrowed below tol */
 } flutter_result_t;
 
+/* What a caller may watch: after every run of a search, and every step of a run.  Either may be NULL. */
+typedef struct {
+    void (*report)(const flutter_sample_t *s, void *user);
+    void (*progress)(double speed, long step, long steps, void *user);
+    void *user;
+} flutter_hooks_t;
+
 /*
  * The wing from rest at `speed`, every mode kicked by FLUTTER_KICK, `steps`
  * steps with V = 0: the first m modal coordinates into y, mode-major
@@ -55,21 +62,18 @@ typedef struct {
  * up, or the 1-based step where the state stopped being finite; the reason
  * in err either way.  The run of flutter_growth and of wingsim sweep.
  */
-long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m, double *y, double *dt, char *err,
-                    size_t err_size);
+long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m, double *y, double *dt,
+                    const flutter_hooks_t *hooks, char *err, size_t err_size);
 
-/* One speed.  0, or -1 with the reason in err (the run failed, or too few cycles to fit). */
-int flutter_growth(const wing_config_t *cfg, double speed, long steps, flutter_sample_t *out, char *err,
-                   size_t err_size);
-
-/* Called after every run of a search, e.g. to print it. */
-typedef void (*flutter_report_t)(const flutter_sample_t *s, void *user);
+/* One speed (hooks may be NULL).  0, or -1 with the reason in err (the run failed, or too few cycles to fit). */
+int flutter_growth(const wing_config_t *cfg, double speed, long steps, const flutter_hooks_t *hooks,
+                   flutter_sample_t *out, char *err, size_t err_size);
 
 /*
  * The search.  0; -1 with the reason in err (a run failed, or vmin and vmax
  * do not bracket an onset).
  */
 int flutter_search(const wing_config_t *cfg, double vmin, double vmax, double tol, long steps, int max_runs,
-                   flutter_report_t report, void *user, flutter_result_t *out, char *err, size_t err_size);
+                   const flutter_hooks_t *hooks, flutter_result_t *out, char *err, size_t err_size);
 
 #endif

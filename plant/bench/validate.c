@@ -190,7 +190,8 @@ static void flutter(void)
     for (int i = 0; i < 3; i++) {
         c.modes = 2 + i;
         printf("# Goland flutter search, %d modes, 120-200 m/s:\n", c.modes);
-        ok[i] = flutter_search(&c, 120.0, 200.0, 0.5, 1300, 10, print_run, NULL, &res[i], err, sizeof err) == 0;
+        ok[i] = flutter_search(&c, 120.0, 200.0, 0.5, 1300, 10, &(flutter_hooks_t){print_run, NULL, NULL}, &res[i], err,
+                               sizeof err) == 0;
         if (!ok[i]) {
             printf("#   failed: %s\n", err);
         } else {
@@ -213,8 +214,8 @@ static void flutter(void)
     row("Goland flutter frequency [Hz]", r->frequency_hz, 11.14, 100.0 * (r->frequency_hz / 11.14 - 1.0), 5.0, "%");
     c.modes = 2 + converged;
     flutter_sample_t below, above;
-    if (flutter_growth(&c, 150.0, 1300, &below, err, sizeof err) == 0 &&
-        flutter_growth(&c, 180.0, 1300, &above, err, sizeof err) == 0) {
+    if (flutter_growth(&c, 150.0, 1300, NULL, &below, err, sizeof err) == 0 &&
+        flutter_growth(&c, 180.0, 1300, NULL, &above, err, sizeof err) == 0) {
         sign_row("Goland growth at 150 m/s, decays [1/s]", below.growth, true);
         sign_row("Goland growth at 180 m/s, grows [1/s]", above.growth, false);
     } else {
@@ -226,9 +227,9 @@ static void flutter(void)
     }
     const double rx = c.rx.root;
     flutter_sample_t plus, minus;
-    const int ok_plus = flutter_growth(&c, 55.0, 1300, &plus, err, sizeof err);
+    const int ok_plus = flutter_growth(&c, 55.0, 1300, NULL, &plus, err, sizeof err);
     c.rx.root = c.rx.tip = -rx;
-    const int ok_minus = flutter_growth(&c, 55.0, 1300, &minus, err, sizeof err);
+    const int ok_minus = flutter_growth(&c, 55.0, 1300, NULL, &minus, err, sizeof err);
     printf("# HALE wing at 55 m/s, growth: %+.4f 1/s with rx = %+.2f m (hale.ini), %+.4f 1/s with %+.2f m%s\n",
            plus.growth, rx, minus.growth, -rx, (ok_plus == 0 && ok_minus == 0) ? "" : " (a run failed)");
 }

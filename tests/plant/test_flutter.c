@@ -33,7 +33,7 @@ static void test_decays_below_and_grows_above(void **state)
     const wing_config_t cfg = coarse_goland();
     flutter_sample_t below, above;
     char err[1024];
-    if (flutter_growth(&cfg, 120.0, 900, &below, err, sizeof err) != 0 || flutter_growth(&cfg, 185.0, 900, &above, err, sizeof err) != 0) {
+    if (flutter_growth(&cfg, 120.0, 900, NULL, &below, err, sizeof err) != 0 || flutter_growth(&cfg, 185.0, 900, NULL, &above, err, sizeof err) != 0) {
         fail_msg("%s", err);
     }
     print_message("flutter: coarse Goland: %+.4f 1/s at 120 m/s (modes %+.4f %+.4f), %+.4f 1/s at 185 m/s at %.2f Hz\n",
@@ -50,7 +50,7 @@ static void test_the_search_brackets_the_onset(void **state)
     const wing_config_t cfg = coarse_goland();
     flutter_result_t res;
     char err[1024];
-    if (flutter_search(&cfg, 120.0, 185.0, 3.0, 900, 8, NULL, NULL, &res, err, sizeof err) != 0) {
+    if (flutter_search(&cfg, 120.0, 185.0, 3.0, 900, 8, NULL, &res, err, sizeof err) != 0) {
         fail_msg("%s", err);
     }
     print_message("flutter: coarse Goland onset %.2f m/s at %.3f Hz in %d runs (bracket %.2f..%.2f, %s)\n",
@@ -60,9 +60,9 @@ static void test_the_search_brackets_the_onset(void **state)
     assert_true(res.speed_m_s >= res.bracket_lo && res.speed_m_s <= res.bracket_hi);
     assert_true(res.bracket_hi - res.bracket_lo <= 3.0);
     /* the same bracket with no onset inside is refused, and says why */
-    assert_int_equal(flutter_search(&cfg, 100.0, 120.0, 3.0, 900, 8, NULL, NULL, &res, err, sizeof err), -1);
+    assert_int_equal(flutter_search(&cfg, 100.0, 120.0, 3.0, 900, 8, NULL, &res, err, sizeof err), -1);
     assert_non_null(strstr(err, "no onset between"));
-    assert_int_equal(flutter_growth(&cfg, 150.0, 50, &(flutter_sample_t){0}, err, sizeof err), -1);
+    assert_int_equal(flutter_growth(&cfg, 150.0, 50, NULL, &(flutter_sample_t){0}, err, sizeof err), -1);
     assert_non_null(strstr(err, "too few"));
 }
 

@@ -148,6 +148,46 @@ static void test_run_writes_its_history(void **state)
     assert_non_null(strstr(out, "step,t_s,y1,y2,y3\n20,"));
 }
 
+/* Count the lines of FILE that hold `what`. */
+static int lines_with(const char *path, const char *what)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[512];
+    int n = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        n += strstr(line, what) != NULL;
+    }
+    fclose(f);
+    return n;
+}
+
+/* run --vtk: a frame every K steps and the last one, each a wing and a wake file in the series, and the wake's PNG. */
+static void test_run_writes_its_vtk_series(void **state)
+{
+    (void)state;
+    char out[4096];
+    char cmd[1024];
+    assert_int_equal(system("rm -rf " OUT "/runvtk"), 0);
+    snprintf(cmd, sizeof cmd,
+             WINGSIM " run %s/plant/configs/hale.ini --speed 55 --steps 25 --out " OUT "/runvtk --vtk " OUT
+                     "/runvtk/vtk --vtk-every 10",
+             SF_SOURCE_DIR);
+    assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_non_null(strstr(out, "3 VTK frames"));
+    assert_int_equal(lines_with(OUT "/runvtk/vtk/lattice.pvd", "<DataSet"), 6); /* steps 10, 20, 25 */
+    assert_int_equal(system("test -s " OUT "/runvtk/vtk/wing_000002.vtp && test -s " OUT "/runvtk/vtk/wake_000002.vtp"
+                            " && test -s " OUT "/runvtk/vtk/wake.png"),
+                     0);
+    /* the wake of 25 steps: 26 node rows of 26 nodes in the last frame */
+    assert_int_equal(lines_with(OUT "/runvtk/vtk/wake_000002.vtp", "NumberOfPoints=\"676\""), 1);
+    snprintf(cmd, sizeof cmd,
+             WINGSIM " run %s/plant/configs/hale.ini --speed 55 --steps 5 --out " OUT "/runvtk --vtk " OUT
+                     "/runvtk/vtk --vtk-every 0",
+             SF_SOURCE_DIR);
+    assert_int_equal(run(cmd, out, sizeof out), 2);
+}
+
 /* A config with the actuator and the controller, written next to the test output. */
 static void write_controlled_config(const char *path, double k3, double k1)
 {
@@ -308,7 +348,9 @@ static void test_steady_flexible(void **state)
 {
     (void)state;
     char out[4096], cmd[2048];
-    snprintf(cmd, sizeof cmd, WINGSIM " steady " OUT "/goland_coarse.ini --speed 100 --alpha 2 --steps 600");
+    assert_int_equal(system("rm -rf " OUT "/shape"), 0);
+    snprintf(cmd, sizeof cmd, WINGSIM " steady " OUT "/goland_coarse.ini --speed 100 --alpha 2 --steps 600 --plot " OUT
+                              "/shape");
     assert_int_equal(run(cmd, out, sizeof out), 0);
     double v, a, cl, lift, w, twist;
     const char *row = strstr(out, "tip_twist_deg\n");
@@ -318,6 +360,25 @@ static void test_steady_flexible(void **state)
                   twist, lift);
     assert_true(w > 0.005 && w < 0.2);
     assert_true(twist > 0.0 && twist < 2.0);
+    /* the shape along the span: clamped at the root, the printed tip at the tip, bending up all the way */
+    assert_int_equal(csv_rows(OUT "/shape/shape.csv", "y_m,deflection_m,twist_deg\n"), 51);
+    FILE *f = fopen(OUT "/shape/shape.csv", "r");
+    assert_non_null(f);
+    char line[256];
+    double y, wy, ay, w_prev = -1.0;
+    int monotone = 1;
+    assert_non_null(fgets(line, sizeof line, f));
+    while (fscanf(f, "%lf,%lf,%lf\n", &y, &wy, &ay) == 3) {
+        monotone &= wy > w_prev;
+        w_prev = wy;
+    }
+    fclose(f);
+    assert_true(monotone);
+    assert_double_near(wy, w, 1e-5);
+    assert_double_near(ay, twist, 1e-5);
+    assert_int_equal(system("test -s " OUT "/shape/shape.png"), 0);
+    snprintf(cmd, sizeof cmd, WINGSIM " steady " OUT "/goland_coarse.ini --speed 100 --rigid --plot " OUT "/shape");
+    assert_int_equal(run(cmd, out, sizeof out), 2);
 }
 
 /*
@@ -329,8 +390,11 @@ static void test_lift_rigid_and_flexible(void **state)
 {
     (void)state;
     char out[4096], cmd[2048];
-    snprintf(cmd, sizeof cmd, WINGSIM " lift " OUT "/goland_coarse.ini --speed 100 --alphas 0,2 --steps 600");
+    assert_int_equal(system("rm -f " OUT "/lift.png"), 0);
+    snprintf(cmd, sizeof cmd, WINGSIM " lift " OUT "/goland_coarse.ini --speed 100 --alphas 0,2 --steps 600 --plot " OUT
+                              "/lift.png");
     assert_int_equal(run(cmd, out, sizeof out), 0);
+    assert_int_equal(system("test -s " OUT "/lift.png"), 0);
     double a0, r0, f0, a2, r2, f2;
     const char *rows = strstr(out, "alpha_deg,lift_rigid_N,lift_flexible_N\n");
     assert_non_null(rows);
@@ -369,6 +433,7 @@ int main(void)
         cmocka_unit_test(test_steady_rigid_with_history_and_vtk),
         cmocka_unit_test(test_steady_bad_input),
         cmocka_unit_test(test_run_writes_its_history),
+        cmocka_unit_test(test_run_writes_its_vtk_series),
         cmocka_unit_test(test_run_with_the_controller),
         cmocka_unit_test(test_run_interrupted_keeps_its_history),
         cmocka_unit_test(test_flutter_on_a_coarse_lattice),
