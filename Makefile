@@ -143,10 +143,11 @@ check-misra: $(DEPS_STAMP)
 
 check-cppcheck: $(DEPS_STAMP)
 	cppcheck --quiet --error-exitcode=1 --std=c11 --enable=warning,style,performance,portability \
-	    --inline-suppr --suppress=missingIncludeSystem -Icommon -Ifirmware/core -Ifirmware/port $(CHECK_SRC)
+	    --inline-suppr --suppress=missingIncludeSystem -Icommon -Ifirmware/core -Ifirmware/port $(PLANT_INC) $(CHECK_SRC)
 
 check-tidy: $(DEPS_STAMP)
-	clang-tidy --quiet $(CHECK_SRC) -- $(CPPFLAGS) -Ifirmware/core -Ifirmware/port -std=c11 -D_GNU_SOURCE $(PLANT_CFLAGS)
+	clang-tidy --quiet $(CHECK_SRC) -- $(CPPFLAGS) -Ifirmware/core -Ifirmware/port $(PLANT_INC) -std=c11 -D_GNU_SOURCE \
+	    $(PLANT_CFLAGS)
 
 $(BUILD)/fuzz/fuzz_unpack: tests/fuzz/fuzz_unpack.c $(COMMON_CORE_SRC) | $(DEPS_STAMP)
 	@mkdir -p $(@D)

@@ -3,12 +3,21 @@ PLANT_PKGS := inih lapacke openblas fftw3
 PLANT_CFLAGS = $(shell pkg-config --cflags $(PLANT_PKGS) 2>/dev/null) -D_GNU_SOURCE -fopenmp
 PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 
-# The library part (everything but main), linked by wingsim and the tests.
-PLANT_LIB_SRC := plant/linalg.c plant/airfoil.c plant/wing_config.c plant/beam.c plant/vortex.c plant/vortex_far.c plant/uvlm.c \
-                 plant/hamming.c plant/transfer.c plant/aeroelastic.c plant/flutter.c plant/refctl.c \
-                 plant/steady.c plant/vtk.c plant/cli.c plant/classics.c plant/can_node.c plant/spectrum.c
-PLANT_CLI_SRC := plant/cmd_modes.c plant/cmd_steady.c plant/cmd_run.c plant/cmd_flutter.c plant/cmd_sweep.c plant/cmd_lift.c plant/cmd_replay.c plant/cmd_fft.c \
-                 plant/wingsim.c
+# The library part (everything but main), linked by wingsim and the tests, in the order data flows:
+# the wing's description, the structure, the air, the two coupled, what is read off runs, the controller.
+PLANT_DIRS    := wing structure numerics aero coupling analysis control commands
+PLANT_INC     := $(PLANT_DIRS:%=-Iplant/%)
+PLANT_LIB_SRC := plant/wing/wing_config.c plant/wing/airfoil.c \
+                 plant/structure/beam.c \
+                 plant/numerics/linalg.c plant/numerics/hamming.c \
+                 plant/aero/vortex.c plant/aero/vortex_far.c plant/aero/uvlm.c plant/aero/steady.c plant/aero/vtk.c \
+                 plant/aero/classics.c \
+                 plant/coupling/transfer.c plant/coupling/aeroelastic.c \
+                 plant/analysis/flutter.c plant/analysis/spectrum.c \
+                 plant/control/refctl.c plant/control/can_node.c \
+                 plant/commands/cli.c
+PLANT_CLI_SRC := $(addprefix plant/commands/,cmd_modes.c cmd_steady.c cmd_run.c cmd_flutter.c cmd_sweep.c cmd_lift.c \
+                 cmd_replay.c cmd_fft.c wingsim.c)
 
 # The protocol, the SocketCAN socket and the candump log: the plant's CAN node (can_node.c) and replay.
 PLANT_COMMON_SRC  := common/sf_crc8.c common/sf_proto.c common/sf_socketcan.c common/sf_canlog.c
@@ -18,7 +27,7 @@ WINGSIM := $(BUILD)/wingsim
 PLANT_ALL := $(WINGSIM)
 
 $(BUILD)/plant/%.o $(BUILD)/san/plant/%.o $(BUILD)/ubsan/plant/%.o: CFLAGS += $(PLANT_CFLAGS)
-$(BUILD)/plant/%.o $(BUILD)/san/plant/%.o $(BUILD)/ubsan/plant/%.o: CPPFLAGS += -Iplant
+$(BUILD)/plant/%.o $(BUILD)/san/plant/%.o $(BUILD)/ubsan/plant/%.o: CPPFLAGS += $(PLANT_INC)
 
 $(WINGSIM): $(PLANT_CLI_SRC:%.c=$(BUILD)/%.o) $(PLANT_LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS)
@@ -26,7 +35,8 @@ $(WINGSIM): $(PLANT_CLI_SRC:%.c=$(BUILD)/%.o) $(PLANT_LIB_OBJ)
 # The Biot-Savart kernel: -O3 and the two flags that let its selects and
 # square roots vectorise.  Neither changes a result: nothing here reads errno
 # or unmasks floating-point traps (no -ffast-math: sums keep their order).
-$(BUILD)/plant/vortex.o $(BUILD)/san/plant/vortex.o $(BUILD)/plant/vortex_far.o $(BUILD)/san/plant/vortex_far.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -ffp-contract=fast
+$(BUILD)/plant/aero/vortex.o $(BUILD)/san/plant/aero/vortex.o $(BUILD)/plant/aero/vortex_far.o \
+$(BUILD)/san/plant/aero/vortex_far.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -ffp-contract=fast
 
 BENCH_COUPLED := $(BUILD)/bench-coupled
 $(BENCH_COUPLED): $(BUILD)/plant/bench/bench_coupled.o $(PLANT_LIB_OBJ)

@@ -10,13 +10,14 @@ TEST_CPPFLAGS := -Itests -DSF_SOURCE_DIR=\"$(CURDIR)\" -DSF_BUILD_DIR=\"$(CURDIR
 
 TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog \
                tests/common/test_dbc
-TEST_PLANT  := tests/plant/test_wing_config tests/plant/test_airfoil tests/plant/test_beam \
-               tests/plant/test_uvlm tests/plant/test_vortex_far tests/plant/test_wingsim tests/plant/test_hamming tests/plant/test_transfer \
-               tests/plant/test_aeroelastic tests/plant/test_refctl tests/plant/test_flutter \
-               tests/plant/test_replay tests/plant/test_spectrum tests/hil/test_uml_numbers
+TEST_PLANT  := tests/plant/wing/test_wing_config tests/plant/wing/test_airfoil tests/plant/structure/test_beam \
+               tests/plant/numerics/test_hamming tests/plant/aero/test_uvlm tests/plant/aero/test_vortex_far \
+               tests/plant/coupling/test_transfer tests/plant/coupling/test_aeroelastic \
+               tests/plant/analysis/test_flutter tests/plant/analysis/test_spectrum tests/plant/control/test_refctl \
+               tests/plant/commands/test_replay tests/plant/commands/test_wingsim tests/hil/test_uml_numbers
 TEST_FW     := tests/firmware/test_fw_osc tests/firmware/test_fw_env tests/firmware/test_fw_zc tests/firmware/test_fw_ctl tests/firmware/test_fw_app \
                tests/firmware/test_board_clock tests/firmware/test_can_queue tests/firmware/test_byte_ring tests/firmware/test_slcan
-TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/test_can_node tests/hil/test_feed
+TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/control/test_can_node tests/hil/test_feed
 # The closed loop through hil/run (which brings up the bus itself): run once, not under the sanitizers,
 # since the binary only starts and judges the harness.
 TEST_HIL    := tests/hil/test_hil_loop
@@ -46,9 +47,9 @@ $(TEST_FW:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(FW_CORE_SAN_OBJ)
 	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(TEST_LIBS)
 
 # The plant's CAN node against a scripted firmware on vcan0.
-$(BUILD)/tests/plant/test_can_node: $(BUILD)/plant/can_node.o
-$(BUILD)/ubsan/tests/plant/test_can_node: $(BUILD)/ubsan/plant/can_node.o
-$(BUILD)/ubsan/tests/plant/%.o: CPPFLAGS += -Iplant
+$(BUILD)/tests/plant/control/test_can_node: $(BUILD)/plant/control/can_node.o
+$(BUILD)/ubsan/tests/plant/control/test_can_node: $(BUILD)/ubsan/plant/control/can_node.o
+$(BUILD)/ubsan/tests/plant/%.o: CPPFLAGS += $(PLANT_INC)
 
 # The double-precision reference of the tracker and law (golden tests).
 $(BUILD)/tests/firmware/test_fw_ctl: $(BUILD)/tests/firmware/fw_ref.o
@@ -77,7 +78,7 @@ $(BUILD)/san/tests/firmware/test_can_queue: $(BUILD)/san/firmware/port/cortex-m/
 $(BUILD)/tests/firmware/test_byte_ring: $(BUILD)/firmware/port/cortex-m/byte_ring.o
 $(BUILD)/san/tests/firmware/test_byte_ring: $(BUILD)/san/firmware/port/cortex-m/byte_ring.o
 $(BUILD)/firmware/port/cortex-m/%.o $(BUILD)/san/firmware/port/cortex-m/%.o: CPPFLAGS += -Ifirmware/port/cortex-m
-$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant
+$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += $(PLANT_INC)
 $(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CFLAGS += $(PLANT_CFLAGS)
 
 # Keep the test objects: they are cheap to keep and speed up rebuilds.

@@ -47,7 +47,7 @@ static const char usage[] = "usage: wingsim steady CONFIG --speed V [--alpha DEG
 #define STEADY_SHAPE_STATIONS 51
 
 /* The settled wing's deflection and twist along the span: DIR/shape.csv and DIR/shape.png.  0 or -1. */
-static int plot_shape(const wing_config_t *cfg, const double *q_mean, double speed, double alpha, const char *dir)
+static int plot_shape(const wing_config_t *cfg, const double *q_mean, double speed, double alpha_deg, const char *dir)
 {
     beam_t *beam;
     char err[1024];
@@ -79,7 +79,7 @@ static int plot_shape(const wing_config_t *cfg, const double *q_mean, double spe
              "set ylabel 'deflection [m]'\nplot '%s/shape.csv' using 1:2 skip 1 with lines lw 2 notitle\n"
              "set ylabel 'twist [deg, nose-up]'\nplot '%s/shape.csv' using 1:3 skip 1 with lines lw 2 notitle\n"
              "unset multiplot\n",
-             dir, speed, alpha, dir, dir);
+             dir, speed, alpha_deg, dir, dir);
     if (cli_gnuplot(script) != 0) {
         fprintf(stderr, "wingsim steady: gnuplot failed: no shape.png (shape.csv is written)\n");
         return -1;

@@ -366,5 +366,5 @@ int main(void)
         cmocka_unit_test(test_wagner_indicial_lift_at_midspan),
         cmocka_unit_test(test_fx60126_zero_lift_angle),
     };
-    return cmocka_run_group_tests_name("plant/uvlm", tests, NULL, NULL);
+    return cmocka_run_group_tests_name("plant/aero/uvlm", tests, NULL, NULL);
 }

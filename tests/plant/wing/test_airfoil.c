@@ -67,5 +67,5 @@ int main(void)
         cmocka_unit_test(test_fx60126_mean_line),
         cmocka_unit_test(test_flat),
     };
-    return cmocka_run_group_tests_name("plant/airfoil", tests, NULL, NULL);
+    return cmocka_run_group_tests_name("plant/wing/airfoil", tests, NULL, NULL);
 }

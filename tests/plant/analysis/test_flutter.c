@@ -1,5 +1,5 @@
 /*
- * The flutter search (plant/flutter) on a coarse lattice of Goland's wing
+ * The flutter search (plant/analysis/flutter) on a coarse lattice of Goland's wing
  * (3 x 10 panels, 3 chords of wake: seconds, not minutes): a flat plate at
  * 0 deg carries no load, so only the kick moves it; the motion decays well
  * below the onset and grows well above, every mode's growth is fitted, and
@@ -72,5 +72,5 @@ int main(void)
         cmocka_unit_test(test_decays_below_and_grows_above),
         cmocka_unit_test(test_the_search_brackets_the_onset),
     };
-    return cmocka_run_group_tests_name("plant/flutter", tests, NULL, NULL);
+    return cmocka_run_group_tests_name("plant/analysis/flutter", tests, NULL, NULL);
 }

@@ -1,5 +1,5 @@
 /*
- * The coupled wing (plant/aeroelastic) on the paper's configuration: a
+ * The coupled wing (plant/coupling/aeroelastic) on the paper's configuration: a
  * short impulsive start that must bend the wing up, stay finite, and give
  * the same history twice.  The flutter onset sweep is in `make validate`.
  */
@@ -202,5 +202,5 @@ int main(void)
         cmocka_unit_test(test_the_actuator_torque_reaches_the_modes),
         cmocka_unit_test(test_bad_configuration_is_reported),
     };
-    return cmocka_run_group_tests_name("plant/aeroelastic", tests, NULL, NULL);
+    return cmocka_run_group_tests_name("plant/coupling/aeroelastic", tests, NULL, NULL);
 }

@@ -40,7 +40,7 @@ int classics_plunge(double k, double F, double G, double *amplitude_ratio, doubl
 
 /*
  * The damping ratio Hamming's method adds to y' = i w y at step h w, with
- * one corrector pass (plant/hamming), from the amplitude after 200,000
+ * one corrector pass (plant/numerics/hamming), from the amplitude after 200,000
  * steps; NAN on failure.  Negative: the method pumps energy in.
  */
 double classics_hamming_damping(double hw);

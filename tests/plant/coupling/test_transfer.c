@@ -1,5 +1,5 @@
 /*
- * Structure to aerodynamic grid and back (plant/transfer), Eqs. (19)-(20):
+ * Structure to aerodynamic grid and back (plant/coupling/transfer), Eqs. (19)-(20):
  * the kinematics of the rigid links, power conservation, and a uniform
  * torque that must come back as the beam's own Eq. (14) gain.
  */
@@ -193,5 +193,5 @@ int main(void)
         cmocka_unit_test(test_uniform_torque_comes_back_as_eq14),
         cmocka_unit_test(test_bad_arguments),
     };
-    return cmocka_run_group_tests_name("plant/transfer", tests, setup, teardown);
+    return cmocka_run_group_tests_name("plant/coupling/transfer", tests, setup, teardown);
 }

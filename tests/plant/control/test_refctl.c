@@ -1,5 +1,5 @@
 /*
- * The plant's reference controller (plant/refctl) on its own: the
+ * The plant's reference controller (plant/control/refctl) on its own: the
  * saturation phenomenon on an ideal, externally excited two-mode system
  * (the paper's Section I, Oueini's experiments) against the first-order
  * averaged solution, FIXED against the continuous law, TRACKING's
@@ -330,5 +330,5 @@ int main(void)
         cmocka_unit_test(test_set_schedule_takes_the_whole_frame),
         cmocka_unit_test(test_bad_configurations_are_named),
     };
-    return cmocka_run_group_tests_name("plant/refctl", tests, NULL, NULL);
+    return cmocka_run_group_tests_name("plant/control/refctl", tests, NULL, NULL);
 }

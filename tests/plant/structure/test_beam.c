@@ -285,5 +285,5 @@ int main(void)
         cmocka_unit_test(test_shapes_and_torque_projection),
         cmocka_unit_test(test_paper_wing_mode_order),
     };
-    return cmocka_run_group_tests_name("plant/beam", tests, NULL, NULL);
+    return cmocka_run_group_tests_name("plant/structure/beam", tests, NULL, NULL);
 }

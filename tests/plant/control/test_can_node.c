@@ -214,5 +214,5 @@ int main(void)
         cmocka_unit_test(test_realtime_keeps_the_wall_clock_and_catches_up),
         cmocka_unit_test(test_realtime_far_behind_starts_again),
     };
-    return cmocka_run_group_tests_name("plant/can_node", tests, NULL, NULL);
+    return cmocka_run_group_tests_name("plant/control/can_node", tests, NULL, NULL);
 }

@@ -84,5 +84,5 @@ int main(void)
         cmocka_unit_test(test_a_sinusoid_reads_its_amplitude),
         cmocka_unit_test(test_wingsim_fft_on_a_history),
     };
-    return cmocka_run_group_tests_name("plant/spectrum", tests, NULL, NULL);
+    return cmocka_run_group_tests_name("plant/analysis/spectrum", tests, NULL, NULL);
 }

@@ -182,5 +182,5 @@ int main(void)
         cmocka_unit_test(test_out_of_range_and_inconsistent),
         cmocka_unit_test(test_bad_airfoil),
     };
-    return cmocka_run_group_tests_name("plant/wing_config", tests, NULL, NULL);
+    return cmocka_run_group_tests_name("plant/wing/wing_config", tests, NULL, NULL);
 }

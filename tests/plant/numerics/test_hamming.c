@@ -1,5 +1,5 @@
 /*
- * Hamming's modified predictor-corrector (plant/hamming): fourth order,
+ * Hamming's modified predictor-corrector (plant/numerics/hamming): fourth order,
  * the spurious damping VALIDATION.md gives on y' = i w y, the corrector
  * iteration, and the error paths.
  */
@@ -247,5 +247,5 @@ int main(void)
         cmocka_unit_test(test_copy_restores_state_and_history),
         cmocka_unit_test(test_bad_arguments),
     };
-    return cmocka_run_group_tests_name("plant/hamming", tests, NULL, NULL);
+    return cmocka_run_group_tests_name("plant/numerics/hamming", tests, NULL, NULL);
 }
