@@ -1,6 +1,7 @@
 #include "vortex_far.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -62,9 +63,9 @@ vortex_far_t *vortex_far_create(size_t max_segs, size_t max_points, double cell,
     f->seg_cell = malloc(segs * sizeof *f->seg_cell);
     f->count = malloc((FAR_MAX_CELLS + 1) * sizeof *f->count);
     f->src_start = malloc((FAR_MAX_CELLS + 1) * sizeof *f->src_start);
-    f->src = malloc(FAR_MAX_CELLS * C_COUNT * sizeof *f->src);
+    f->src = malloc((size_t)FAR_MAX_CELLS * C_COUNT * sizeof *f->src);
     f->tgt_start = malloc((FAR_MAX_CELLS + 1) * sizeof *f->tgt_start);
-    f->tgt = malloc(FAR_MAX_CELLS * 4 * sizeof *f->tgt);
+    f->tgt = malloc((size_t)FAR_MAX_CELLS * 4 * sizeof *f->tgt);
     f->pt_cell = malloc(pts * sizeof *f->pt_cell);
     f->pt_order = malloc(pts * sizeof *f->pt_order);
     f->tx = malloc(3 * pts * sizeof *f->tx);
@@ -199,7 +200,7 @@ static void cell_moments(const vortex_segs_t *s, size_t first, size_t last, doub
     e[C_E1 + 2] = m1[3 * 0 + 1] - m1[3 * 1 + 0];
     for (int l = 0; l < 3; l++) {
         e[C_T + l] = m2[l][0][0] + m2[l][1][1] + m2[l][2][2];
-        double *sym = e + C_S + 6 * l;
+        double *sym = e + C_S + (ptrdiff_t)6 * l;
         sym[0] = m2[l][0][0];
         sym[1] = m2[l][0][1];
         sym[2] = m2[l][0][2];
@@ -362,8 +363,9 @@ int vortex_far_induce(vortex_far_t *f, const vortex_segs_t *s, size_t np, const 
     _Pragma("omp parallel for schedule(dynamic, 1) reduction(+ : direct, expansions)")
     for (size_t tc = 0; tc < f->tgt_cells; tc++) {
         const double *t = f->tgt + 4 * tc;
-        for (size_t start = f->tgt_start[tc]; start < f->tgt_start[tc + 1]; start += FAR_BLOCK) {
-            const size_t left = f->tgt_start[tc + 1] - start, m = (left < FAR_BLOCK) ? left : FAR_BLOCK;
+        const size_t last = f->tgt_start[tc + 1];
+        for (size_t start = f->tgt_start[tc]; start < last; start += FAR_BLOCK) {
+            const size_t m = (last - start < FAR_BLOCK) ? last - start : FAR_BLOCK;
             double qx[FAR_BLOCK] = {0}, qy[FAR_BLOCK] = {0}, qz[FAR_BLOCK] = {0};
             double bu[FAR_BLOCK] = {0}, bv[FAR_BLOCK] = {0}, bw[FAR_BLOCK] = {0};
             memcpy(qx, f->tx + start, m * sizeof(double));
@@ -384,6 +386,7 @@ int vortex_far_induce(vortex_far_t *f, const vortex_segs_t *s, size_t np, const 
             }
             vortex_sweep_block(&f->direct, m, qx, qy, qz, core2, bu, bv, bw);
             direct += f->direct.n * m;
+            /* cppcheck-suppress knownConditionTrueFalse ; m >= 1: the loop runs only while start < last */
             for (size_t i = 0; i < m; i++) {
                 const size_t k = f->pt_order[start + i];
                 u[k] += bu[i];
