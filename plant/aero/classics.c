@@ -20,6 +20,7 @@ wing_config_t classics_flat_wing(double aspect_ratio, int nc, int ns)
     c.chordwise_panels = nc;
     c.spanwise_panels = ns;
     c.wake_chords = 10.0;
+    c.step_fraction = 1.0;
     c.rho = 1.0;
     c.symmetric = true;
     c.airfoil = AIRFOIL_FLAT;

@@ -85,7 +85,8 @@ int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **o
         ae_destroy(ae);
         return -1;
     }
-    const size_t rows = (size_t)ceil(cfg->wake_chords * cfg->chordwise_panels);
+    /* rows of step_fraction panel chords each (the free stream's travel in a step) make wake_chords */
+    const size_t rows = (size_t)ceil(cfg->wake_chords * cfg->chordwise_panels / cfg->step_fraction - 1e-9);
     if (uvlm_create(cfg, &af, rows, &ae->uvlm, err, err_size) != 0) {
         ae_destroy(ae);
         return -1;
@@ -124,7 +125,7 @@ int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **o
     ae->vinf[0] = speed * cos(a);
     ae->vinf[1] = 0.0;
     ae->vinf[2] = speed * sin(a);
-    ae->dt = u->panel_chord / speed;
+    ae->dt = cfg->step_fraction * u->panel_chord / speed;
     /* Hamming's method adds its own damping as h w grows (+1.6e-7 at 0.1, -1e-5 at 0.3, -2.5e-4
      * at 0.4: VALIDATION.md): the structure takes as many sub-steps of the aerodynamic step as keep
      * h w <= max_hw for the highest kept mode, whatever the speed */

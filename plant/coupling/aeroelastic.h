@@ -16,7 +16,8 @@
  * about it.
  *
  * The time step is the UVLM's: wake panel length = chordwise panel length,
- * dt = panel chord / speed.  Within it the structure takes as many
+ * dt = panel chord / speed ([coupling] step_fraction scales it, for the
+ * time-step study: the wake keeps its length in chords with more rows).  Within it the structure takes as many
  * Hamming sub-steps as keep h w <= [coupling] max_hw (0.2) for the highest
  * kept mode, whatever the speed (VALIDATION.md: Hamming's own damping is
  * +1.6e-7 at 0.1, -1e-5 at 0.3, -2.5e-4 at 0.4).  Over the step the modal

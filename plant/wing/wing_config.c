@@ -75,6 +75,7 @@ static const cfg_key_t keys[] = {
     {"flight", "speed", KEY_DOUBLE, F(speed), 0, 1000, false, false, 0, "m/s"},
     {"flight", "alpha_deg", KEY_DOUBLE, F(alpha_deg), -45, 45, false, false, 0, "deg"},
     {"coupling", "max_hw", KEY_DOUBLE, F(max_hw), 0, 0.4, true, false, 0.2, "rad"},
+    {"coupling", "step_fraction", KEY_DOUBLE, F(step_fraction), 0.1, 2, false, false, 1, "panel transits"},
     {"coupling", "tol", KEY_DOUBLE, F(coupling_tol), 0, 1e-2, false, false, 1e-6, ""},
     {"coupling", "max_passes", KEY_INT, F(coupling_max_passes), 1, 50, false, false, 12, ""},
     {"actuator", "K1", KEY_DOUBLE, F(K1), -1e7, 1e7, false, false, 0, "N m/m"},

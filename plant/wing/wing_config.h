@@ -66,6 +66,7 @@ typedef struct {
 
     /* [coupling] the coupled step (aeroelastic.h) */
     double max_hw;                /* largest structural sub-step times the highest kept modal frequency */
+    double step_fraction;         /* the aerodynamic step over a chordwise panel's transit time (1: wake panel = panel) */
     double coupling_tol;          /* the iteration stops when the modal state moves by less (relative) */
     int coupling_max_passes;      /* and after this many load solutions at most */
 

@@ -77,6 +77,41 @@ static void test_the_far_wake_keeps_the_loads(void **state)
 }
 
 /*
+ * [coupling] step_fraction: half the step gives half the dt, twice the wake
+ * rows for the same 10 chords, and after the same flight time nearly the
+ * same wing (the time-step study of plant/README.md, in miniature).
+ */
+static void test_a_shorter_step_keeps_the_wake_and_the_answer(void **state)
+{
+    (void)state;
+    wing_config_t cfg, fine;
+    char err[1024];
+    assert_int_equal(wing_config_load(SF_SOURCE_DIR "/plant/configs/hale.ini", &cfg, err, sizeof err), 0);
+    fine = cfg;
+    fine.step_fraction = 0.5;
+    ae_t *a, *b;
+    assert_int_equal(ae_create(&cfg, 55.0, cfg.alpha_deg, &a, err, sizeof err), 0);
+    assert_int_equal(ae_create(&fine, 55.0, cfg.alpha_deg, &b, err, sizeof err), 0);
+    assert_double_near(b->dt, 0.5 * a->dt, 1e-15);
+    assert_int_equal(b->uvlm->wake_rows_max, 2 * a->uvlm->wake_rows_max);
+    for (int k = 0; k < 60; k++) {
+        assert_int_equal(ae_step(a, 0.0), 0);
+        assert_int_equal(ae_step(b, 0.0), 0);
+        assert_int_equal(ae_step(b, 0.0), 0);
+    }
+    assert_double_near(ae_time(b), ae_time(a), 1e-12);
+    double wa, ta, wb, tb;
+    ae_tip(a, &wa, &ta);
+    ae_tip(b, &wb, &tb);
+    print_message("step_fraction 1 / 0.5 after %.3f s: tip %.5f / %.5f m, CL %.5f / %.5f\n", ae_time(a), wa, wb,
+                  a->uvlm->cl, b->uvlm->cl);
+    assert_true(fabs(wb - wa) < 0.02 * fabs(wa));
+    assert_true(fabs(b->uvlm->cl - a->uvlm->cl) < 0.02 * fabs(a->uvlm->cl));
+    ae_destroy(a);
+    ae_destroy(b);
+}
+
+/*
  * The structure's integration alone (rho ~ 0: no loads to speak of): every
  * kept mode, kicked, keeps its energy to 1e-4 in amplitude per cycle of its
  * own, with 2, 3 and 4 modes, at the lowest and highest speeds of the
@@ -198,6 +233,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_impulsive_start_bends_the_wing_up),
         cmocka_unit_test(test_the_far_wake_keeps_the_loads),
+        cmocka_unit_test(test_a_shorter_step_keeps_the_wake_and_the_answer),
         cmocka_unit_test(test_every_kept_mode_keeps_its_energy),
         cmocka_unit_test(test_the_actuator_torque_reaches_the_modes),
         cmocka_unit_test(test_bad_configuration_is_reported),
