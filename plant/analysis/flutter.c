@@ -84,8 +84,10 @@ long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m
         for (size_t j = 0; j < m && j < ae->m; j++) {
             y[j * (size_t)steps + (size_t)k] = ae_q(ae)[j];
         }
-        if (hooks != NULL && hooks->progress != NULL) {
-            hooks->progress(speed, k + 1, steps, hooks->user);
+        if (hooks != NULL && hooks->progress != NULL && !hooks->progress(speed, k + 1, steps, hooks->user)) {
+            snprintf(err, err_size, "%.4g m/s: stopped at step %ld of %ld", speed, k + 1, steps);
+            ae_destroy(ae);
+            return FLUTTER_STOPPED;
         }
     }
     ae_destroy(ae);

@@ -48,19 +48,25 @@ typedef struct {
     bool closed;                   /* the bracket narrowed below tol */
 } flutter_result_t;
 
-/* What a caller may watch: after every run of a search, and every step of a run.  Either may be NULL. */
+/*
+ * What a caller may watch: after every run of a search, and every step of
+ * a run; progress returns false to stop the run there (an interrupt), which
+ * then fails with FLUTTER_STOPPED.  Either may be NULL.
+ */
 typedef struct {
     void (*report)(const flutter_sample_t *s, void *user);
-    void (*progress)(double speed, long step, long steps, void *user);
+    bool (*progress)(double speed, long step, long steps, void *user);
     void *user;
 } flutter_hooks_t;
+
+#define FLUTTER_STOPPED (-2L) /* flutter_record: the progress hook stopped the run */
 
 /*
  * The wing from rest at `speed`, every mode kicked by FLUTTER_KICK, `steps`
  * steps with V = 0: the first m modal coordinates into y, mode-major
  * (y[j steps + k]), the step into *dt.  0; -1 when the wing cannot be set
- * up, or the 1-based step where the state stopped being finite; the reason
- * in err either way.  The run of flutter_growth and of wingsim sweep.
+ * up, FLUTTER_STOPPED when the hook stopped it, or the 1-based step where
+ * the state stopped being finite; the reason in err each time.  The run of flutter_growth and of wingsim sweep.
  */
 long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m, double *y, double *dt,
                     const flutter_hooks_t *hooks, char *err, size_t err_size);

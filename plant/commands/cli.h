@@ -15,6 +15,7 @@ enum {
     CLI_EXIT_OK = 0,
     CLI_EXIT_USAGE = 2,      /* bad usage or configuration */
     CLI_EXIT_NUMERIC = 3,    /* numerical failure */
+    CLI_EXIT_INTERRUPTED = 130, /* SIGINT or SIGTERM: the step finished, what was computed written */
 };
 
 /* One command-line option: "--name" alone (a flag) or followed by its value. */
@@ -55,6 +56,10 @@ int cli_load_flight(const char *path, wing_config_t *cfg, int have_alpha, double
 
 /* The reference controller's configuration from [controller] at the plant's step dt. */
 refctl_cfg_t cli_controller_cfg(const wing_config_t *cfg, double dt);
+
+/* From now on SIGINT and SIGTERM only set a flag, which the long loops poll between steps. */
+void cli_catch_interrupts(void);
+bool cli_interrupted(void);
 
 /*
  * A progress bar on stderr when it is a terminal (nothing otherwise):

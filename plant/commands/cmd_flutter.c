@@ -8,7 +8,8 @@
  * been made.  Prints flutter_speed_m_s,flutter_frequency_hz (the zero
  * of the growth interpolated in the last bracket); each run and the wall
  * time on stderr (a progress bar through each run when stderr is a terminal), and says so when the bracket did not close.  Each run is N
- * steps (1300) of the coupled wing: tens of seconds.
+ * steps (1300) of the coupled wing: tens of seconds.  SIGINT or SIGTERM
+ * stops the run at the end of its step: exit 130, the finished runs printed.
  */
 #include <math.h>
 #include <stdio.h>
@@ -31,12 +32,17 @@ static void report(const flutter_sample_t *s, void *user)
     fprintf(stderr, "; %.1f s\n", s->wall_s);
 }
 
-static void progress(double speed, long step, long steps, void *user)
+static bool progress(double speed, long step, long steps, void *user)
 {
     (void)user;
     char label[32];
     snprintf(label, sizeof label, "%.4g m/s", speed);
     cli_progress("flutter", label, step, steps);
+    if (cli_interrupted()) {
+        cli_progress("flutter", label, steps, steps); /* erase the bar */
+        return false;
+    }
+    return true;
 }
 
 int cmd_flutter(int argc, char **argv)
@@ -69,8 +75,13 @@ int cmd_flutter(int argc, char **argv)
     clock_gettime(CLOCK_MONOTONIC, &t0);
     flutter_result_t res;
     char err[1024];
+    cli_catch_interrupts();
     if (flutter_search(&cfg, vmin, vmax, tol, steps, (int)runs, &(flutter_hooks_t){report, progress, &cfg}, &res, err,
                        sizeof err) != 0) {
+        if (cli_interrupted()) {
+            fprintf(stderr, "wingsim flutter: interrupted (%s); the finished runs are above\n", err);
+            return CLI_EXIT_INTERRUPTED;
+        }
         fprintf(stderr, "wingsim flutter: %s\n", err);
         return CLI_EXIT_NUMERIC;
     }

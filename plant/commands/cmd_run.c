@@ -36,7 +36,6 @@
  * the quantity named); 130 on SIGINT or SIGTERM (the step finishes first).
  */
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -55,21 +54,12 @@ static const char usage[] =
     "                   [--can IFACE [--lockstep|--realtime] [--cmd-timeout-ms N] [--deadline-us N] [--on-miss hold|zero]]\n";
 
 #define RUN_MAX_DISTURBANCES 16
-#define RUN_EXIT_INTERRUPTED 130
 
 typedef struct {
     long step;
     size_t mode;
     double amp;
 } disturbance_t;
-
-static volatile sig_atomic_t g_interrupted;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    g_interrupted = 1;
-}
 
 /* "STEP:MODE:AMP" with 1 <= MODE <= m; 0 or -1. */
 static int parse_disturbance(const char *text, size_t m, disturbance_t *d)
@@ -392,11 +382,7 @@ int cmd_run(int argc, char **argv)
     }
     crossings_t crossings = {.mean = crossing_block, .prev = crossing_block + ae->m,
                              .last_t = crossing_block + 2 * ae->m};
-    struct sigaction action;
-    memset(&action, 0, sizeof action);
-    action.sa_handler = on_signal;
-    (void)sigaction(SIGINT, &action, NULL);
-    (void)sigaction(SIGTERM, &action, NULL);
+    cli_catch_interrupts();
     write_header(history, ae->m);
     write_row(history, 0, ae, 0.0, 0.0);
     rc = CLI_EXIT_OK;
@@ -432,8 +418,8 @@ int cmd_run(int argc, char **argv)
             break;
         }
         cli_progress("run", "steps", k, steps);
-        if (g_interrupted) {
-            rc = RUN_EXIT_INTERRUPTED;
+        if (cli_interrupted()) {
+            rc = CLI_EXIT_INTERRUPTED;
             break;
         }
     }
@@ -452,7 +438,7 @@ int cmd_run(int argc, char **argv)
         vtk_series_close(&vtk);
     }
     fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s/history.csv\n", done, ae->dt, speed,
-            rc == RUN_EXIT_INTERRUPTED ? " (interrupted)" : "", out_dir);
+            rc == CLI_EXIT_INTERRUPTED ? " (interrupted)" : "", out_dir);
     if (can_iface != NULL) {
         report_can(&node, out_dir, (double)done * ae->dt);
         can_node_close(&node);

@@ -11,7 +11,9 @@
  * gnuplot, DIR/fft_modes23.png (the moduli of modes 2 and 3 across speeds,
  * as the paper's Fig. 3) and DIR/lco.png (the LCO amplitude and frequency
  * of mode 2 against speed).  Prints sweep.csv's rows as they are done.
- * Exit 3 (everything done so far written) when a run diverges.
+ * Exit 3 (everything done so far written) when a run diverges; 130 on
+ * SIGINT or SIGTERM (the run stops at the end of its step, the finished
+ * speeds written and drawn).
  */
 #include <math.h>
 #include <stdio.h>
@@ -27,12 +29,17 @@ static const char usage[] = "usage: wingsim sweep CONFIG --speeds V1,V2,... --ou
 
 #define SWEEP_MAX_SPEEDS 32
 
-static void progress(double speed, long step, long steps, void *user)
+static bool progress(double speed, long step, long steps, void *user)
 {
     (void)user;
     char label[32];
     snprintf(label, sizeof label, "%.4g m/s", speed);
     cli_progress("sweep", label, step, steps);
+    if (cli_interrupted()) {
+        cli_progress("sweep", label, steps, steps); /* erase the bar */
+        return false;
+    }
+    return true;
 }
 
 int cmd_sweep(int argc, char **argv)
@@ -85,11 +92,18 @@ int cmd_sweep(int argc, char **argv)
     fprintf(sweep, "\n");
     fprintf(fft, "\n");
     fputs("speed_m_s,lco_amplitude_y2,lco_frequency_hz\n", stdout);
+    cli_catch_interrupts();
+    int finished = 0;
     for (int s = 0; s < n_speeds; s++) {
         char err[1024];
         double dt = 0.0;
         const long failed = flutter_record(&cfg, speeds[s], steps, m, y, &dt, &(flutter_hooks_t){NULL, progress, NULL},
                                            err, sizeof err);
+        if (failed == FLUTTER_STOPPED) {
+            fprintf(stderr, "wingsim sweep: interrupted (%s); the finished speeds are written\n", err);
+            rc = CLI_EXIT_INTERRUPTED;
+            break;
+        }
         if (failed != 0) {
             fprintf(stderr, "wingsim sweep: %s\n", err);
             rc = (failed < 0) ? CLI_EXIT_USAGE : CLI_EXIT_NUMERIC;
@@ -126,11 +140,12 @@ int cmd_sweep(int argc, char **argv)
         printf("%.4g,%.6e,%.4f\n", speeds[s], amp2, f2);
         fflush(stdout);
         fprintf(stderr, "wingsim sweep: %.4g m/s done (mode 2: LCO %.4g at %.3f Hz)\n", speeds[s], amp2, f2);
+        finished++;
     }
     fclose(sweep);
     fclose(fft);
     sweep = fft = NULL;
-    if (m >= 2) {
+    if (m >= 2 && finished > 0) {
         char script[8192];
         snprintf(script, sizeof script,
                  "set terminal pngcairo size 1000,700\nset datafile separator ','\n"

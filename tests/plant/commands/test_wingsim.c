@@ -295,6 +295,29 @@ static void test_run_interrupted_keeps_its_history(void **state)
 }
 
 /* wingsim flutter as a user runs it, on a coarse Goland (two runs: the bracket is the tolerance). */
+/* flutter and sweep on SIGINT: the step finishes, exit 130, what was finished kept (sweep's rows, flutter's runs). */
+static void test_flutter_and_sweep_interrupted(void **state)
+{
+    (void)state;
+    char out[8192], cmd[2048];
+    snprintf(cmd, sizeof cmd,
+             "timeout --preserve-status -s INT 2 " WINGSIM " flutter %s/plant/configs/hale.ini --vmin 45 --vmax 62",
+             SF_SOURCE_DIR);
+    assert_int_equal(run(cmd, out, sizeof out), 130);
+    assert_non_null(strstr(out, "wingsim flutter: interrupted (45 m/s: stopped at step"));
+    assert_int_equal(system("rm -rf " OUT "/sweep_int"), 0);
+    snprintf(cmd, sizeof cmd,
+             "timeout --preserve-status -s INT 8 " WINGSIM " sweep " OUT "/goland_coarse.ini --steps 1200 --speeds "
+             "120,121,122,123,124,125,126,127,128,129,130,131,132,133,134,135,136,137,138,139,140,141,142,143,144,145,146,147,148,149,150,151"
+             " --out " OUT "/sweep_int");
+    assert_int_equal(run(cmd, out, sizeof out), 130);
+    assert_non_null(strstr(out, "wingsim sweep: interrupted"));
+    const int rows = csv_rows(OUT "/sweep_int/sweep.csv",
+                              "speed_m_s,amplitude1,frequency1_hz,amplitude2,frequency2_hz\n");
+    print_message("wingsim sweep: interrupted after %d of 32 speeds\n", rows);
+    assert_true(rows >= 1 && rows < 32); /* ~1.7 s a speed here, 8 s given */
+}
+
 static void test_flutter_on_a_coarse_lattice(void **state)
 {
     (void)state;
@@ -438,6 +461,7 @@ int main(void)
         cmocka_unit_test(test_run_interrupted_keeps_its_history),
         cmocka_unit_test(test_flutter_on_a_coarse_lattice),
         cmocka_unit_test(test_sweep_on_a_coarse_lattice),
+        cmocka_unit_test(test_flutter_and_sweep_interrupted),
         cmocka_unit_test(test_lift_rigid_and_flexible),
         cmocka_unit_test(test_steady_flexible),
         cmocka_unit_test(test_run_and_flutter_bad_input),
