@@ -306,16 +306,17 @@ static void test_flutter_and_sweep_interrupted(void **state)
     assert_int_equal(run(cmd, out, sizeof out), 130);
     assert_non_null(strstr(out, "wingsim flutter: interrupted (45 m/s: stopped at step"));
     assert_int_equal(system("rm -rf " OUT "/sweep_int"), 0);
+    /* the interrupt comes once the first speed is written (waited for at most 60 s), in the middle of the second */
     snprintf(cmd, sizeof cmd,
-             "timeout --preserve-status -s INT 8 " WINGSIM " sweep " OUT "/goland_coarse.ini --steps 1200 --speeds "
-             "120,121,122,123,124,125,126,127,128,129,130,131,132,133,134,135,136,137,138,139,140,141,142,143,144,145,146,147,148,149,150,151"
-             " --out " OUT "/sweep_int");
+             "(" WINGSIM " sweep " OUT "/goland_coarse.ini --steps 1200 --speeds 120,121,122,123,124,125,126,127,128,129,130,131,132,"
+             "133,134,135,136,137,138,139,140,141,142,143,144,145,146,147,148,149,150,151 --out " OUT "/sweep_int & p=$!; for i in $(seq 600); do [ \"$(cat " OUT "/sweep_int/sweep.csv 2>/dev/null | wc -l)\" -ge 2 ]"
+             " && break; sleep 0.1; done; sleep 0.3; kill -INT $p; wait $p)");
     assert_int_equal(run(cmd, out, sizeof out), 130);
     assert_non_null(strstr(out, "wingsim sweep: interrupted"));
     const int rows = csv_rows(OUT "/sweep_int/sweep.csv",
                               "speed_m_s,amplitude1,frequency1_hz,amplitude2,frequency2_hz\n");
     print_message("wingsim sweep: interrupted after %d of 32 speeds\n", rows);
-    assert_true(rows >= 1 && rows < 32); /* ~1.7 s a speed here, 8 s given */
+    assert_true(rows >= 1 && rows < 32);
 }
 
 static void test_flutter_on_a_coarse_lattice(void **state)
