@@ -285,6 +285,11 @@ void fw_app_note_link_losses(fw_app_t *self, uint32_t link_losses)
     self->perf.link_losses = link_losses;
 }
 
+void fw_app_after_frame(fw_app_t *self)
+{
+    fw_ctl_poll(&self->ctl);
+}
+
 void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx)
 {
     tx->count = 0u;

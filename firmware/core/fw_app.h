@@ -112,6 +112,17 @@ void fw_app_on_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, f
 /* Time-driven work (stale input, failsafe commands, telemetry); tx as above. */
 void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx);
 
+/*
+ * The controller's slow work a frame left (a new period's coefficient, the
+ * limiter's damping, ADAPTIVE's gain: fw_ctl_poll), for the port to run as
+ * soon as the frame's replies are out, so that the next control step finds
+ * it done however soon that step comes.  A step that finds it pending does
+ * it itself (the same output either way), at a cost past its budget:
+ * frames that arrived back to back, with no poll between, put 623
+ * instructions into the ELF's worst step in the loop.
+ */
+void fw_app_after_frame(fw_app_t *self);
+
 /* The cost of one control step (a WING_SENSE handled), in the port's cycles. */
 void fw_app_note_step(fw_app_t *self, uint32_t cycles);
 

@@ -52,6 +52,7 @@ int fw_main_run(fw_app_t *app, fw_app_tx_t *tx, fw_main_counts_t *counts)
                 fw_app_note_step(app, (spent > overhead) ? spent - overhead : 0u);
             }
             send_all(tx, counts);
+            fw_app_after_frame(app); /* the answer is out: the slow work now, not in the next step */
         } else if (status == FW_PORT_ERR) {
             fw_count_u32(&counts->recv_errors);
         } else {

@@ -4,7 +4,7 @@
  *             [--mu-c PER_S] [--k3 PER_RAD] [--wc-fixed RAD_S] [--scheme continuous|firmware]
  *             [--disturb STEP:MODE:AMP]... [--plot] [--vtk DIR [--vtk-every K]]
  *             [--can IFACE [--lockstep | --realtime] [--cmd-timeout-ms N] [--deadline-us N]
- *              [--on-miss hold|zero]]
+ *              [--on-miss hold|zero] [--hold-at STEP]...]
  *
  * The flexible wing in the time domain (aeroelastic.h), from rest and an
  * impulsive start, with the actuator (Eq. 10) driven by the built-in
@@ -26,7 +26,9 @@
  * step's sample goes out as WING_SENSE and the V of CTRL_CMD comes back,
  * in lockstep (the default) or paced by the wall clock (--realtime).  The
  * node's counters (missing, late, duplicate and bad commands, deadline
- * misses, round trips) end the run on stderr and in DIR/plant_can.txt.  --plot draws DIR/modes.png (modal
+ * misses, round trips) end the run on stderr and in DIR/plant_can.txt.
+ * --hold-at STEP (lockstep, repeatable): after STEP's command the plant
+ * waits for the operator's CTRL_MODE before the next step (can_node.h).  --plot draws DIR/modes.png (modal
  * amplitudes and V against step: Figs. 5a, 6a) and DIR/frequencies.png
  * (modes 2 and 3 and the controller's wc / pi: Fig. 5b) with gnuplot.
  * --vtk DIR writes the deformed lattice and its wake every K steps (10) as
@@ -51,9 +53,11 @@ static const char usage[] =
     "                   [--controller-on STEP] [--mu-c X] [--k3 X] [--k3-max X] [--wc-fixed X]\n"
     "                   [--scheme continuous|firmware]\n"
     "                   [--disturb STEP:MODE:AMP]... [--plot] [--vtk DIR [--vtk-every K]]\n"
-    "                   [--can IFACE [--lockstep|--realtime] [--cmd-timeout-ms N] [--deadline-us N] [--on-miss hold|zero]]\n";
+    "                   [--can IFACE [--lockstep|--realtime] [--cmd-timeout-ms N] [--deadline-us N] [--on-miss hold|zero]\n"
+    "                    [--hold-at STEP]...]\n";
 
 #define RUN_MAX_DISTURBANCES 16
+#define RUN_MAX_HOLDS 16
 
 typedef struct {
     long step;
@@ -171,11 +175,11 @@ static void report_can(const can_node_t *node, const char *dir, double simulated
     snprintf(text, sizeof text,
              "clock=%s\nsensed=%lu\nanswered=%lu\nmissing=%lu\nlate=%lu\nduplicates=%lu\nbad=%lu\n"
              "saturated=%lu\nfailsafe_steps=%lu\nsend_errors=%lu\ndeadline_misses=%lu\noverruns=%lu\nmax_late_us=%.0f\nwall_s=%.3f\n"
-             "realtime_factor=%.3f\nrtt_median_us=%.0f\nrtt_p99_us=%.0f\nrtt_max_us=%.0f\n",
+             "realtime_factor=%.3f\nrtt_median_us=%.0f\nrtt_p99_us=%.0f\nrtt_max_us=%.0f\nheld=%lu\nhold_timeouts=%lu\n",
              node->cfg.clock == CAN_NODE_REALTIME ? "realtime" : "lockstep", s->sensed, s->answered, s->missing,
              s->late, s->duplicates, s->bad, s->saturated, s->failsafe, s->send_errors, s->deadline_misses, s->overruns,
              1e6 * s->max_late_s, s->wall_s,
-             factor, rtt_median, rtt_p99, can_node_rtt_percentile(node, 100.0));
+             factor, rtt_median, rtt_p99, can_node_rtt_percentile(node, 100.0), s->held, s->hold_timeouts);
     FILE *f = cli_create_in(dir, "plant_can.txt");
     if (f != NULL) {
         fputs(text, f);
@@ -243,11 +247,22 @@ int cmd_run(int argc, char **argv)
         {"--deadline-us", CLI_LONG, &deadline_us, &have_deadline},
         {"--on-miss", CLI_STRING, &on_miss, NULL},
     };
-    /* --disturb repeats: taken out before the common parser sees the rest */
+    /* --disturb and --hold-at repeat: taken out before the common parser sees the rest */
     char *rest[256];
     int n_rest = 0;
+    long hold_at[RUN_MAX_HOLDS];
+    size_t n_hold = 0;
     for (int i = 0; i < argc; i++) {
-        if (strcmp(argv[i], "--disturb") == 0 && i + 1 < argc) {
+        if (strcmp(argv[i], "--hold-at") == 0 && i + 1 < argc) {
+            char *end;
+            const long at = strtol(argv[++i], &end, 10);
+            if (n_hold == RUN_MAX_HOLDS || *end != '\0' || at < 1) {
+                fprintf(stderr, "wingsim run: --hold-at '%s': want a step >= 1, at most %d of them\n", argv[i],
+                        RUN_MAX_HOLDS);
+                return CLI_EXIT_USAGE;
+            }
+            hold_at[n_hold++] = at;
+        } else if (strcmp(argv[i], "--disturb") == 0 && i + 1 < argc) {
             if (n_disturb == RUN_MAX_DISTURBANCES) {
                 fprintf(stderr, "wingsim run: at most %d --disturb\n", RUN_MAX_DISTURBANCES);
                 return CLI_EXIT_USAGE;
@@ -281,8 +296,9 @@ int cmd_run(int argc, char **argv)
         fprintf(stderr, "wingsim run: --scheme continuous|firmware\n%s", usage);
         return CLI_EXIT_USAGE;
     }
-    if (can_iface == NULL && (lockstep || realtime || have_deadline)) {
-        fprintf(stderr, "wingsim run: --lockstep, --realtime and --deadline-us need --can IFACE\n%s", usage);
+    if ((can_iface == NULL && (lockstep || realtime || have_deadline || n_hold > 0)) || (realtime && n_hold > 0)) {
+        fprintf(stderr, "wingsim run: --lockstep, --realtime and --deadline-us need --can IFACE; --hold-at is "
+                        "lockstep's\n%s", usage);
         return CLI_EXIT_USAGE;
     }
     wing_config_t cfg;
@@ -340,6 +356,7 @@ int cmd_run(int argc, char **argv)
             .dt_s = ae->dt, .timeout_ms = (int)cmd_timeout_ms,
             /* by default half the period for the controller, half for the plant's own step */
             .deadline_us = have_deadline ? (int)deadline_us : (int)fmax(100.0, 0.5e6 * ae->dt), .steps = steps,
+            .hold_steps = hold_at, .n_hold = n_hold,
         };
         if (can_node_open(&node, &node_cfg, err, sizeof err) != 0) {
             fprintf(stderr, "wingsim run: %s\n", err);

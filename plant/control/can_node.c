@@ -68,9 +68,9 @@ int can_node_open(can_node_t *node, const can_node_cfg_t *cfg, char *err, size_t
         return -1;
     }
     node->is_open = true;
-    const uint32_t ids[] = {SF_ID_CTRL_CMD};
+    const uint32_t ids[] = {SF_ID_CTRL_CMD, SF_ID_CTRL_MODE};
     /* every advance of the firmware's counter is taken (a restarted firmware starts anywhere); a repeat is a duplicate */
-    if (sf_sock_set_filter(&node->sock, ids, 1) != SF_SOCK_OK || sf_seq_init(&node->cmd_seq, 15u) != SF_OK) {
+    if (sf_sock_set_filter(&node->sock, ids, 2) != SF_SOCK_OK || sf_seq_init(&node->cmd_seq, 15u) != SF_OK) {
         snprintf(err, err_size, "cannot set the receive filter on %s", cfg->iface);
         can_node_close(node);
         return -1;
@@ -158,6 +158,39 @@ static int take_command(can_node_t *node, const sf_frame_t *frame, long step, in
     return 1;
 }
 
+static bool is_hold(const can_node_t *node, long step)
+{
+    for (size_t i = 0; i < node->cfg.n_hold; i++) {
+        if (node->cfg.hold_steps[i] == step) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/* A hold step: the operator's CTRL_MODE before the next step, within timeout_ms; commands meanwhile are late. */
+static void wait_for_operator(can_node_t *node)
+{
+    const int64_t give_up = mono_us() + (int64_t)node->cfg.timeout_ms * 1000;
+    /* bounded: every pass either takes a frame or ends at the deadline */
+    for (int64_t now = mono_us(); !node->mode_seen && now < give_up; now = mono_us()) {
+        sf_frame_t in;
+        const sf_sock_status_t st = sf_sock_recv(&node->sock, &in, (int)((give_up - now + 999) / 1000), NULL, NULL);
+        if (st == SF_SOCK_OK && in.id == (uint32_t)SF_ID_CTRL_MODE) {
+            node->mode_seen = true;
+        } else if (st == SF_SOCK_OK) {
+            node->stats.late++; /* a second command for a step already answered */
+        } else if (st != SF_SOCK_TIMEOUT) {
+            node->stats.bad++;
+        }
+    }
+    if (node->mode_seen) {
+        node->stats.held++;
+    } else {
+        node->stats.hold_timeouts++;
+    }
+}
+
 double can_node_exchange(can_node_t *node, long step, double t_s, double y2, double y2dot)
 {
     if (node->cfg.clock == CAN_NODE_REALTIME) {
@@ -182,6 +215,7 @@ double can_node_exchange(can_node_t *node, long step, double t_s, double y2, dou
     if (node->stats.sensed == 0) {
         node->first_us = sent_mono;
     }
+    node->mode_seen = false;
     send_or_count(node, &frame);
     node->stats.sensed++;
     if (node->cfg.clock == CAN_NODE_REALTIME && step > 1) {
@@ -199,11 +233,16 @@ double can_node_exchange(can_node_t *node, long step, double t_s, double y2, dou
         int32_t usec = 0;
         const int timeout_ms = (int)((give_up - now + 999) / 1000);
         const sf_sock_status_t st = sf_sock_recv(&node->sock, &in, timeout_ms, &sec, &usec);
-        if (st == SF_SOCK_OK) {
+        if (st == SF_SOCK_OK && in.id == (uint32_t)SF_ID_CTRL_MODE) {
+            node->mode_seen = true; /* the operator's, for a hold; the firmware judges its content */
+        } else if (st == SF_SOCK_OK) {
             answered = take_command(node, &in, step, sent_wall, sec * 1000000 + usec);
         } else if (st != SF_SOCK_TIMEOUT) {
             node->stats.bad++;
         }
+    }
+    if (node->cfg.clock == CAN_NODE_LOCKSTEP && is_hold(node, step)) {
+        wait_for_operator(node);
     }
     if (answered) {
         node->stats.answered++;

@@ -123,6 +123,29 @@ static void test_ctrl_mode_arms_and_the_command_carries_v(void **state)
     assert_true(peak <= FW_TEST_V_MAX_UV);
 }
 
+/* fw_app_after_frame leaves no slow work for the next step, and the steps answer as they would without it. */
+static void test_after_frame_leaves_the_next_step_nothing_to_do(void **state)
+{
+    (void)state;
+    rig_t with, without;
+    rig_init(&with);
+    rig_init(&without);
+    const sf_frame_t arm = mode_frame(&with, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver(&with, &arm);
+    const sf_frame_t arm2 = mode_frame(&without, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver(&without, &arm2);
+    int pending = 0;
+    for (int n = 0; n < 3000; n++) {
+        const sf_ctrl_cmd_t a = plant_step(&with), b = plant_step(&without);
+        assert_int_equal(a.v_uv, b.v_uv);
+        const fw_ctl_t *c = &with.app.ctl;
+        pending += c->retune || c->limit_due || c->adapt_due;
+        fw_app_after_frame(&with.app);
+        assert_false(c->retune || c->limit_due || c->adapt_due);
+    }
+    assert_true(pending > 10); /* new periods came, and each was done after its frame */
+}
+
 static void test_ctrl_mode_outside_the_bounds_is_rejected_and_counted(void **state)
 {
     (void)state;
@@ -584,6 +607,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_each_wing_sense_gets_one_ctrl_cmd),
         cmocka_unit_test(test_ctrl_mode_arms_and_the_command_carries_v),
+        cmocka_unit_test(test_after_frame_leaves_the_next_step_nothing_to_do),
         cmocka_unit_test(test_ctrl_mode_outside_the_bounds_is_rejected_and_counted),
         cmocka_unit_test(test_garbage_frames_are_counted_and_never_answered),
         cmocka_unit_test(test_stale_input_enters_failsafe_and_fades_to_zero),

@@ -18,7 +18,7 @@
 
 #define IFACE "vcan0"
 
-typedef enum { ANSWER, LATE_FIRST, CORRUPT_FIRST, TWICE, SILENT } script_t;
+typedef enum { ANSWER, LATE_FIRST, CORRUPT_FIRST, TWICE, SILENT, ANSWER_THEN_MODE } script_t;
 
 static void send_cmd(sf_sock_t *bus, int32_t step, double v, uint8_t alive, bool corrupt)
 {
@@ -68,6 +68,16 @@ static void fake_firmware(const script_t *script, const double *values, int n)
             send_cmd(&bus, sense.step, values[k], alive++, false);
             break;
         case SILENT: break;
+        case ANSWER_THEN_MODE: { /* the operator's CTRL_MODE after the step's command, as sfop sends it */
+            send_cmd(&bus, sense.step, values[k], alive++, false);
+            const sf_ctrl_mode_t mode = {.mode = SF_MODE_TRACKING, .wc_fixed_mrad_s = 0, .mu_c_milli_s = 1000,
+                                         .k3_centi_rad = 50};
+            sf_frame_t m;
+            if (sf_pack(SF_MSG_CTRL_MODE, &mode, 0, &m) != SF_OK || sf_sock_send(&bus, &m) != SF_SOCK_OK) {
+                _exit(5);
+            }
+            break;
+        }
         }
         k++;
     }
@@ -133,6 +143,39 @@ static void test_each_step_takes_its_own_command_and_counts_the_rest(void **stat
     assert_int_equal(s->duplicates, 1);
     assert_true(silent_wait >= 0.045 && silent_wait < 0.5); /* the 50 ms timeout, then on */
     assert_true(can_node_rtt_percentile(&node, 50.0) > 0.0);
+    can_node_close(&node);
+}
+
+/* Lockstep holds: step 2 waits for the operator's CTRL_MODE and gets it; step 4 has none and goes on after the wait. */
+static void test_a_hold_waits_for_the_operator(void **state)
+{
+    (void)state;
+    const script_t script[] = {ANSWER, ANSWER_THEN_MODE, ANSWER, ANSWER, ANSWER};
+    const double values[] = {0.1, 0.2, 0.3, 0.4, 0.5};
+    const pid_t pid = start_firmware(script, values, 5);
+    const long holds[] = {2, 4};
+    const can_node_cfg_t cfg = {.iface = IFACE, .clock = CAN_NODE_LOCKSTEP, .on_miss = CAN_NODE_MISS_HOLD,
+                                .dt_s = 0.004, .timeout_ms = 50, .deadline_us = 4000, .steps = 100,
+                                .hold_steps = holds, .n_hold = 2};
+    can_node_t node;
+    char err[256];
+    assert_int_equal(can_node_open(&node, &cfg, err, sizeof err), 0);
+    double waited[5];
+    for (int k = 0; k < 5; k++) {
+        const double t0 = seconds();
+        assert_double_near(can_node_exchange(&node, k + 1, 0.004 * (k + 1), 0.01, 0.1), values[k], 1e-9);
+        waited[k] = seconds() - t0;
+    }
+    int status = 0;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    print_message("can_node: hold with the operator %.1f ms, without %.1f ms\n", 1e3 * waited[1], 1e3 * waited[3]);
+    assert_int_equal(node.stats.held, 1);
+    assert_int_equal(node.stats.hold_timeouts, 1);
+    assert_int_equal(node.stats.answered, 5);
+    assert_int_equal(node.stats.bad + node.stats.late + node.stats.duplicates, 0);
+    assert_true(waited[1] < 0.045);                       /* the mode came: no timeout */
+    assert_true(waited[3] >= 0.045 && waited[3] < 0.5); /* none: the 50 ms, then on */
     can_node_close(&node);
 }
 
@@ -210,6 +253,7 @@ int main(void)
     signal(SIGPIPE, SIG_IGN);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_each_step_takes_its_own_command_and_counts_the_rest),
+        cmocka_unit_test(test_a_hold_waits_for_the_operator),
         cmocka_unit_test(test_a_missing_command_zeroes_v_when_asked),
         cmocka_unit_test(test_realtime_keeps_the_wall_clock_and_catches_up),
         cmocka_unit_test(test_realtime_far_behind_starts_again),
