@@ -201,8 +201,11 @@ def faults(h, ev, on, timeline, fields, bars, realtime):
         c = before[-1]
         for key in ("crc_errors", "seq_errors", "stale_events", "format_errors"):
             fields.append((f"fw_{key}", c[key]))
-        bars.append(("the firmware counted the corrupted, lost and stale frames (CTRL_FAULTS)",
-                     c["crc_errors"] > 0 and c["seq_errors"] > 0 and c["stale_events"] >= 1))
+        # only where the scenario corrupts frames and cuts the stream: 5 % loss alone leaves gaps the firmware
+        # accepts as lost frames (up to sense_max_delta), with nothing to count
+        if cut is not None and any(w[0] == "netem" and "corrupt" in w for _, w in ev):
+            bars.append(("the firmware counted the corrupted, lost and stale frames (CTRL_FAULTS)",
+                         c["crc_errors"] > 0 and c["seq_errors"] > 0 and c["stale_events"] >= 1))
 
 
 def spectra(root, out, on, n):
