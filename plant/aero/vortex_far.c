@@ -111,13 +111,15 @@ static double seg_length(const vortex_segs_t *s, size_t k)
     return sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-/* A grid of cubic cells over the short segments' midpoints and the targets, at most FAR_MAX_CELLS of them. */
+/* A grid of cubic cells over the short segments' midpoints and the targets, at most FAR_MAX_CELLS of them;
+ * seg_cell marks the segments longer than a cell (SIZE_MAX). */
 static void lay_grid(vortex_far_t *f, const vortex_segs_t *s, size_t np, const double *px, const double *py,
                      const double *pz)
 {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t k = 0; k < s->n; k++) {
-        if (seg_length(s, k) <= f->cell) {
+        f->seg_cell[k] = (seg_length(s, k) > f->cell) ? SIZE_MAX : 0u; /* the long ones: always direct */
+        if (f->seg_cell[k] != SIZE_MAX) {
             const double m[3] = {0.5 * (s->ax[k] + s->bx[k]), 0.5 * (s->ay[k] + s->by[k]),
                                  0.5 * (s->az[k] + s->bz[k])};
             for (int c = 0; c < 3; c++) {
@@ -215,6 +217,26 @@ static void cell_moments(const vortex_segs_t *s, size_t first, size_t last, doub
     }
 }
 
+/*
+ * count[c + 1] holds the items of cell c: turn it into each cell's first
+ * index (count[c]) and list the cells that hold any by their first index
+ * in start (start[n] = the total).  The number of those cells, n.
+ */
+static size_t cell_ranges(size_t *count, size_t cells, size_t *start)
+{
+    for (size_t c = 0; c < cells; c++) {
+        count[c + 1] += count[c];
+    }
+    size_t n = 0;
+    for (size_t c = 0; c < cells; c++) {
+        if (count[c + 1] > count[c]) {
+            start[n++] = count[c];
+        }
+    }
+    start[n] = count[cells];
+    return n;
+}
+
 /* Bin the short segments by cell (counting sort into f->sorted) and form each cell's expansion. */
 static void bin_segments(vortex_far_t *f, const vortex_segs_t *s)
 {
@@ -222,8 +244,7 @@ static void bin_segments(vortex_far_t *f, const vortex_segs_t *s)
     memset(f->count, 0, (cells + 1) * sizeof *f->count);
     f->direct.n = 0;
     for (size_t k = 0; k < s->n; k++) {
-        if (seg_length(s, k) > f->cell) {
-            f->seg_cell[k] = SIZE_MAX;
+        if (f->seg_cell[k] == SIZE_MAX) {
             const double a[3] = {s->ax[k], s->ay[k], s->az[k]}, b[3] = {s->bx[k], s->by[k], s->bz[k]};
             vortex_segs_add(&f->direct, a, b, s->gamma[k]);
         } else {
@@ -232,16 +253,7 @@ static void bin_segments(vortex_far_t *f, const vortex_segs_t *s)
             f->count[f->seg_cell[k] + 1]++;
         }
     }
-    for (size_t c = 0; c < cells; c++) {
-        f->count[c + 1] += f->count[c];
-    }
-    f->src_cells = 0;
-    for (size_t c = 0; c < cells; c++) {
-        if (f->count[c + 1] > f->count[c]) {
-            f->src_start[f->src_cells++] = f->count[c];
-        }
-    }
-    f->src_start[f->src_cells] = f->count[cells];
+    f->src_cells = cell_ranges(f->count, cells, f->src_start);
     f->sorted.n = f->count[cells];
     for (size_t k = 0; k < s->n; k++) {
         if (f->seg_cell[k] != SIZE_MAX) {
@@ -269,16 +281,7 @@ static void bin_targets(vortex_far_t *f, size_t np, const double *px, const doub
         f->pt_cell[i] = cell_of(&f->grid, px[i], py[i], pz[i]);
         f->count[f->pt_cell[i] + 1]++;
     }
-    for (size_t c = 0; c < cells; c++) {
-        f->count[c + 1] += f->count[c];
-    }
-    f->tgt_cells = 0;
-    for (size_t c = 0; c < cells; c++) {
-        if (f->count[c + 1] > f->count[c]) {
-            f->tgt_start[f->tgt_cells++] = f->count[c];
-        }
-    }
-    f->tgt_start[f->tgt_cells] = f->count[cells];
+    f->tgt_cells = cell_ranges(f->count, cells, f->tgt_start);
     for (size_t i = 0; i < np; i++) {
         const size_t at = f->count[f->pt_cell[i]]++;
         f->pt_order[at] = i;
