@@ -173,3 +173,15 @@ bool cli_interrupted(void)
 {
     return g_interrupted != 0;
 }
+
+bool cli_speed_progress(const char *command, double speed, long step, long steps)
+{
+    char label[32];
+    snprintf(label, sizeof label, "%.4g m/s", speed);
+    cli_progress(command, label, step, steps);
+    if (cli_interrupted()) {
+        cli_progress(command, label, steps, steps); /* erase the bar */
+        return false;
+    }
+    return true;
+}

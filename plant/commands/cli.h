@@ -68,6 +68,13 @@ bool cli_interrupted(void);
  */
 void cli_progress(const char *command, const char *label, long done, long total);
 
+/*
+ * The progress of one run at `speed` (flutter_hooks_t's progress, for
+ * flutter and sweep): the bar labelled with the speed, and false once an
+ * interrupt came (the bar erased), which stops the run.
+ */
+bool cli_speed_progress(const char *command, double speed, long step, long steps);
+
 /* Pipe a gnuplot script; 0 when gnuplot ran and succeeded. */
 int cli_gnuplot(const char *script);
 

@@ -35,14 +35,7 @@ static void report(const flutter_sample_t *s, void *user)
 static bool progress(double speed, long step, long steps, void *user)
 {
     (void)user;
-    char label[32];
-    snprintf(label, sizeof label, "%.4g m/s", speed);
-    cli_progress("flutter", label, step, steps);
-    if (cli_interrupted()) {
-        cli_progress("flutter", label, steps, steps); /* erase the bar */
-        return false;
-    }
-    return true;
+    return cli_speed_progress("flutter", speed, step, steps);
 }
 
 int cmd_flutter(int argc, char **argv)

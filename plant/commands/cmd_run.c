@@ -365,11 +365,16 @@ int cmd_run(int argc, char **argv)
         }
     }
     vtk_series_t vtk = {0};
-    const int have_out = cli_make_dir(out_dir) == 0;
+    double *crossing_block = calloc(3 * ae->m, sizeof *crossing_block);
+    const int have_out = crossing_block != NULL && cli_make_dir(out_dir) == 0;
     const int have_vtk = have_out && vtk_dir != NULL && vtk_series_open(&vtk, vtk_dir) == 0;
     FILE *history = (have_out && (vtk_dir == NULL || have_vtk)) ? cli_create_in(out_dir, "history.csv") : NULL;
     FILE *freqs = (history != NULL) ? cli_create_in(out_dir, "frequencies.csv") : NULL;
-    if (history == NULL || freqs == NULL) {
+    if (freqs == NULL) { /* the reason is on stderr already, but for memory */
+        if (crossing_block == NULL) {
+            fprintf(stderr, "wingsim run: out of memory\n");
+        }
+        free(crossing_block);
         if (history != NULL) {
             fclose(history);
         }
@@ -383,20 +388,6 @@ int cmd_run(int argc, char **argv)
         return CLI_EXIT_USAGE;
     }
     fprintf(freqs, "t_s,mode,frequency_hz\n");
-    double *crossing_block = calloc(3 * ae->m, sizeof *crossing_block);
-    if (crossing_block == NULL) {
-        fprintf(stderr, "wingsim run: out of memory\n");
-        fclose(history);
-        fclose(freqs);
-        if (have_vtk) {
-            vtk_series_close(&vtk);
-        }
-        if (can_iface != NULL) {
-            can_node_close(&node);
-        }
-        ae_destroy(ae);
-        return CLI_EXIT_USAGE;
-    }
     crossings_t crossings = {.mean = crossing_block, .prev = crossing_block + ae->m,
                              .last_t = crossing_block + 2 * ae->m};
     cli_catch_interrupts();

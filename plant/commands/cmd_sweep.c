@@ -32,14 +32,7 @@ static const char usage[] = "usage: wingsim sweep CONFIG --speeds V1,V2,... --ou
 static bool progress(double speed, long step, long steps, void *user)
 {
     (void)user;
-    char label[32];
-    snprintf(label, sizeof label, "%.4g m/s", speed);
-    cli_progress("sweep", label, step, steps);
-    if (cli_interrupted()) {
-        cli_progress("sweep", label, steps, steps); /* erase the bar */
-        return false;
-    }
-    return true;
+    return cli_speed_progress("sweep", speed, step, steps);
 }
 
 int cmd_sweep(int argc, char **argv)
