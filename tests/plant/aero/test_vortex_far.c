@@ -99,11 +99,12 @@ static void test_closed_loops_error_falls_as_distance_squared(void **state)
     vortex_segs_free(&s);
 }
 
-/* A sheet of rings 10 x 20 on a side with targets among and beyond it: near cells are summed directly. */
+/* A sheet of rings 10 x 20 on a side (s allocated here) with targets among and beyond it: near cells are summed
+ * directly. */
 static void sheet(vortex_segs_t *s, double *px, double *py, double *pz, size_t *np)
 {
     unsigned st = 3u;
-    s->n = 0;
+    assert_int_equal(vortex_segs_init(s, 800), 0);
     *np = 0;
     for (size_t i = 0; i < 10; i++) {
         for (size_t j = 0; j < 20; j++) {
@@ -126,7 +127,6 @@ static void test_the_sheet_near_and_far_against_the_direct_sum(void **state)
     vortex_segs_t s;
     double px[200], py[200], pz[200];
     size_t np;
-    assert_int_equal(vortex_segs_init(&s, 800), 0);
     sheet(&s, px, py, pz, &np);
     const double core2 = 1e-4;
     double ue[200] = {0}, ve[200] = {0}, we[200] = {0};
@@ -167,7 +167,6 @@ static void test_the_answer_does_not_depend_on_the_threads(void **state)
     vortex_segs_t s;
     double px[200], py[200], pz[200];
     size_t np;
-    assert_int_equal(vortex_segs_init(&s, 800), 0);
     sheet(&s, px, py, pz, &np);
     double u1[200] = {0}, v1[200] = {0}, w1[200] = {0}, u2[200] = {0}, v2[200] = {0}, w2[200] = {0};
     vortex_far_t *f = vortex_far_create(800, 200, 0.9, 0.3);
@@ -189,7 +188,6 @@ static void test_sizes_past_the_room_are_refused(void **state)
     vortex_segs_t s;
     double px[200], py[200], pz[200];
     size_t np;
-    assert_int_equal(vortex_segs_init(&s, 800), 0);
     sheet(&s, px, py, pz, &np);
     double u[200] = {0}, v[200] = {0}, w[200] = {0};
     vortex_far_t *few_segs = vortex_far_create(799, 200, 0.9, 0.3), *few_points = vortex_far_create(800, 199, 0.9, 0.3);

@@ -38,6 +38,20 @@ static int csv_rows(const char *path, const char *header)
     return rows;
 }
 
+/* Count the lines of FILE that hold `what`. */
+static int lines_with(const char *path, const char *what)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[512];
+    int n = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        n += strstr(line, what) != NULL;
+    }
+    fclose(f);
+    return n;
+}
+
 static void test_modes_prints_csv(void **state)
 {
     (void)state;
@@ -94,17 +108,9 @@ static void test_steady_rigid_with_history_and_vtk(void **state)
     const int rows = csv_rows(OUT "/history.csv", "step,t_s,chords,CL,CDi\n");
     assert_true(rows > 50);
     char line[256];
-    FILE *f;
     /* frames every 25 steps plus the final one, each listed twice (wing, wake) in the series */
-    f = fopen(OUT "/vtk/lattice.pvd", "r");
-    assert_non_null(f);
-    int datasets = 0;
-    while (fgets(line, sizeof line, f) != NULL) {
-        datasets += strstr(line, "<DataSet") != NULL;
-    }
-    fclose(f);
-    assert_int_equal(datasets, 2 * (rows / 25 + (rows % 25 != 0)));
-    f = fopen(OUT "/vtk/wing_000000.vtp", "r");
+    assert_int_equal(lines_with(OUT "/vtk/lattice.pvd", "<DataSet"), 2 * (rows / 25 + (rows % 25 != 0)));
+    FILE *f = fopen(OUT "/vtk/wing_000000.vtp", "r");
     assert_non_null(f);
     assert_non_null(fgets(line, sizeof line, f));
     assert_non_null(fgets(line, sizeof line, f));
@@ -146,20 +152,6 @@ static void test_run_writes_its_history(void **state)
     assert_int_equal(
         csv_rows(OUT "/run/history.csv", "step,t_s,y1,y2,y3,V,torque,CL,tip_deflection_m,tip_twist_deg,wc_rad_s\n"), 21);
     assert_non_null(strstr(out, "step,t_s,y1,y2,y3\n20,"));
-}
-
-/* Count the lines of FILE that hold `what`. */
-static int lines_with(const char *path, const char *what)
-{
-    FILE *f = fopen(path, "r");
-    assert_non_null(f);
-    char line[512];
-    int n = 0;
-    while (fgets(line, sizeof line, f) != NULL) {
-        n += strstr(line, what) != NULL;
-    }
-    fclose(f);
-    return n;
 }
 
 /* run --vtk: a frame every K steps and the last one, each a wing and a wake file in the series, and the wake's PNG. */
