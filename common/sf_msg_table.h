@@ -84,16 +84,19 @@
  * CTRL_ADAPT: ADAPTIVE's schedule (firmware/README.md): every half hold,
  *     K3 = sign(K3) min(K3_max, max(|K3| A_ref / A, (1 - K3_release) |K3 now|)),
  * A the peak of the mode-2 signal about its mean over the half hold, A_ref
- * the largest A since ADAPTIVE was entered; and while V's amplitude
- * sqrt(V^2 + (Vdot / wc)^2) exceeds V_limit the law's damping is mu_c +
- * mu_limit.  K3_max is a magnitude: the sign is CTRL_MODE's K3.
+ * the largest A since ADAPTIVE was entered; and the law's damping is mu_c +
+ * amp_damping |K3| (A_V / V_max)^2, A_V = sqrt(V^2 + (Vdot / wc)^2) V's
+ * amplitude, plus mu_limit while A_V exceeds V_limit.  K3_max is a
+ * magnitude: the sign is CTRL_MODE's K3.  The hold travels in 10 ms.
  */
 #define SF_SIGNALS_CTRL_ADAPT(S, T)                                                                \
-    S(T, k3_max_centi_rad, K3_max, 12, 16, 0, 1, -2, "1/rad", 0, 32767, "Largest |K3| the schedule reaches") \
-    S(T, env_hold_ms, envelope_hold, 28, 16, 0, 1, -3, "s", 10, 60000, "The envelope's peak-hold window") \
-    S(T, k3_release_pct, K3_release, 44, 7, 0, 1, -2, "", 0, 99, "Most K3 may fall in one half hold") \
-    S(T, v_limit_pct, V_limit, 51, 7, 0, 1, -2, "", 1, 100, "V amplitude past which the limiter damps, of V_max") \
-    S(T, mu_limit_s, mu_limit, 58, 6, 0, 1, 0, "1/s", 0, 63, "The amplitude limiter's added damping")
+    S(T, k3_max_centi_rad, K3_max, 12, 15, 0, 1, -2, "1/rad", 0, 32767, "Largest |K3| the schedule reaches") \
+    S(T, env_hold_ms, envelope_hold, 27, 10, 0, 10, -3, "s", 10, 10230, "The envelope's peak-hold window") \
+    S(T, k3_release_pct, K3_release, 37, 7, 0, 1, -2, "", 0, 99, "Most K3 may fall in one half hold") \
+    S(T, v_limit_pct, V_limit, 44, 7, 0, 1, -2, "", 1, 100, "V amplitude past which the limiter damps, of V_max") \
+    S(T, mu_limit_s, mu_limit, 51, 6, 0, 1, 0, "1/s", 0, 63, "The amplitude limiter's added damping") \
+    S(T, amp_damping_deci_rad_s, amp_damping, 57, 7, 0, 1, -1, "rad/s", 0, 127,                       \
+      "Damping per |K3| at V's amplitude V_max")
 
 #define SF_SIGNALS_WING_SENSE(S, T)                                                                \
     S(T, step, step, 12, 12, 0, 1, 0, "", 0, 4095, "Plant step counter, modulo 4096")                    \

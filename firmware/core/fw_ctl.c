@@ -21,6 +21,7 @@
 #define FW_CTL_RELEASE_MAX_PCT 99u
 #define FW_CTL_LIMIT_MAX_PCT 100u
 #define FW_CTL_MU_LIMIT_MAX 63u
+#define FW_CTL_AMP_DAMPING_MAX 127u
 /* the limiter ramps in over threshold / 2^3 (V's amplitude from V_limit to 1.06 V_limit) */
 #define FW_CTL_LIMIT_RAMP_SHIFT 3u
 static const fw_scale_t fw_ctl_unity = {.mult = INT32_C(1) << 30, .shift = 30u};
@@ -57,7 +58,9 @@ static bool adapt_inside(const fw_ctl_adapt_t *lo, const fw_ctl_adapt_t *hi, con
            a->env_hold_ms >= lo->env_hold_ms && a->env_hold_ms <= hi->env_hold_ms &&
            a->k3_release_pct >= lo->k3_release_pct && a->k3_release_pct <= hi->k3_release_pct &&
            a->v_limit_pct >= lo->v_limit_pct && a->v_limit_pct <= hi->v_limit_pct &&
-           a->mu_limit_s >= lo->mu_limit_s && a->mu_limit_s <= hi->mu_limit_s;
+           a->mu_limit_s >= lo->mu_limit_s && a->mu_limit_s <= hi->mu_limit_s &&
+           a->amp_damping_deci_rad_s >= lo->amp_damping_deci_rad_s &&
+           a->amp_damping_deci_rad_s <= hi->amp_damping_deci_rad_s;
 }
 
 /* The limiter's threshold on V^2 + u^2: L = (pct 2^28 / 100)^2, Q56 of V_max^2. */
@@ -74,7 +77,7 @@ static int64_t limit_of(const fw_ctl_adapt_t *a)
  */
 static void shape_limiter(fw_ctl_t *self)
 {
-    const fw_q31_t mu_limit_t = fw_scale_apply(self->q31_per_milli, (int32_t)self->adapt.mu_limit_s * 1000);
+    const fw_q31_t mu_limit_t = fw_scale_apply_call(self->q31_per_milli, (int32_t)self->adapt.mu_limit_s * 1000);
     if (!fw_scale_make((uint64_t)mu_limit_t << (26u + FW_CTL_LIMIT_RAMP_SHIFT), (uint64_t)limit_of(&self->adapt), false,
                        &self->limit_slope)) {
         self->limit_slope = (fw_scale_t){.mult = 0, .shift = 0u}; /* unreachable (above): no added damping */
@@ -85,26 +88,37 @@ static void shape_limiter(fw_ctl_t *self)
 static void arm_limiter(fw_ctl_t *self)
 {
     self->limit_q56 = (self->mode == FW_CTL_ADAPTIVE) ? limit_of(&self->adapt) : INT64_MAX;
-    self->limit_g_q31 = 0;
-    self->limit_due = self->limit_q56 != INT64_MAX;
+    self->amp_g_q31 = 0;
+    self->amp_due = self->limit_q56 != INT64_MAX;
 }
 
 /*
- * The limiter's damping (Q31 of g) for the oscillator's state now: V^2 + u^2 in Q56 (|V| <= 1, |u| < 8:
- * below 2^63) past the threshold adds mu_limit dt, ramped in over an eighth of it (continuous, as the
- * reference's).  The poll's work between samples (fw_ctl_poll); ~40 instructions.
+ * ADAPTIVE's amplitude damping (Q31 of g) for the oscillator's state now, from V^2 + u^2 in Q56 (|V| <= 1,
+ * |u| < 8: below 2^63): amp_damping |K3| dt (V^2 + u^2), and past the limiter's threshold mu_limit dt
+ * ramped in over an eighth of it (continuous, as the reference's).  The quadratic term is K3's own factor
+ * applied to amp_damping 10^6 (V^2 + u^2), the "y2dot" that would give that damping: no factor of its own
+ * to keep (RAM), one integer product for the rest.  The poll's work between samples (fw_ctl_poll);
+ * ~60 instructions.
  */
-static fw_q31_t limiter_damping(fw_ctl_t *self)
+static fw_q31_t amplitude_damping(fw_ctl_t *self)
 {
-    self->limit_due = false;
+    self->amp_due = false;
     const int32_t v_q28 = self->osc.v_q31 >> 3, u_q28 = self->osc.u_q28; /* 32 x 32 -> 64: SMULL, SMLAL */
-    const int64_t excess_q56 = (int64_t)v_q28 * v_q28 + (int64_t)u_q28 * u_q28 - self->limit_q56;
+    const int64_t amp2_q56 = (int64_t)v_q28 * v_q28 + (int64_t)u_q28 * u_q28;
+    const int64_t amp2_wide_q25 = amp2_q56 >> 31;
+    const int32_t amp2_q25 = (amp2_wide_q25 > INT32_MAX) ? INT32_MAX : (int32_t)amp2_wide_q25; /* u near 8 */
+    /* amp_damping [0.1 rad/s] 10^5 (V^2 + u^2) in urad/s: < 2^31 1.27e7 / 2^25 < 2^30 (SMULL) */
+    const int32_t as_rate =
+        (int32_t)(((int64_t)amp2_q25 * (int32_t)(self->adapt.amp_damping_deci_rad_s * 100000u)) >> 25);
+    const fw_q31_t by_k3 = fw_scale_apply(self->k3_use_t, as_rate);
+    const fw_q31_t quadratic = (by_k3 < 0) ? (fw_q31_t)(-(int64_t)by_k3) : by_k3; /* |K3|: >= -(2^31 - 1) */
+    const int64_t excess_q56 = amp2_q56 - self->limit_q56;
     if (excess_q56 <= 0) {
-        return 0;
+        return quadratic;
     }
     const int64_t ramp_q56 = self->limit_q56 >> FW_CTL_LIMIT_RAMP_SHIFT;
     const int64_t ramped = (excess_q56 < ramp_q56) ? excess_q56 : ramp_q56;
-    return fw_scale_apply(self->limit_slope, (int32_t)(ramped >> 26));
+    return fw_q31_add(quadratic, fw_scale_apply_call(self->limit_slope, (int32_t)(ramped >> 26)));
 }
 
 /* Samples a bucket, half the hold: round(hold / (2 dt)), 1..65535. */
@@ -143,9 +157,9 @@ static void apply_gains(fw_ctl_t *self, const fw_ctl_gains_t *g, fw_scale_t k3_t
     self->gains = *g;
     self->k3_t = k3_t;
     unschedule(self);
-    self->mu_t_q31 = fw_scale_apply(self->q31_per_milli, (int32_t)g->mu_c_milli_s);
+    self->mu_t_q31 = fw_scale_apply_call(self->q31_per_milli, (int32_t)g->mu_c_milli_s);
     self->theta_fixed_q31 =
-        fw_osc_theta_q31(fw_scale_apply(self->q31_per_milli, (int32_t)g->wc_fixed_mrad_s), self->mu_t_q31);
+        fw_osc_theta_q31(fw_scale_apply_call(self->q31_per_milli, (int32_t)g->wc_fixed_mrad_s), self->mu_t_q31);
     self->theta_track_q31 = fw_osc_theta_q31(fw_zc_theta_q31(&self->zc), self->mu_t_q31);
 }
 
@@ -163,6 +177,7 @@ static bool bounds_valid(const fw_ctl_cfg_t *cfg)
            cfg->adapt_max.k3_max_centi_rad <= (uint32_t)FW_CTL_K3_MAX &&
            cfg->adapt_max.k3_release_pct <= FW_CTL_RELEASE_MAX_PCT && cfg->adapt_min.v_limit_pct >= 1u &&
            cfg->adapt_max.v_limit_pct <= FW_CTL_LIMIT_MAX_PCT && cfg->adapt_max.mu_limit_s <= FW_CTL_MU_LIMIT_MAX &&
+           cfg->adapt_max.amp_damping_deci_rad_s <= FW_CTL_AMP_DAMPING_MAX &&
            adapt_inside(&cfg->adapt_min, &cfg->adapt_max, &cfg->adapt_default);
 }
 
@@ -204,7 +219,7 @@ fw_ctl_status_t fw_ctl_init(fw_ctl_t *self, const fw_ctl_cfg_t *cfg)
     self->dt_us = cfg->tracker.dt_us;
     self->v_max_uv = cfg->v_max_uv;
     self->v0_q31 = fw_q31_sat((int64_t)cfg->v0_uv * (INT64_C(1) << 31) / cfg->v_max_uv);
-    const int32_t slew_q31 = fw_scale_apply(slew, (int32_t)cfg->wc_rate_mrad_s2);
+    const int32_t slew_q31 = fw_scale_apply_call(slew, (int32_t)cfg->wc_rate_mrad_s2);
     /* at least 1 LSB a sample; at most 2^27 (a 6 % jump of theta's range: no limit at all) so d slews fit */
     self->slew_q31 = (slew_q31 < 1) ? 1 : (slew_q31 > FW_CTL_SLEW_MAX) ? FW_CTL_SLEW_MAX : slew_q31;
     self->fade_us = cfg->fade_us;
@@ -316,8 +331,8 @@ void fw_ctl_poll(fw_ctl_t *self)
     if (self->retune) {
         retune(self);
     }
-    if (self->limit_due) {
-        self->limit_g_q31 = limiter_damping(self);
+    if (self->amp_due) {
+        self->amp_g_q31 = amplitude_damping(self);
     }
     if (self->adapt_due) {
         adapt(self);
@@ -424,11 +439,11 @@ int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint3
     change = (change > max_change) ? max_change : (change < -max_change) ? -max_change : change;
     self->theta_q31 += change;
 
-    if (self->limit_due) {
-        self->limit_g_q31 = limiter_damping(self); /* no poll since the last sample: the step does it */
+    if (self->amp_due) {
+        self->amp_g_q31 = amplitude_damping(self); /* no poll since the last sample: the step does it */
     }
     const fw_q31_t g_q31 =
-        fw_q31_sub(fw_q31_sub(fw_scale_apply(self->k3_use_t, y2dot_urad_s), self->mu_t_q31), self->limit_g_q31);
+        fw_q31_sub(fw_q31_sub(fw_scale_apply(self->k3_use_t, y2dot_urad_s), self->mu_t_q31), self->amp_g_q31);
     if (d == 1u) {
         self->v_q31 = fw_osc_step(&self->osc, self->theta_q31, g_q31);
     } else {
@@ -439,7 +454,7 @@ int32_t fw_ctl_step(fw_ctl_t *self, int32_t y2_urad, int32_t y2dot_urad_s, uint3
         }
         self->v_q31 = fw_osc_step(&self->osc, times_d(self->theta_q31, d_osc), times_d(g_q31, d_osc));
     }
-    self->limit_due = self->limit_q56 != INT64_MAX; /* the limiter's damping for the new state: the poll's */
+    self->amp_due = self->limit_q56 != INT64_MAX; /* the amplitude damping for the new state: the poll's */
     self->clamped = self->osc.clamped;
     if (self->clamped) {
         fw_count_u32(&self->clamp_steps);
@@ -463,19 +478,19 @@ int32_t fw_ctl_v_uv(const fw_ctl_t *self)
 
 uint32_t fw_ctl_wc_mrad_s(const fw_ctl_t *self)
 {
-    return active(self->mode) ? (uint32_t)fw_scale_apply(self->wc_mrad_s_per_q31, fw_osc_wt_q31(self->theta_q31, self->mu_t_q31))
+    return active(self->mode) ? (uint32_t)fw_scale_apply_call(self->wc_mrad_s_per_q31, fw_osc_wt_q31(self->theta_q31, self->mu_t_q31))
                               : 0u;
 }
 
 uint32_t fw_ctl_f_flutter_mhz(const fw_ctl_t *self)
 {
-    return (uint32_t)fw_scale_apply(self->f_mhz_per_q31, fw_zc_theta_q31(&self->zc));
+    return (uint32_t)fw_scale_apply_call(self->f_mhz_per_q31, fw_zc_theta_q31(&self->zc));
 }
 
 int32_t fw_ctl_k3_centi_rad(const fw_ctl_t *self)
 {
     /* K3 r: r is 1 outside ADAPTIVE, and K3_max / |K3| at the ceiling (to 31 bits: exact in 0.01 1/rad) */
-    return fw_scale_apply(self->ratio_t, self->gains.k3_centi_rad);
+    return fw_scale_apply_call(self->ratio_t, self->gains.k3_centi_rad);
 }
 
 int32_t fw_ctl_envelope_urad(const fw_ctl_t *self)

@@ -35,12 +35,14 @@
  *                 K3 = sign(K3) min(K3_max, |K3| r),
  *             A_ref the largest envelope since ADAPTIVE was entered (at
  *             entry, the limit cycle's): K3 rises as fast as the flutter
- *             falls, and falls slowly when a gust raises it.  And past
- *             V_limit, V's amplitude sqrt(V^2 + u^2) (u = Vdot / wc) adds
- *             mu_limit to the damping, ramped in over an eighth of
- *             V_limit^2: V stays a sinusoid below its clamp instead of
- *             being pinned to it.  firmware/README.md derives it from
- *             the slow flow.  The step only marks a completed bucket;
+ *             falls, and falls slowly when a gust raises it.  V's amplitude
+ *             A_V = sqrt(V^2 + u^2) (u = Vdot / wc) adds amp_damping |K3|
+ *             (A_V / V_max)^2 to the damping: V's energy, once it has
+ *             taken the flutter's, is dissipated instead of handed back
+ *             (the slow flow's focus made to contract).  And past V_limit
+ *             A_V adds mu_limit, ramped in over an eighth of V_limit^2: V
+ *             stays a sinusoid below its clamp instead of being pinned to
+ *             it.  firmware/README.md derives both from the slow flow.  The step only marks a completed bucket;
  *             fw_ctl_poll, called from the poll, forms the new factor (the
  *             ratio A_ref / A is a division) and the step after it uses it:
  *             with the poll every millisecond and samples 3.7 ms apart, the
@@ -129,6 +131,7 @@ typedef struct {
     uint8_t k3_release_pct;    /* the most |K3| may fall in one bucket, percent, 0..99 */
     uint8_t v_limit_pct;       /* V's amplitude past which the limiter damps, percent of V_max, 1..100 */
     uint8_t mu_limit_s;        /* the limiter's added damping, 1/s, 0..63 */
+    uint8_t amp_damping_deci_rad_s; /* damping per |K3| at V's amplitude V_max, 0.1 rad/s, 0..127 */
 } fw_ctl_adapt_t;
 
 typedef struct {
@@ -169,8 +172,9 @@ typedef struct {
     fw_scale_t k3_use_t;           /* the factor the step uses: k3_t, or ADAPTIVE's scheduled one */
     int64_t limit_q56;             /* the limiter's threshold on V^2 + u^2 (Q56 of V_max^2), INT64_MAX off */
     fw_scale_t limit_slope;        /* Q31 of g per (excess >> 26): mu_limit dt over the ramp (threshold / 8) >> 26 */
-    fw_q31_t limit_g_q31;          /* the limiter's damping for the next sample (Q31 of g), 0 when off */
-    bool limit_due;                /* a sample moved the state: limit_g follows (fw_ctl_poll, or the next step) */
+    fw_q31_t amp_g_q31;            /* the amplitude damping and the limiter's for the next sample (Q31 of g),
+                                      0 outside ADAPTIVE */
+    bool amp_due;                  /* a sample moved the state: amp_g follows (fw_ctl_poll, or the next step) */
     fw_env_t env;                  /* the envelope, every mode (warm when ADAPTIVE starts) */
     uint32_t a_ref_q8;             /* the largest envelope since ADAPTIVE was entered, urad Q8 */
     bool adapt_due;                /* a bucket completed: fw_ctl_poll has ADAPTIVE's work */

@@ -75,3 +75,8 @@ bool fw_scale_times(fw_scale_t a, fw_scale_t b, fw_scale_t *out)
     out->shift = (uint8_t)shift;
     return true;
 }
+
+int32_t fw_scale_apply_call(fw_scale_t c, int32_t x)
+{
+    return fw_scale_apply(c, x);
+}

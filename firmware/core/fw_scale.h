@@ -26,6 +26,10 @@
 #define FW_CHECK_RESULT __attribute__((warn_unused_result))
 #else
 #define FW_CHECK_RESULT
+/* The same, out of line: for the slow paths (set-up, telemetry, the limiter's rare excess), where the
+ * flash of an inline copy counts for more than a call's few cycles. */
+int32_t fw_scale_apply_call(fw_scale_t c, int32_t x);
+
 #endif
 
 typedef struct {
@@ -63,5 +67,9 @@ FW_INLINE int32_t fw_scale_apply(fw_scale_t c, int32_t x)
     }
     return fw_q31_sat((product + (INT64_C(1) << (c.shift - 1u))) >> c.shift);
 }
+
+/* The same, out of line: for the slow paths (set-up, telemetry, the limiter's rare excess), where the
+ * flash of an inline copy counts for more than a call's few cycles. */
+int32_t fw_scale_apply_call(fw_scale_t c, int32_t x);
 
 #endif

@@ -121,6 +121,7 @@ refctl_cfg_t cli_controller_cfg(const wing_config_t *cfg, double dt)
         .hyst_min = cfg->ctl_hyst_min, .hyst_shift = cfg->ctl_hyst_shift,
         .k3_max = cfg->ctl_k3_max, .env_hold_s = cfg->ctl_env_hold,
         .k3_release = cfg->ctl_k3_release, .v_limit = cfg->ctl_v_limit, .mu_limit = cfg->ctl_mu_limit,
+        .amp_damping = cfg->ctl_amp_damping,
     };
     return c;
 }

@@ -1,7 +1,9 @@
 /*
  * wingsim modes CONFIG [--shapes FILE [--plot]]
  *
- * Prints mode,frequency_hz,kind for each retained mode.  --shapes writes the
+ * Prints mode,frequency_hz,kind,torque_gain for each retained mode (torque_gain:
+ * the modal acceleration per N m/m of the actuator's uniform torque, the
+ * alpha_j of Eq. 14, which the controller's averaged analysis needs).  --shapes writes the
  * mode shapes along the span (y_m, then w and alpha of each mode, per unit
  * modal coordinate) as CSV; --plot renders them to FILE's name with .png.
  */
@@ -95,10 +97,10 @@ int cmd_modes(int argc, char **argv)
         fprintf(stderr, "wingsim modes: %s\n", err);
         return CLI_EXIT_NUMERIC;
     }
-    printf("mode,frequency_hz,kind\n");
+    printf("mode,frequency_hz,kind,torque_gain\n");
     for (size_t j = 0; j < beam->n_modes; j++) {
-        printf("%zu,%.6f,%s\n", j + 1, beam_frequency_hz(beam, j),
-               beam->kind[j] == BEAM_MODE_BENDING ? "bending" : "torsion");
+        printf("%zu,%.6f,%s,%.6g\n", j + 1, beam_frequency_hz(beam, j),
+               beam->kind[j] == BEAM_MODE_BENDING ? "bending" : "torsion", beam->torque_gain[j]);
     }
     fflush(stdout);
     const int shapes_failed = shapes != NULL && write_shapes(beam, shapes) != 0;

@@ -10,7 +10,7 @@
 
 static const char usage[] =
     "usage: wingsim SUBCOMMAND CONFIG [options]\n"
-    "  modes CONFIG [--shapes FILE [--plot]]   natural modes: mode,frequency_hz,kind\n"
+    "  modes CONFIG [--shapes FILE [--plot]]   natural modes: mode,frequency_hz,kind,torque_gain\n"
     "  steady CONFIG --speed V [--alpha DEG] [--rigid] [--steps N] [--history FILE]\n"
     "                                          impulsive start to steady state, rigid or flexible\n"
     "  run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking]\n"

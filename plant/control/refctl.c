@@ -35,6 +35,7 @@ int refctl_init(refctl_t *c, const refctl_cfg_t *cfg, char *err, size_t err_size
                       : !(cfg->k3_release >= 0.0 && cfg->k3_release <= 0.99) ? "the K3 release must be 0 .. 0.99"
                       : !(cfg->v_limit > 0.0 && cfg->v_limit <= cfg->v_max) ? "V_limit must be in (0, V_max]"
                       : !(cfg->mu_limit >= 0.0 && cfg->mu_limit <= 1e3) ? "mu_limit must be 0 .. 1000 1/s"
+                      : !(cfg->amp_damping >= 0.0 && cfg->amp_damping <= 1e3) ? "amp_damping must be 0 .. 1000 rad/s"
                                                                           : NULL;
     if (bad != NULL) {
         snprintf(err, err_size, "reference controller: %s", bad);
@@ -79,12 +80,14 @@ void refctl_set_mode(refctl_t *c, refctl_mode_t mode)
 }
 
 void refctl_set_schedule(refctl_t *c, double k3_max, double env_hold_s, double k3_release, double v_limit,
-                         double mu_limit)
+                         double mu_limit, double amp_damping)
 {
     if (!(k3_max >= 0.0 && env_hold_s >= 2.0 * c->cfg.dt_s && env_hold_s <= 100.0 && k3_release >= 0.0 &&
-          k3_release <= 0.99 && v_limit > 0.0 && v_limit <= c->cfg.v_max && mu_limit >= 0.0 && mu_limit <= 1e3)) {
+          k3_release <= 0.99 && v_limit > 0.0 && v_limit <= c->cfg.v_max && mu_limit >= 0.0 && mu_limit <= 1e3 &&
+          amp_damping >= 0.0 && amp_damping <= 1e3)) {
         return;
     }
+    c->cfg.amp_damping = amp_damping;
     c->cfg.k3_max = copysign(k3_max, c->cfg.k3);
     c->cfg.env_hold_s = env_hold_s;
     c->cfg.k3_release = k3_release;
@@ -192,18 +195,20 @@ static void follow_envelope(refctl_t *c, double x)
     }
 }
 
-/* The law's damping at (V, Vdot): mu_c, plus ADAPTIVE's limiter past v_limit, ramped in over
- * REFCTL_LIMIT_RAMP of v_limit^2 (continuous: a switch would make two implementations of it part
- * ways wherever one sample lands on either side of the threshold). */
+/* The law's damping at (V, Vdot): mu_c, plus ADAPTIVE's amplitude damping amp_damping |K3| (A_V /
+ * v_max)^2 and its limiter past v_limit, ramped in over REFCTL_LIMIT_RAMP of v_limit^2 (continuous: a
+ * switch would make two implementations of it part ways wherever one sample lands on either side of
+ * the threshold). */
 #define REFCTL_LIMIT_RAMP 0.125
 static double damping(const refctl_t *c, double v, double vdot)
 {
     if (c->mode != REFCTL_ADAPTIVE) {
         return c->cfg.mu_c;
     }
-    const double u = vdot / c->wc, lim2 = c->cfg.v_limit * c->cfg.v_limit;
-    const double over = (v * v + u * u - lim2) / (REFCTL_LIMIT_RAMP * lim2);
-    return c->cfg.mu_c + c->cfg.mu_limit * fmax(0.0, fmin(1.0, over));
+    const double u = vdot / c->wc, amp2 = v * v + u * u, lim2 = c->cfg.v_limit * c->cfg.v_limit;
+    const double over = (amp2 - lim2) / (REFCTL_LIMIT_RAMP * lim2);
+    const double quadratic = c->cfg.amp_damping * fabs(c->k3) * amp2 / (c->cfg.v_max * c->cfg.v_max);
+    return c->cfg.mu_c + quadratic + c->cfg.mu_limit * fmax(0.0, fmin(1.0, over));
 }
 
 /* Eq. (18) as a first-order system, y2dot held. */

@@ -26,8 +26,12 @@
  *             until K3 reaches k3_max, which sets the level held; starting
  *             at k3 from the full limit cycle keeps V off the clamp where a
  *             large K3 would drive it at once; the release keeps K3 up
- *             through a gust's short rise of A (firmware/README.md).  And
- *             an amplitude limiter: past v_limit, V's amplitude
+ *             through a gust's short rise of A (firmware/README.md).  V's
+ *             amplitude A_V = sqrt(V^2 + (Vdot / wc)^2) adds amp_damping
+ *             |K3| (A_V / v_max)^2 to the damping: the energy V has taken
+ *             from the flutter is dissipated instead of handed back (the
+ *             slow flow's spiral made to contract).  And an amplitude
+ *             limiter: past v_limit, V's amplitude
  *             sqrt(V^2 + (Vdot / wc)^2) adds mu_limit to the law's damping,
  *             ramped in over an eighth of v_limit^2 (V stays a sinusoid
  *             below the clamp instead of being pinned to it, where its
@@ -73,6 +77,7 @@ typedef struct {
     double k3_release;        /* ADAPTIVE: the most |K3| falls in one bucket, 0 .. 0.99 */
     double v_limit;           /* V, ADAPTIVE: the amplitude past which the limiter damps, 0 < v_limit <= v_max */
     double mu_limit;          /* 1/s, ADAPTIVE: the limiter's added damping (0: none) */
+    double amp_damping;       /* rad/s, ADAPTIVE: V's amplitude A_V adds amp_damping |K3| (A_V / v_max)^2 */
 } refctl_cfg_t;
 
 typedef struct {
@@ -107,11 +112,11 @@ void refctl_set_mode(refctl_t *c, refctl_mode_t mode);
 /* The sample of this step in, V for the next step out (0 in OFF; the tracker runs in every mode). */
 double refctl_step(refctl_t *c, double y2, double y2dot);
 
-/* ADAPTIVE's schedule and limiter from now on (a CTRL_ADAPT the firmware took: |K3_max|, the hold,
- * the release, V_limit in V, mu_limit); a value out of its range leaves everything as it was.  The
- * bucket filling keeps its samples. */
+/* ADAPTIVE's schedule and damping from now on (a CTRL_ADAPT the firmware took: |K3_max|, the hold,
+ * the release, V_limit in V, mu_limit, amp_damping); a value out of its range leaves everything as it
+ * was.  The bucket filling keeps its samples. */
 void refctl_set_schedule(refctl_t *c, double k3_max, double env_hold_s, double k3_release, double v_limit,
-                         double mu_limit);
+                         double mu_limit, double amp_damping);
 
 /* Put the law's state (V, Vdot) where another controller's is: a one-step check of that controller. */
 void refctl_set_state(refctl_t *c, double v, double vdot);

@@ -87,6 +87,7 @@ typedef struct {
     double ctl_k3_release;        /* ADAPTIVE: the most |K3| falls in a half hold, fraction */
     double ctl_v_limit;           /* V, ADAPTIVE: the amplitude limiter's threshold */
     double ctl_mu_limit;          /* 1/s, ADAPTIVE: the limiter's added damping */
+    double ctl_amp_damping;       /* rad/s, ADAPTIVE: damping per |K3| at V's amplitude V_max */
     double ctl_env_hold;          /* s: ADAPTIVE's envelope peak-hold window */
 } wing_config_t;
 

@@ -161,7 +161,8 @@ double fw_ref_step(fw_ref_t *r, double y, double ydot, int d)
     }
     const double lim2 = r->cfg.v_limit * r->cfg.v_limit;
     const double over = r->adapting ? (r->v * r->v + r->u * r->u - lim2) / (0.125 * lim2) : 0.0;
-    const double mu = r->cfg.mu_c + r->cfg.mu_limit * fmax(0.0, fmin(1.0, over));
+    const double quadratic = r->adapting ? r->cfg.amp_damping * fabs(r->k3) * (r->v * r->v + r->u * r->u) : 0.0;
+    const double mu = r->cfg.mu_c + quadratic + r->cfg.mu_limit * fmax(0.0, fmin(1.0, over));
     const double theta = r->theta * d_osc, g = d_osc * dt * (r->k3 * ydot - mu);
     r->u = r->u - theta * r->v + g * r->u;
     r->v = r->v + theta * r->u;

@@ -23,6 +23,8 @@ typedef struct {
     double k3_max, release;
     double v_limit, mu_limit;    /* the amplitude limiter: past v_limit (of v_max) mu_limit more damping, ramped
                                     in over v_limit^2 / 8 */
+    double amp_damping;          /* damping |k3| amp_damping (V / v_max)^2 (V's amplitude): 1/s per 1/(unit of
+                                    y) of k3 */
 } fw_ref_cfg_t;
 
 typedef struct {

@@ -30,7 +30,7 @@ typedef struct {
     fw_app_tx_t tx;
     uint32_t now_us;
     uint32_t step;
-    uint8_t sense_alive, mode_alive;
+    uint8_t sense_alive, mode_alive, adapt_alive;
 } rig_t;
 
 static void rig_init(rig_t *r)
@@ -139,9 +139,9 @@ static void test_after_frame_leaves_the_next_step_nothing_to_do(void **state)
         const sf_ctrl_cmd_t a = plant_step(&with), b = plant_step(&without);
         assert_int_equal(a.v_uv, b.v_uv);
         const fw_ctl_t *c = &with.app.ctl;
-        pending += c->retune || c->limit_due || c->adapt_due;
+        pending += c->retune || c->amp_due || c->adapt_due;
         fw_app_after_frame(&with.app);
-        assert_false(c->retune || c->limit_due || c->adapt_due);
+        assert_false(c->retune || c->amp_due || c->adapt_due);
     }
     assert_true(pending > 10); /* new periods came, and each was done after its frame */
 }
@@ -168,6 +168,45 @@ static void test_ctrl_mode_outside_the_bounds_is_rejected_and_counted(void **sta
     deliver(&r, &failsafe_request);
     assert_int_equal(r.app.counts.rejected_cmds, 4);
     assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+}
+
+static sf_frame_t adapt_frame(rig_t *r, const sf_ctrl_adapt_t *request)
+{
+    sf_frame_t frame;
+    assert_int_equal(sf_pack(SF_MSG_CTRL_ADAPT, request, r->adapt_alive, &frame), SF_OK);
+    r->adapt_alive = (uint8_t)((r->adapt_alive + 1u) % 16u);
+    return frame;
+}
+
+/* CTRL_ADAPT: all six fields into the controller when each is inside its bounds; one outside (here the
+ * amplitude damping past a configured ceiling below the table's) changes nothing and is counted. */
+static void test_ctrl_adapt_takes_the_whole_schedule_inside_the_bounds(void **state)
+{
+    (void)state;
+    rig_t r;
+    memset(&r, 0, sizeof r);
+    fw_app_cfg_t cfg = app_cfg();
+    cfg.ctl.adapt_max.amp_damping_deci_rad_s = 60;
+    assert_int_equal(fw_app_init(&r.app, &cfg, 0), FW_APP_OK);
+    sf_ctrl_adapt_t request = {.k3_max_centi_rad = 5000, .env_hold_ms = 300, .k3_release_pct = 10,
+                               .v_limit_pct = 70, .mu_limit_s = 15, .amp_damping_deci_rad_s = 35};
+    const sf_frame_t inside = adapt_frame(&r, &request);
+    deliver(&r, &inside);
+    const fw_ctl_adapt_t *a = &r.app.ctl.adapt;
+    assert_int_equal(r.app.counts.rejected_cmds, 0);
+    assert_int_equal(a->k3_max_centi_rad, 5000);
+    assert_int_equal(a->env_hold_ms, 300);
+    assert_int_equal(a->k3_release_pct, 10);
+    assert_int_equal(a->v_limit_pct, 70);
+    assert_int_equal(a->mu_limit_s, 15);
+    assert_int_equal(a->amp_damping_deci_rad_s, 35);
+    request.amp_damping_deci_rad_s = 61;
+    request.k3_max_centi_rad = 6000;
+    const sf_frame_t outside = adapt_frame(&r, &request);
+    deliver(&r, &outside);
+    assert_int_equal(r.app.counts.rejected_cmds, 1);
+    assert_int_equal(a->k3_max_centi_rad, 5000);
+    assert_int_equal(a->amp_damping_deci_rad_s, 35);
 }
 
 static void test_garbage_frames_are_counted_and_never_answered(void **state)
@@ -609,6 +648,7 @@ int main(void)
         cmocka_unit_test(test_ctrl_mode_arms_and_the_command_carries_v),
         cmocka_unit_test(test_after_frame_leaves_the_next_step_nothing_to_do),
         cmocka_unit_test(test_ctrl_mode_outside_the_bounds_is_rejected_and_counted),
+        cmocka_unit_test(test_ctrl_adapt_takes_the_whole_schedule_inside_the_bounds),
         cmocka_unit_test(test_garbage_frames_are_counted_and_never_answered),
         cmocka_unit_test(test_stale_input_enters_failsafe_and_fades_to_zero),
         cmocka_unit_test(test_error_streak_enters_failsafe_and_ctrl_mode_rearms),

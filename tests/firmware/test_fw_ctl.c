@@ -58,6 +58,7 @@ static fw_ref_cfg_t ref_cfg_of(const fw_ctl_cfg_t *cfg)
         .k3_max = cfg->adapt_default.k3_max_centi_rad * 1e-2 * 1e-6,
         .release = cfg->adapt_default.k3_release_pct * 1e-2,
         .v_limit = cfg->adapt_default.v_limit_pct * 1e-2, .mu_limit = cfg->adapt_default.mu_limit_s,
+        .amp_damping = cfg->adapt_default.amp_damping_deci_rad_s * 0.1 * 1e6, /* per 1/urad of K3 */
     };
     return rcfg;
 }
@@ -159,7 +160,8 @@ static void test_golden_adaptive(void **state)
 
 /*
  * The poll's slow work is the step's when no poll ran: a controller polled after every sample and one
- * never polled give the same V, bit for bit, through TRACKING's retunes and ADAPTIVE's limiter (the
+ * never polled give the same V, bit for bit, through TRACKING's retunes and ADAPTIVE's amplitude damping
+ * and limiter (the
  * gain schedule itself is the poll's alone: without polls K3 stays at its base, so both stay in
  * TRACKING's K3 here by giving ADAPTIVE a ceiling equal to its base).
  */
@@ -174,18 +176,20 @@ static void test_the_poll_changes_no_sample(void **state)
     assert_int_equal(fw_ctl_set_mode(&polled, FW_CTL_ADAPTIVE, 0), FW_CTL_OK);
     assert_int_equal(fw_ctl_set_mode(&unpolled, FW_CTL_ADAPTIVE, 0), FW_CTL_OK);
     lco_t a = {0}, b = {0};
-    int limited = 0;
+    int limited = 0, damped = 0;
     for (long n = 0; n < 10000; n++) {
         int32_t y, ydot;
         lco_sample(&a, (double)n * 1e-3, 1e-3, &y, &ydot);
         const int32_t v1 = fw_ctl_step(&polled, y, ydot, 1, (uint32_t)n * 1000u);
         fw_ctl_poll(&polled);
-        limited += polled.limit_g_q31 > 0;
+        const int64_t v_q28 = polled.osc.v_q31 >> 3, u_q28 = polled.osc.u_q28;
+        limited += v_q28 * v_q28 + u_q28 * u_q28 > polled.limit_q56;
+        damped += polled.amp_g_q31 > 0;
         lco_sample(&b, (double)n * 1e-3, 1e-3, &y, &ydot);
         const int32_t v2 = fw_ctl_step(&unpolled, y, ydot, 1, (uint32_t)n * 1000u);
         assert_int_equal(v1, v2);
     }
-    assert_true(limited > 100 && polled.zc.accepted > 10u); /* both paths were exercised */
+    assert_true(limited > 100 && damped > 5000 && polled.zc.accepted > 10u); /* every path was exercised */
 }
 
 static void test_golden_330_hz(void **state)

@@ -57,9 +57,9 @@ static void test_modes_prints_csv(void **state)
     (void)state;
     char out[4096];
     assert_int_equal(run(WINGSIM " modes " SF_SOURCE_DIR "/plant/configs/goland.ini", out, sizeof out), 0);
-    assert_non_null(strstr(out, "mode,frequency_hz,kind\n1,7.66"));
+    assert_non_null(strstr(out, "mode,frequency_hz,kind,torque_gain\n1,7.66"));
     assert_non_null(strstr(out, "\n2,15.2"));
-    assert_non_null(strstr(out, ",torsion\n"));
+    assert_non_null(strstr(out, ",torsion,"));
 }
 
 static void test_shapes_and_plot(void **state)

@@ -269,7 +269,7 @@ static void test_adaptive_limits_the_amplitude_of_v(void **state)
     assert_in_range(lround(peak[1]), 30, 48);
 }
 
-/* A CTRL_ADAPT the firmware took, into the reference: all five fields, or none when one is out of range. */
+/* A CTRL_ADAPT the firmware took, into the reference: all six fields, or none when one is out of range. */
 static void test_set_schedule_takes_the_whole_frame(void **state)
 {
     (void)state;
@@ -277,16 +277,58 @@ static void test_set_schedule_takes_the_whole_frame(void **state)
     refctl_t c;
     char err[256];
     assert_int_equal(refctl_init(&c, &cfg, err, sizeof err), 0);
-    refctl_set_schedule(&c, 70.0, 0.3, 0.1, 60.0, 25.0);
+    refctl_set_schedule(&c, 70.0, 0.3, 0.1, 60.0, 25.0, 3.5);
     assert_double_near(c.cfg.k3_max, 70.0, 0.0);
     assert_double_near(c.cfg.env_hold_s, 0.3, 0.0);
     assert_double_near(c.cfg.k3_release, 0.1, 0.0);
     assert_double_near(c.cfg.v_limit, 60.0, 0.0);
     assert_double_near(c.cfg.mu_limit, 25.0, 0.0);
+    assert_double_near(c.cfg.amp_damping, 3.5, 0.0);
     assert_int_equal(c.env_len, 150);
-    refctl_set_schedule(&c, 80.0, 0.3, 0.1, 200.0, 25.0); /* V_limit past V_max: nothing changes */
+    refctl_set_schedule(&c, 80.0, 0.3, 0.1, 200.0, 25.0, 3.5); /* V_limit past V_max: nothing changes */
     assert_double_near(c.cfg.k3_max, 70.0, 0.0);
     assert_double_near(c.cfg.v_limit, 60.0, 0.0);
+    refctl_set_schedule(&c, 80.0, 0.3, 0.1, 60.0, 25.0, -1.0); /* a negative amp_damping: nothing changes */
+    assert_double_near(c.cfg.k3_max, 70.0, 0.0);
+    assert_double_near(c.cfg.amp_damping, 3.5, 0.0);
+}
+
+/*
+ * ADAPTIVE's amplitude damping against the continuous equation: with no flutter (y2dot = 0) V rings
+ * down under mu = mu_c + amp_damping |K3| (A_V / v_max)^2, and averaging the law over a cycle gives
+ * for w = A_V^2 the logistic decay w' = -mu_c w - beta w^2, beta = amp_damping |K3| / v_max^2:
+ *     w(t) = mu_c w0 e^(-mu_c t) / (mu_c + beta w0 (1 - e^(-mu_c t))).
+ * Without the term the decay would be e^(-mu_c t / 2) alone.
+ */
+static void test_the_amplitude_damping_rings_v_down_as_averaged(void **state)
+{
+    (void)state;
+    refctl_cfg_t cfg = base_cfg(1e-3);
+    cfg.k3_max = cfg.k3; /* K3 stays 50 through the schedule's buckets */
+    cfg.mu_c = 1.0;
+    cfg.amp_damping = 0.1; /* at A_V = 50 of 100: 1.25 1/s more than mu_c */
+    cfg.f_default_hz = 25.0; /* wc = 78.5 rad/s >> mu: sqrt(V^2 + (Vdot / wc)^2) is the amplitude within 1 % */
+    refctl_t c;
+    char err[256];
+    assert_int_equal(refctl_init(&c, &cfg, err, sizeof err), 0);
+    refctl_set_mode(&c, REFCTL_ADAPTIVE);
+    refctl_set_state(&c, 50.0, 0.0);
+    const double beta = cfg.amp_damping * fabs(cfg.k3) / (cfg.v_max * cfg.v_max), w0 = 2500.0;
+    double worst = 0.0, a_end = 0.0;
+    for (long n = 1; n <= 3000; n++) {
+        (void)refctl_step(&c, 0.0, 0.0);
+        if (n % 250 == 0) {
+            const double decay = exp(-cfg.mu_c * (double)n * cfg.dt_s);
+            const double w = cfg.mu_c * w0 * decay / (cfg.mu_c + beta * w0 * (1.0 - decay));
+            a_end = sqrt(c.v * c.v + (c.vdot / c.wc) * (c.vdot / c.wc));
+            worst = fmax(worst, fabs(a_end / sqrt(w) - 1.0));
+        }
+    }
+    const double undamped_end = 50.0 * exp(-0.5 * cfg.mu_c * 3.0);
+    print_message("refctl: amplitude damping ring-down over 3 s: worst |A_V / averaged - 1| %.2e; A_V %.3f at the "
+                  "end, %.3f without the term\n", worst, a_end, undamped_end);
+    assert_true(worst < 1e-2);
+    assert_true(a_end < 0.8 * undamped_end);
 }
 
 static void test_bad_configurations_are_named(void **state)
@@ -295,8 +337,8 @@ static void test_bad_configurations_are_named(void **state)
     refctl_t c;
     char err[256];
     const refctl_cfg_t good = base_cfg(1e-3);
-    refctl_cfg_t bad[11];
-    for (int i = 0; i < 11; i++) {
+    refctl_cfg_t bad[12];
+    for (int i = 0; i < 12; i++) {
         bad[i] = good;
     }
     bad[0].dt_s = 0.0;
@@ -310,9 +352,10 @@ static void test_bad_configurations_are_named(void **state)
     bad[8].k3_release = 1.0;
     bad[9].v_limit = 200.0;
     bad[10].mu_limit = -1.0;
+    bad[11].amp_damping = -1.0;
     const char *names[] = {"dt", "V0", "band", "default", "hyst_shift", "mu_c", "K3_max", "envelope hold", "release",
-                           "V_limit", "mu_limit"};
-    for (int i = 0; i < 11; i++) {
+                           "V_limit", "mu_limit", "amp_damping"};
+    for (int i = 0; i < 12; i++) {
         assert_int_equal(refctl_init(&c, &bad[i], err, sizeof err), -1);
         assert_non_null(strstr(err, names[i]));
     }
@@ -322,6 +365,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_saturation_plateau),
+        cmocka_unit_test(test_the_amplitude_damping_rings_v_down_as_averaged),
         cmocka_unit_test(test_fixed_matches_the_continuous_law),
         cmocka_unit_test(test_tracking_follows_half_the_flutter_frequency),
         cmocka_unit_test(test_clamp_and_modes),
