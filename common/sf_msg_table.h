@@ -95,7 +95,7 @@
     S(T, k3_release_pct, K3_release, 37, 7, 0, 1, -2, "", 0, 99, "Most K3 may fall in one half hold") \
     S(T, v_limit_pct, V_limit, 44, 7, 0, 1, -2, "", 1, 100, "V amplitude past which the limiter damps, of V_max") \
     S(T, mu_limit_s, mu_limit, 51, 6, 0, 1, 0, "1/s", 0, 63, "The amplitude limiter's added damping") \
-    S(T, amp_damping_deci_rad_s, amp_damping, 57, 7, 0, 1, -1, "rad/s", 0, 127,                       \
+    S(T, amp_damping_rad_s, amp_damping, 57, 7, 0, 1, 0, "rad/s", 0, 127,                            \
       "Damping per |K3| at V's amplitude V_max")
 
 #define SF_SIGNALS_WING_SENSE(S, T)                                                                \

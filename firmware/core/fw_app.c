@@ -189,7 +189,7 @@ static void on_adapt(fw_app_t *self, const sf_frame_t *frame)
         .k3_release_pct = (uint8_t)request.k3_release_pct,
         .v_limit_pct = (uint8_t)request.v_limit_pct,
         .mu_limit_s = (uint8_t)request.mu_limit_s,
-        .amp_damping_deci_rad_s = (uint8_t)request.amp_damping_deci_rad_s,
+        .amp_damping_rad_s = (uint8_t)request.amp_damping_rad_s,
     };
     if (fw_ctl_set_adapt(&self->ctl, &adapt) != FW_CTL_OK) {
         fw_count_u32(&self->counts.rejected_cmds);

@@ -59,8 +59,8 @@ static bool adapt_inside(const fw_ctl_adapt_t *lo, const fw_ctl_adapt_t *hi, con
            a->k3_release_pct >= lo->k3_release_pct && a->k3_release_pct <= hi->k3_release_pct &&
            a->v_limit_pct >= lo->v_limit_pct && a->v_limit_pct <= hi->v_limit_pct &&
            a->mu_limit_s >= lo->mu_limit_s && a->mu_limit_s <= hi->mu_limit_s &&
-           a->amp_damping_deci_rad_s >= lo->amp_damping_deci_rad_s &&
-           a->amp_damping_deci_rad_s <= hi->amp_damping_deci_rad_s;
+           a->amp_damping_rad_s >= lo->amp_damping_rad_s &&
+           a->amp_damping_rad_s <= hi->amp_damping_rad_s;
 }
 
 /* The limiter's threshold on V^2 + u^2: L = (pct 2^28 / 100)^2, Q56 of V_max^2. */
@@ -107,9 +107,11 @@ static fw_q31_t amplitude_damping(fw_ctl_t *self)
     const int64_t amp2_q56 = (int64_t)v_q28 * v_q28 + (int64_t)u_q28 * u_q28;
     const int64_t amp2_wide_q25 = amp2_q56 >> 31;
     const int32_t amp2_q25 = (amp2_wide_q25 > INT32_MAX) ? INT32_MAX : (int32_t)amp2_wide_q25; /* u near 8 */
-    /* amp_damping [0.1 rad/s] 10^5 (V^2 + u^2) in urad/s: < 2^31 1.27e7 / 2^25 < 2^30 (SMULL) */
-    const int32_t as_rate =
-        (int32_t)(((int64_t)amp2_q25 * (int32_t)(self->adapt.amp_damping_deci_rad_s * 100000u)) >> 25);
+    /* amp_damping 10^6 (V^2 + u^2) in urad/s (SMULL): below 2^31 while V^2 + u^2 < 16, saturated past it,
+     * where the damping it gives is far beyond one step's (g saturates at 1: V's rate is stopped, not
+     * reversed) */
+    const int32_t kappa_e6 = (int32_t)self->adapt.amp_damping_rad_s * INT32_C(1000000); /* <= 1.27e8 */
+    const fw_q31_t as_rate = fw_q31_sat(((int64_t)amp2_q25 * kappa_e6) >> 25);
     const fw_q31_t by_k3 = fw_scale_apply(self->k3_use_t, as_rate);
     const fw_q31_t quadratic = (by_k3 < 0) ? (fw_q31_t)(-(int64_t)by_k3) : by_k3; /* |K3|: >= -(2^31 - 1) */
     const int64_t excess_q56 = amp2_q56 - self->limit_q56;
@@ -177,7 +179,7 @@ static bool bounds_valid(const fw_ctl_cfg_t *cfg)
            cfg->adapt_max.k3_max_centi_rad <= (uint32_t)FW_CTL_K3_MAX &&
            cfg->adapt_max.k3_release_pct <= FW_CTL_RELEASE_MAX_PCT && cfg->adapt_min.v_limit_pct >= 1u &&
            cfg->adapt_max.v_limit_pct <= FW_CTL_LIMIT_MAX_PCT && cfg->adapt_max.mu_limit_s <= FW_CTL_MU_LIMIT_MAX &&
-           cfg->adapt_max.amp_damping_deci_rad_s <= FW_CTL_AMP_DAMPING_MAX &&
+           cfg->adapt_max.amp_damping_rad_s <= FW_CTL_AMP_DAMPING_MAX &&
            adapt_inside(&cfg->adapt_min, &cfg->adapt_max, &cfg->adapt_default);
 }
 

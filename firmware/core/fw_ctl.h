@@ -131,7 +131,7 @@ typedef struct {
     uint8_t k3_release_pct;    /* the most |K3| may fall in one bucket, percent, 0..99 */
     uint8_t v_limit_pct;       /* V's amplitude past which the limiter damps, percent of V_max, 1..100 */
     uint8_t mu_limit_s;        /* the limiter's added damping, 1/s, 0..63 */
-    uint8_t amp_damping_deci_rad_s; /* damping per |K3| at V's amplitude V_max, 0.1 rad/s, 0..127 */
+    uint8_t amp_damping_rad_s; /* damping per |K3| at V's amplitude V_max, rad/s, 0..127 */
 } fw_ctl_adapt_t;
 
 typedef struct {

@@ -59,9 +59,9 @@ typedef enum {
                           .k3_centi_rad = ((sign) == FW_CONFIG_K3_NEGATIVE) ? 0 : FW_CONFIG_K3_LIMIT},       \
             .gains_default = {.wc_fixed_mrad_s = 15394, .mu_c_milli_s = 1000,                                \
                               .k3_centi_rad = ((sign) == FW_CONFIG_K3_NEGATIVE) ? -50 : 50},                 \
-            .adapt_min = {.k3_max_centi_rad = 0, .env_hold_ms = 10, .k3_release_pct = 0, .v_limit_pct = 1, .mu_limit_s = 0, .amp_damping_deci_rad_s = 0},                    \
-            .adapt_max = {.k3_max_centi_rad = 3000, .env_hold_ms = 10000, .k3_release_pct = 99, .v_limit_pct = 100, .mu_limit_s = 63, .amp_damping_deci_rad_s = 127},             \
-            .adapt_default = {.k3_max_centi_rad = 800, .env_hold_ms = 200, .k3_release_pct = 20, .v_limit_pct = 80, .mu_limit_s = 20, .amp_damping_deci_rad_s = 40},            \
+            .adapt_min = {.k3_max_centi_rad = 0, .env_hold_ms = 10, .k3_release_pct = 0, .v_limit_pct = 1, .mu_limit_s = 0, .amp_damping_rad_s = 0},                    \
+            .adapt_max = {.k3_max_centi_rad = 3000, .env_hold_ms = 10000, .k3_release_pct = 99, .v_limit_pct = 100, .mu_limit_s = 63, .amp_damping_rad_s = 127},             \
+            .adapt_default = {.k3_max_centi_rad = 800, .env_hold_ms = 200, .k3_release_pct = 20, .v_limit_pct = 80, .mu_limit_s = 20, .amp_damping_rad_s = 60},            \
         },                                                                                                   \
         .stale_periods = (stale),                                                                            \
         .error_streak_max = 5,                                                                               \

@@ -73,7 +73,7 @@ static void apply_operator(replay_t *r, const pending_t *p)
         if (p->is_adapt) {
             refctl_set_schedule(both[i], 1e-2 * (double)a->k3_max_centi_rad, 1e-3 * (double)a->env_hold_ms,
                                 1e-2 * (double)a->k3_release_pct, 1e-2 * (double)a->v_limit_pct * both[i]->cfg.v_max,
-                                (double)a->mu_limit_s, 0.1 * (double)a->amp_damping_deci_rad_s);
+                                (double)a->mu_limit_s, (double)a->amp_damping_rad_s);
             continue;
         }
         both[i]->cfg.mu_c = 1e-3 * (double)mode->mu_c_milli_s;

@@ -96,7 +96,7 @@ static const cfg_key_t keys[] = {
     {"controller", "K3_release", KEY_DOUBLE, F(ctl_k3_release), 0, 0.99, false, false, 0.2, ""},
     {"controller", "V_limit", KEY_DOUBLE, F(ctl_v_limit), 0, 1e6, true, false, 1.13137085, "V"},
     {"controller", "mu_limit", KEY_DOUBLE, F(ctl_mu_limit), 0, 1e3, false, false, 20.0, "1/s"},
-    {"controller", "amp_damping", KEY_DOUBLE, F(ctl_amp_damping), 0, 1e3, false, false, 4.0, "rad/s"},
+    {"controller", "amp_damping", KEY_DOUBLE, F(ctl_amp_damping), 0, 1e3, false, false, 60.0, "rad/s"},
 };
 #undef F
 #define N_KEYS (sizeof keys / sizeof keys[0])

@@ -12,9 +12,9 @@
 #define FW_TEST_V_MAX_UV 1400000   /* K2 V_max^2 ~ 2 for K2 = 1 1/V^2 */
 #define FW_TEST_V0_UV 14000        /* 1 % of V_max */
 
-/* ADAPTIVE's amplitude damping 0.1 rad/s: with this signal's K3 (30..90 1/rad, ten times the wing's) it
- * damps V by up to 9/s at full amplitude, as the wing's 4 rad/s at K3 8, and leaves V reaching the
- * limiter, so the goldens exercise both. */
+/* ADAPTIVE's amplitude damping 1 rad/s, the bus's least: with this signal's K3 (30..90 1/rad, ten times
+ * the wing's) it damps V by up to 90/s at full amplitude, and the limiter from 40 % of V_max, which V
+ * still reaches, so the goldens exercise both. */
 static inline fw_ctl_cfg_t fw_test_ctl_cfg(double fs_hz)
 {
     const fw_ctl_cfg_t cfg = {
@@ -27,9 +27,9 @@ static inline fw_ctl_cfg_t fw_test_ctl_cfg(double fs_hz)
         .gains_min = {.wc_fixed_mrad_s = 5000, .mu_c_milli_s = 0, .k3_centi_rad = 0},
         .gains_max = {.wc_fixed_mrad_s = 120000, .mu_c_milli_s = 20000, .k3_centi_rad = 30000},
         .gains_default = {.wc_fixed_mrad_s = 34558, .mu_c_milli_s = 1000, .k3_centi_rad = 3000},
-        .adapt_min = {.k3_max_centi_rad = 0, .env_hold_ms = 10, .k3_release_pct = 0, .v_limit_pct = 1, .mu_limit_s = 0, .amp_damping_deci_rad_s = 0},
-        .adapt_max = {.k3_max_centi_rad = 30000, .env_hold_ms = 10000, .k3_release_pct = 99, .v_limit_pct = 100, .mu_limit_s = 63, .amp_damping_deci_rad_s = 127},
-        .adapt_default = {.k3_max_centi_rad = 9000, .env_hold_ms = 200, .k3_release_pct = 20, .v_limit_pct = 80, .mu_limit_s = 20, .amp_damping_deci_rad_s = 1},
+        .adapt_min = {.k3_max_centi_rad = 0, .env_hold_ms = 10, .k3_release_pct = 0, .v_limit_pct = 1, .mu_limit_s = 0, .amp_damping_rad_s = 0},
+        .adapt_max = {.k3_max_centi_rad = 30000, .env_hold_ms = 10000, .k3_release_pct = 99, .v_limit_pct = 100, .mu_limit_s = 63, .amp_damping_rad_s = 127},
+        .adapt_default = {.k3_max_centi_rad = 9000, .env_hold_ms = 200, .k3_release_pct = 20, .v_limit_pct = 40, .mu_limit_s = 20, .amp_damping_rad_s = 1},
     };
     return cfg;
 }

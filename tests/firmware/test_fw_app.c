@@ -186,10 +186,10 @@ static void test_ctrl_adapt_takes_the_whole_schedule_inside_the_bounds(void **st
     rig_t r;
     memset(&r, 0, sizeof r);
     fw_app_cfg_t cfg = app_cfg();
-    cfg.ctl.adapt_max.amp_damping_deci_rad_s = 60;
+    cfg.ctl.adapt_max.amp_damping_rad_s = 60;
     assert_int_equal(fw_app_init(&r.app, &cfg, 0), FW_APP_OK);
     sf_ctrl_adapt_t request = {.k3_max_centi_rad = 5000, .env_hold_ms = 300, .k3_release_pct = 10,
-                               .v_limit_pct = 70, .mu_limit_s = 15, .amp_damping_deci_rad_s = 35};
+                               .v_limit_pct = 70, .mu_limit_s = 15, .amp_damping_rad_s = 35};
     const sf_frame_t inside = adapt_frame(&r, &request);
     deliver(&r, &inside);
     const fw_ctl_adapt_t *a = &r.app.ctl.adapt;
@@ -199,14 +199,14 @@ static void test_ctrl_adapt_takes_the_whole_schedule_inside_the_bounds(void **st
     assert_int_equal(a->k3_release_pct, 10);
     assert_int_equal(a->v_limit_pct, 70);
     assert_int_equal(a->mu_limit_s, 15);
-    assert_int_equal(a->amp_damping_deci_rad_s, 35);
-    request.amp_damping_deci_rad_s = 61;
+    assert_int_equal(a->amp_damping_rad_s, 35);
+    request.amp_damping_rad_s = 61;
     request.k3_max_centi_rad = 6000;
     const sf_frame_t outside = adapt_frame(&r, &request);
     deliver(&r, &outside);
     assert_int_equal(r.app.counts.rejected_cmds, 1);
     assert_int_equal(a->k3_max_centi_rad, 5000);
-    assert_int_equal(a->amp_damping_deci_rad_s, 35);
+    assert_int_equal(a->amp_damping_rad_s, 35);
 }
 
 static void test_garbage_frames_are_counted_and_never_answered(void **state)

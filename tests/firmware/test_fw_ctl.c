@@ -58,7 +58,7 @@ static fw_ref_cfg_t ref_cfg_of(const fw_ctl_cfg_t *cfg)
         .k3_max = cfg->adapt_default.k3_max_centi_rad * 1e-2 * 1e-6,
         .release = cfg->adapt_default.k3_release_pct * 1e-2,
         .v_limit = cfg->adapt_default.v_limit_pct * 1e-2, .mu_limit = cfg->adapt_default.mu_limit_s,
-        .amp_damping = cfg->adapt_default.amp_damping_deci_rad_s * 0.1 * 1e6, /* per 1/urad of K3 */
+        .amp_damping = cfg->adapt_default.amp_damping_rad_s * 1e6, /* per 1/urad of K3 */
     };
     return rcfg;
 }

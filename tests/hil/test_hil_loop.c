@@ -24,9 +24,11 @@
  * Then ADAPTIVE (tests/hil/scenarios/short-adaptive, firmware/README.md) on
  * the same wing from the same kick: every frame answered, the replay within
  * 1e-3 of V_max (the scheduled K3 included), the suppression within 20 % of
- * the reference's (measured 2.28 and 2.38 over 800 steps: ADAPTIVE starts
- * gently, from the small base K3), and the schedule at work: the K3 the
- * firmware reports (ADAPT_STATUS) rose above three times its base.
+ * the reference's (measured 2.58 against 2.58 over 1200 steps: ADAPTIVE
+ * starts gently, from the small base K3, and its amplitude damping holds V
+ * to a third of V_max while it takes the limit cycle's energy), and the
+ * schedule at work: the K3 the firmware reports (ADAPT_STATUS) rose above
+ * three times its base.
  * The fault scenario is not here: in real time on a busy machine the
  * harness's own tc and cangen processes fell up to 1.8 s behind the plant and
  * made a short version flaky (1 failure in 8), and in lockstep the slow plant
@@ -42,10 +44,11 @@
 #include <sys/wait.h>
 
 #define OUT SF_BUILD_DIR "/test-out/hil-loop"
-/* ADAPTIVE's short run: the flutter down at least this far (median window, 100 steps; measured 2.28) */
+/* ADAPTIVE's short run: the flutter down at least this far (median window, 100 steps; measured 2.58) */
 #define SUPPRESSED_ADAPTIVE 2.0
 
 static char g_verdict[4096];
+static double g_steps = 1100.0; /* the scenario's: short-tracking's, short-adaptive's 1500 */
 
 /* The value of key= in the verdict line, or NaN. */
 static double field(const char *key)
@@ -85,6 +88,7 @@ static int run(const char *env, const char *scenario, const char *name)
 static int setup_tracking(void **state)
 {
     (void)state;
+    g_steps = 1100.0;
     if (system("rm -rf " OUT " && mkdir -p " OUT) != 0) {
         return -1;
     }
@@ -103,7 +107,7 @@ static int setup_tracking(void **state)
 static void test_every_sensor_frame_got_its_command(void **state)
 {
     (void)state;
-    assert_true(field("steps") == 1100.0);
+    assert_true(field("steps") == g_steps);
     assert_true(field("missing") == 0.0);
     assert_true(field("late") == 0.0);
     assert_true(field("duplicates") == 0.0);
@@ -114,7 +118,7 @@ static void test_every_sensor_frame_got_its_command(void **state)
 static void test_the_log_decodes_to_the_history(void **state)
 {
     (void)state;
-    assert_true(field("log_frames_checked") >= 1100.0);
+    assert_true(field("log_frames_checked") >= g_steps);
     assert_true(field("log_y2_max_error") <= 2.5e-6 + 1e-9);
 }
 
@@ -134,6 +138,7 @@ static void test_the_flutter_is_suppressed_as_by_the_reference(void **state)
 static int setup_elf(void **state)
 {
     (void)state;
+    g_steps = 1100.0;
     return (run("SF_HIL_CONFIG=" OUT "/coarse.ini", "tests/hil/scenarios/short-tracking --firmware elf", "elf") < 0)
                ? -1
                : 0;
@@ -170,6 +175,7 @@ static void test_elf_step_link_and_watchdog(void **state)
 static int setup_adaptive(void **state)
 {
     (void)state;
+    g_steps = 1500.0;
     return (run("SF_HIL_CONFIG=" OUT "/coarse.ini", "tests/hil/scenarios/short-adaptive", "adaptive") < 0) ? -1 : 0;
 }
 
@@ -181,7 +187,7 @@ static void test_adaptive_follows_the_reference(void **state)
     test_the_firmware_follows_the_reference_law(state);
     assert_true(fabs(field("ratio_vs_reference")) <= 0.2);
     assert_true(field("suppression_ratio") >= SUPPRESSED_ADAPTIVE);
-    assert_true(field("adapt_k3_max") >= 1.0); /* from 0.3 1/rad (measured 1.45) */
+    assert_true(field("adapt_k3_max") >= 1.0); /* from 0.3 1/rad (measured 3.48) */
 }
 
 int main(void)

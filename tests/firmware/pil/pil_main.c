@@ -113,9 +113,9 @@ static fw_app_cfg_t rig_cfg(uint32_t dt_us)
             .gains_min = {.wc_fixed_mrad_s = 5000, .mu_c_milli_s = 0, .k3_centi_rad = 0},
             .gains_max = {.wc_fixed_mrad_s = 120000, .mu_c_milli_s = 20000, .k3_centi_rad = 30000},
             .gains_default = {.wc_fixed_mrad_s = 34558, .mu_c_milli_s = 1000, .k3_centi_rad = 3000},
-            .adapt_min = {.k3_max_centi_rad = 0, .env_hold_ms = 10, .k3_release_pct = 0, .v_limit_pct = 1, .mu_limit_s = 0, .amp_damping_deci_rad_s = 0},
-            .adapt_max = {.k3_max_centi_rad = 30000, .env_hold_ms = 10000, .k3_release_pct = 99, .v_limit_pct = 100, .mu_limit_s = 63, .amp_damping_deci_rad_s = 127},
-            .adapt_default = {.k3_max_centi_rad = 6000, .env_hold_ms = 400, .k3_release_pct = 20, .v_limit_pct = 80, .mu_limit_s = 20, .amp_damping_deci_rad_s = 40},
+            .adapt_min = {.k3_max_centi_rad = 0, .env_hold_ms = 10, .k3_release_pct = 0, .v_limit_pct = 1, .mu_limit_s = 0, .amp_damping_rad_s = 0},
+            .adapt_max = {.k3_max_centi_rad = 30000, .env_hold_ms = 10000, .k3_release_pct = 99, .v_limit_pct = 100, .mu_limit_s = 63, .amp_damping_rad_s = 127},
+            .adapt_default = {.k3_max_centi_rad = 6000, .env_hold_ms = 400, .k3_release_pct = 20, .v_limit_pct = 80, .mu_limit_s = 20, .amp_damping_rad_s = 40},
         },
         .stale_periods = 20, .error_streak_max = 5, .sense_max_delta = 3, .telemetry_us = 100000,
     };
@@ -180,7 +180,7 @@ static void send_adapt(pil_rig_t *r, int32_t k3_max_centi_rad, int32_t hold_ms, 
 {
     const sf_ctrl_adapt_t request = {.k3_max_centi_rad = k3_max_centi_rad, .env_hold_ms = hold_ms,
                                      .k3_release_pct = release_pct, .v_limit_pct = 80, .mu_limit_s = 20,
-                                     .amp_damping_deci_rad_s = 40};
+                                     .amp_damping_rad_s = 40};
     sf_frame_t frame;
     if (sf_pack(SF_MSG_CTRL_ADAPT, &request, r->adapt_alive, &frame) != SF_OK) {
         r->broken = true;
