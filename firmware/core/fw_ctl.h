@@ -42,9 +42,10 @@
  *             (the slow flow's focus made to contract).  And past V_limit
  *             A_V adds mu_limit, ramped in over an eighth of V_limit^2: V
  *             stays a sinusoid below its clamp instead of being pinned to
- *             it.  firmware/README.md derives both from the slow flow.  The step only marks a completed bucket;
- *             fw_ctl_poll, called from the poll, forms the new factor (the
- *             ratio A_ref / A is a division) and the step after it uses it:
+ *             it.  firmware/README.md derives both from the slow flow.
+ *             The step only marks a completed bucket; fw_ctl_poll,
+ *             called from the poll, forms the new factor (the ratio
+ *             A_ref / A is a division) and the step after it uses it:
  *             with the poll every millisecond and samples 3.7 ms apart, the
  *             sample right after the bucket's end.
  * Entering an active mode from rest seeds V with v0 (V = 0 is an

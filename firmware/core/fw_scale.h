@@ -26,10 +26,6 @@
 #define FW_CHECK_RESULT __attribute__((warn_unused_result))
 #else
 #define FW_CHECK_RESULT
-/* The same, out of line: for the slow paths (set-up, telemetry, the limiter's rare excess), where the
- * flash of an inline copy counts for more than a call's few cycles. */
-int32_t fw_scale_apply_call(fw_scale_t c, int32_t x);
-
 #endif
 
 typedef struct {
