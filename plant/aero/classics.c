@@ -90,13 +90,13 @@ double classics_wagner_worst(double s_max, double *at_s)
     return worst;
 }
 
-int classics_plunge(double k, double F, double G, double *amplitude_ratio, double *phase_diff_rad,
-                    double *phase_ref_rad)
+int classics_plunge(double k, int chordwise_panels, double F, double G, double *amplitude_ratio,
+                    double *phase_diff_rad, double *phase_ref_rad)
 {
     const double U = 1.0, chord = 1.0, b = 0.5 * chord, rho = 1.0, h0 = 0.01 * chord;
     const double omega = k * U / b, period = 2.0 * M_PI / omega;
-    /* at least 60 steps a period and 4 chordwise panels; wake panels as long as chord panels */
-    int nc = (int)ceil(60.0 * U / (period * U / chord));
+    /* by default at least 60 steps a period and 4 chordwise panels; wake panels as long as chord panels */
+    int nc = chordwise_panels > 0 ? chordwise_panels : (int)ceil(60.0 * U / (period * U / chord));
     nc = nc < 4 ? 4 : nc;
     const double dt = chord / (nc * U);
     const int per_period = (int)lround(period / dt);

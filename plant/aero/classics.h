@@ -32,11 +32,12 @@ double classics_wagner_worst(double s_max, double *at_s);
  * AR 40 in harmonic plunge h = h0 cos(omega t) at reduced frequency
  * k = omega b / U: midspan lift amplitude over Theodorsen's, and the phase
  * difference [rad] (ours minus theory; theory's own phase in *phase_ref_rad),
- * from the last of three periods.  F, G: Theodorsen's C(k) = F + iG at that
- * k.  0, or -1 on failure.
+ * from the last of three periods, on `chordwise_panels` panels (0: enough for
+ * 60 steps a period, at least 4), each step one panel's transit.  F, G:
+ * Theodorsen's C(k) = F + iG at that k.  0, or -1 on failure.
  */
-int classics_plunge(double k, double F, double G, double *amplitude_ratio, double *phase_diff_rad,
-                    double *phase_ref_rad);
+int classics_plunge(double k, int chordwise_panels, double F, double G, double *amplitude_ratio,
+                    double *phase_diff_rad, double *phase_ref_rad);
 
 /*
  * The damping ratio Hamming's method adds to y' = i w y at step h w, with

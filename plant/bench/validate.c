@@ -113,7 +113,7 @@ static void aerodynamics(void)
     static const double G[] = {-0.17230, -0.17932, -0.15071, -0.10027};
     for (size_t k = 0; k < sizeof kk / sizeof kk[0]; k++) {
         double amp, dphi, phi;
-        if (classics_plunge(kk[k], F[k], G[k], &amp, &dphi, &phi) != 0) {
+        if (classics_plunge(kk[k], 0, F[k], G[k], &amp, &dphi, &phi) != 0) {
             failures++;
             continue;
         }
@@ -122,6 +122,36 @@ static void aerodynamics(void)
         snprintf(name, sizeof name, "Theodorsen plunge k=%.1f lift phase [deg]", kk[k]);
         row(name, (phi + dphi) * 180 / M_PI, phi * 180 / M_PI, 100.0 * dphi / fabs(phi), 5.0, "%");
     }
+}
+
+/*
+ * The lattice and its step refined together (each step one panel's transit,
+ * the wake's lumps spaced like the wing's), the convergence plant/README.md
+ * argues is the one to seek: Theodorsen's plunge at k = 0.5 on 6, 12 and 24
+ * chordwise panels.  The closed form of this lattice in 2D
+ * (plant/tools/lattice2d.py) converges at order 1.00 (+4.77, +2.42, +1.22 %),
+ * so the observed order's bar is 1 +- 0.2 (the 3D wing's span effect and the
+ * step's own error are in it); the Richardson limit of the three must be
+ * Theodorsen's within 1 % (the finite span of AR 40 is in that).
+ */
+static void lattice_convergence(void)
+{
+    static const int panels[] = {6, 12, 24};
+    double amp[3];
+    for (size_t i = 0; i < 3; i++) {
+        double dphi, phi;
+        if (classics_plunge(0.5, panels[i], 0.59794, -0.15071, &amp[i], &dphi, &phi) != 0) {
+            row("Theodorsen plunge k=0.5, lattice refined: run failed", NAN, 0, 0, 0, "");
+            return;
+        }
+        char name[96];
+        snprintf(name, sizeof name, "Theodorsen plunge k=0.5, %d panels, dt = transit", panels[i]);
+        printf("%-44s,%12.5g,%12.5g,%+9.3f %%,%6s,printed\n", name, amp[i], 1.0, 100.0 * (amp[i] - 1.0), "-");
+    }
+    const double order = log2((amp[0] - amp[1]) / (amp[1] - amp[2]));
+    row("Theodorsen plunge k=0.5, lattice + step order", order, 1.0, order - 1.0, 0.2, "");
+    const double limit = amp[2] + (amp[2] - amp[1]) / (pow(2.0, order) - 1.0);
+    row("Theodorsen plunge k=0.5, Richardson limit", limit, 1.0, 100.0 * (limit - 1.0), 1.0, "%");
 }
 
 /* The paper's rigid wing at 65 m/s and 4 deg: 5000 free-wake steps, every value finite. */
@@ -239,6 +269,7 @@ int main(void)
     printf("case,ours,reference,error,bar,verdict\n");
     structure();
     aerodynamics();
+    lattice_convergence();
     long_run();
     integrator();
     flutter();
