@@ -24,7 +24,7 @@ DEB_PKGS := build-essential pkg-config libcmocka-dev liblapacke-dev libopenblas-
             libfftw3-dev libinih-dev can-utils iproute2 kmod procps user-mode-linux \
             gcc-arm-none-eabi picolibc-arm-none-eabi libnewlib-arm-none-eabi \
             qemu-system-arm gnuplot-nox python3-can python3-canmatrix python3-numpy python3-scipy \
-            clang libclang-rt-14-dev cppcheck clang-tidy gcovr
+            clang libclang-rt-14-dev cppcheck clang-tidy gcovr libssl-dev
 DEPS_STAMP := $(BUILD)/.deps-$(shell echo $(DEB_PKGS) | cksum | cut -d' ' -f1)
 
 .DEFAULT_GOAL := all
@@ -52,7 +52,7 @@ run: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL) $(ARM_SLCAN_ELF)
 	@hil/run disturbed --firmware $(FW)
 
 # Every scenario of hil/scenarios, one after the other; each ends with its verdict line.
-HIL_SCENARIOS := uncontrolled fixed tracking disturbed adaptive faults tracking-rt
+HIL_SCENARIOS := uncontrolled fixed tracking disturbed adaptive faults tracking-rt attack
 hil: $(DEPS_STAMP) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL) $(ARM_SLCAN_ELF)
 	@rc=0; for s in $(HIL_SCENARIOS); do hil/run $$s --firmware $(FW) || rc=1; done; exit $$rc
 

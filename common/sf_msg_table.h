@@ -44,6 +44,8 @@
       "Operator command: controller mode and gains, accepted only inside the firmware bounds") \
     X(CTRL_ADAPT, ctrl_adapt, 0x081u, "OPERATOR", "FW", 0u,                                    \
       "Operator command: ADAPTIVE's gain schedule, accepted only inside the firmware bounds")  \
+    X(CTRL_AUTH, ctrl_auth, 0x082u, "OPERATOR", "FW", 0u,                                      \
+      "Operator command's authenticator: freshness and truncated AES-CMAC of the command before it") \
     X(WING_SENSE, wing_sense, 0x100u, "PLANT", "FW", 0u,                                      \
       "Mode-2 (fluttering mode) coordinate and rate, once per plant step")                    \
     X(CTRL_CMD, ctrl_cmd, 0x110u, "FW", "PLANT", 0u,                                          \
@@ -56,6 +58,8 @@
       "Firmware load since the last report: control-step cost, longest loop turn, link losses") \
     X(ADAPT_STATUS, adapt_status, 0x203u, "FW", "OPERATOR", 100u,                             \
       "ADAPTIVE telemetry: the scheduled K3, the flutter envelope it follows")                 \
+    X(AUTH_STATUS, auth_status, 0x204u, "FW", "OPERATOR", 100u,                               \
+      "Command authentication: the latest accepted freshness, rejections by cause")           \
     X(PLANT_HB, plant_hb, 0x700u, "PLANT", "FW", 100u, "Plant heartbeat")                      \
     X(FW_HB, fw_hb, 0x701u, "FW", "PLANT", 100u, "Firmware heartbeat")
 
@@ -97,6 +101,20 @@
     S(T, mu_limit_s, mu_limit, 51, 6, 0, 1, 0, "1/s", 0, 63, "The amplitude limiter's added damping") \
     S(T, amp_damping_rad_s, amp_damping, 57, 7, 0, 1, 0, "rad/s", 0, 127,                            \
       "Damping per |K3| at V's amplitude V_max")
+
+/*
+ * CTRL_AUTH follows each CTRL_MODE and CTRL_ADAPT (its `subject`: the
+ * command's CAN ID less 0x080) and authenticates the command's eight bytes
+ * as they were sent, in the manner of AUTOSAR SecOC: the MAC is the first
+ * 32 bits of AES-128-CMAC over the command's ID, its bytes and the full
+ * 32-bit freshness value (common/sf_secoc.h), of which the frame carries
+ * the low 16 bits.  A command without its CTRL_AUTH is never applied.
+ */
+#define SF_SIGNALS_CTRL_AUTH(S, T)                                                                 \
+    S(T, subject, subject, 12, 4, 0, 1, 0, "", 0, 1, "The command authenticated: 0 CTRL_MODE, 1 CTRL_ADAPT") \
+    S(T, fresh_low, freshness_low, 16, 16, 0, 1, 0, "", 0, 65535, "Freshness value, its low 16 bits")  \
+    S(T, mac_hi, mac_hi, 32, 16, 0, 1, 0, "", 0, 65535, "Truncated CMAC, bits 31..16")                  \
+    S(T, mac_lo, mac_lo, 48, 16, 0, 1, 0, "", 0, 65535, "Truncated CMAC, bits 15..0")
 
 #define SF_SIGNALS_WING_SENSE(S, T)                                                                \
     S(T, step, step, 12, 12, 0, 1, 0, "", 0, 4095, "Plant step counter, modulo 4096")                    \
@@ -148,6 +166,13 @@
     S(T, k3_centi_rad, K3, 12, 16, 1, 1, -2, "1/rad", -32767, 32767, "K3 in use (ADAPTIVE: scheduled)")      \
     S(T, envelope_urad, envelope, 28, 20, 0, 4, -6, "rad", 0, 2000000, "Mode-2 envelope over the hold")      \
     S(T, gain_updates, gain_updates, 48, 16, 0, 1, 0, "", 0, 65535, "K3 updates by the schedule (free-running)")
+
+#define SF_SIGNALS_AUTH_STATUS(S, T)                                                               \
+    S(T, freshness, freshness, 12, 31, 0, 1, 0, "", 0, 2147483647,                                      \
+      "The latest accepted freshness value (the operator resynchronises past it)")              \
+    S(T, bad_mac, bad_mac, 43, 7, 0, 1, 0, "", 0, 127, "CTRL_AUTH rejected for a wrong MAC")             \
+    S(T, stale, stale, 50, 7, 0, 1, 0, "", 0, 127, "CTRL_AUTH rejected for an old or out-of-window freshness") \
+    S(T, limited, limited, 57, 7, 0, 1, 0, "", 0, 127, "CTRL_AUTH dropped unverified by the rate limit")
 
 #define SF_SIGNALS_PLANT_HB(S, T)                                                                  \
     S(T, state, state, 12, 4, 0, 1, 0, "", 0, 3, "0 INIT, 1 RUNNING, 2 STOPPING, 3 FAULT")                \

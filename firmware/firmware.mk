@@ -5,7 +5,8 @@
 
 # ---- the controller core (host objects for the tests, cross objects for the checks)
 FW_CORE_SRC := firmware/core/fw_scale.c firmware/core/fw_osc.c firmware/core/fw_zc.c firmware/core/fw_env.c \
-               firmware/core/fw_ctl.c firmware/core/fw_app.c
+               firmware/core/fw_ctl.c firmware/core/fw_app.c \
+               firmware/core/fw_aes.c firmware/core/fw_cmac.c firmware/core/fw_auth.c
 FW_CORE_OBJ     := $(FW_CORE_SRC:%.c=$(BUILD)/%.o)
 FW_CORE_SAN_OBJ := $(FW_CORE_SRC:%.c=$(BUILD)/san/%.o)
 ARM_FW_CORE_OBJ := $(FW_CORE_SRC:%.c=$(BUILD)/arm/%.o)
@@ -40,10 +41,11 @@ $(BUILD)/arm/%.o: %.c | $(DEPS_STAMP)
 
 # ---- build/arm/satctl.elf (CAN1) and build/arm/satctl-slcan.elf (SLCAN over USART1): the STM32F405 board
 # (port/cortex-m) under either transport, budgets checked
-FW_FLASH_BUDGET := 16384
-FW_RAM_BUDGET   := 1024
+FW_FLASH_BUDGET := 20480
+FW_RAM_BUDGET   := 1536
 FW_STACK_BUDGET := 512
-ARM_BOARD_SRC := firmware/port/cortex-m/startup_stm32f4.c firmware/port/cortex-m/board_stm32f4.c
+ARM_BOARD_SRC := firmware/port/cortex-m/startup_stm32f4.c firmware/port/cortex-m/board_stm32f4.c \
+                 firmware/port/cortex-m/board_keys.c
 ARM_BXCAN_SRC := firmware/port/cortex-m/port_bxcan.c firmware/port/cortex-m/bxcan.c firmware/port/cortex-m/can_queue.c
 ARM_SLCAN_SRC := firmware/port/cortex-m/port_slcan.c firmware/port/cortex-m/usart.c firmware/port/cortex-m/byte_ring.c \
                  firmware/port/slcan/slcan.c

@@ -124,7 +124,7 @@ def read_log(dbc, log, h):
     adapt = db.frame_by_name("ADAPT_STATUS")
     telemetry = []
     # (time, ...) for the fault analysis; the firmware's FW_PERF and FW_HB for the ELF's figures
-    timeline = {"sense": [], "cmd": [], "status": [], "faults": [], "perf": [], "uptime": [], "k3": []}
+    timeline = {"sense": [], "cmd": [], "status": [], "faults": [], "perf": [], "uptime": [], "k3": [], "k3_at": []}
     for msg in can.CanutilsLogReader(log):
         if not crc_ok(msg.arbitration_id, msg.data):
             continue
@@ -142,6 +142,7 @@ def read_log(dbc, log, h):
             timeline["perf"].append({k: float(v.phys_value) for k, v in perf.decode(bytes(msg.data)).items()})
         elif msg.arbitration_id == adapt.arbitration_id.id:
             timeline["k3"].append(float(adapt.decode(bytes(msg.data))["K3"].phys_value))
+            timeline["k3_at"].append((step, timeline["k3"][-1]))
         elif msg.arbitration_id == heartbeat.arbitration_id.id:
             timeline["uptime"].append(float(heartbeat.decode(bytes(msg.data))["uptime"].phys_value))
         if msg.arbitration_id != sense.arbitration_id.id:
@@ -331,6 +332,43 @@ def elf_figures(out, timeline, can_kv, fields, bars):
                  and feed.get("missing") == "0" and feed.get("extra") == "0"))
 
 
+def attack(out, ev, on, timeline, fields, bars):
+    """The attack scenario: from the operator's activation to the operator's OFF at the end, no rogue frame
+    changed the mode or the gain, every one was counted by cause, and the operator's OFF was taken at once."""
+    import re
+    off_at = max((st for st, w in ev if w[:2] == ["mode", "off"] and st > on), default=None)
+    k3 = next((float(w.split("=", 1)[1]) for st, words in ev if st == on for w in words if w.startswith("K3=")), None)
+    if off_at is None or k3 is None:
+        bars.append(("the attack scenario names the operator's K3 and ends with the operator's OFF", False))
+        return
+    flown = [(mode, st) for _, mode, _, st in timeline["cmd"] if st is not None and on + 1 < st <= off_at]
+    changed = sum(1 for mode, _ in flown if mode != 2)
+    gains = [g for st, g in timeline["k3_at"] if st is not None and on + 1 < st <= off_at]
+    fields += [("attack_steps_judged", len(flown)), ("attack_mode_changes", changed),
+               ("attack_k3_min", f"{min(gains, default=math.nan):.2f}"), ("attack_k3_max", f"{max(gains, default=math.nan):.2f}")]
+    bars.append(("attack: TRACKING on every step from activation to the operator's OFF", flown and changed == 0))
+    bars.append((f"attack: K3 = {k3:g} throughout", gains and all(abs(g - k3) < 5e-3 for g in gains)))
+    after = [mode for _, mode, _, st in timeline["cmd"] if st is not None and st > off_at]
+    fields.append(("attack_mode_after_off", after[0] if after else "none"))
+    bars.append(("attack: the operator's OFF taken at once (the next step's command is OFF)", after[:1] == [0]))
+    sent = 0
+    if os.path.exists(os.path.join(out, "rogue.txt")):
+        with open(os.path.join(out, "rogue.txt")) as f:
+            for line in f:
+                m = re.search(r"commands=(\d+) authenticators=(\d+)", line)
+                sent += int(m.group(1)) + int(m.group(2)) if m else 0
+    counted = None
+    with open(os.path.join(out, "satctl.log")) as f:
+        for line in f:
+            m = re.search(r"crc (\d+), seq (\d+), format \d+, rejected cmds (\d+),.*bad mac (\d+), stale (\d+), "
+                          r"limited (\d+)", line)
+            if m:
+                counted = sum(int(g) for g in m.groups())
+    fields += [("rogue_frames", sent), ("rejections_counted", counted if counted is not None else "none")]
+    bars.append(("attack: every rogue frame counted by cause (CRC, counter, rejected, bad MAC, stale, limited)",
+                 sent > 0 and counted == sent))
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: evaluate.py SCENARIO OUT")
@@ -395,13 +433,19 @@ def main():
         if peaks is not None:
             fields += [("fft2_before", f"{peaks[0][0]:.4f}@{peaks[0][1]:.3f}Hz"),
                        ("fft2_after", f"{peaks[1][0]:.4f}@{peaks[1][1]:.3f}Hz")]
+        attacked = any(w[0] == "rogue" for _, w in ev)
         if ref is not None:
             r = suppression(ref, on)
             agree = s["suppression_ratio"] / r["suppression_ratio"] - 1.0
             fields += [("reference_suppression_ratio", f"{r['suppression_ratio']:.2f}"),
                        ("reference_steps_to_suppress", r["steps_to_suppress"]),
                        ("ratio_vs_reference", f"{agree:+.3f}")]
-            bars.append(("within 20 % of the reference's suppression ratio", abs(agree) <= 0.2))
+            # under attack the bar is the flight without the attacker's: the reference, which the lockstep
+            # loop reproduces to the rounding of the wire (tracking: +0.000)
+            bar = 0.05 if attacked else 0.2
+            bars.append((f"within {bar * 100:.0f} % of the reference's suppression ratio", abs(agree) <= bar))
+        if attacked:
+            attack(out, ev, on, timeline, fields, bars)
         if "replay_max_error_rel" in rep:
             e = float(rep["replay_max_error_rel"])
             fields.append(("replay_max_error", f"{e:.1e}"))

@@ -2,7 +2,7 @@
  * hil-feed --can IFACE LOG [--timeout-ms N]: play a recorded run's inputs
  * into a firmware node and compare its answers with the recorded ones.
  *
- * Every WING_SENSE, CTRL_MODE and CTRL_ADAPT of LOG (candump -l, as hil/loop records
+ * Every WING_SENSE, CTRL_MODE, CTRL_ADAPT and CTRL_AUTH of LOG (candump -l, as hil/loop records
  * the bus) goes out on IFACE as recorded (CRC and alive counter as they
  * were), in the log's order, each WING_SENSE only once the node has
  * answered the previous one (at most --timeout-ms, 1000, each): the node
@@ -146,7 +146,7 @@ int main(int argc, char **argv)
         }
         if (frame.id == SF_ID_CTRL_CMD) {
             rc = append(&recorded, &frame);
-        } else if (frame.id == SF_ID_CTRL_MODE || frame.id == SF_ID_CTRL_ADAPT) {
+        } else if (frame.id == SF_ID_CTRL_MODE || frame.id == SF_ID_CTRL_ADAPT || frame.id == SF_ID_CTRL_AUTH) {
             rc = (sf_sock_send(&sock, &frame) == SF_SOCK_OK) ? 0 : -1;
         } else if (frame.id == SF_ID_WING_SENSE) {
             senses++;

@@ -12,10 +12,10 @@ $(BUILD)/uml-insmod: hil/uml_insmod.c | $(DEPS_STAMP)
 
 # The operator's node: one CTRL_MODE by hand, a live decoded view, the harness's scenario player and logger.
 SFOP := $(BUILD)/sfop
-HIL_SRC += hil/sfop.c
+HIL_SRC += hil/sfop.c hil/op_auth.c
 HIL_ALL += $(SFOP)
-$(SFOP): $(BUILD)/hil/sfop.o $(COMMON_OBJ)
-	$(CC) $(CFLAGS) -o $@ $^ -lm
+$(SFOP): $(BUILD)/hil/sfop.o $(BUILD)/hil/op_auth.o $(COMMON_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ -lcrypto -lm
 
 # How late a sleeper wakes (make bench, in the guest): the floor under the real-time plant's figures.
 HIL_JITTER := $(BUILD)/hil-jitter
@@ -30,4 +30,11 @@ HIL_FEED := $(BUILD)/hil-feed
 HIL_SRC += hil/feed.c
 HIL_ALL += $(HIL_FEED)
 $(HIL_FEED): $(BUILD)/hil/feed.o $(COMMON_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ -lm
+
+# A node without the operator's key: unsigned, replayed and forged commands (hil/scenarios/attack).
+HIL_ROGUE := $(BUILD)/hil-rogue
+HIL_SRC += hil/rogue.c
+HIL_ALL += $(HIL_ROGUE)
+$(HIL_ROGUE): $(BUILD)/hil/rogue.o $(COMMON_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ -lm

@@ -1,29 +1,39 @@
 /*
  * sfop - the operator's node on the satflutter bus.
  *
- *   sfop send --can IFACE off|fixed|tracking|adaptive [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]
+ *   sfop send --can IFACE --key FILE off|fixed|tracking|adaptive [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]
  *       One CTRL_MODE with its CRC and a fresh alive counter (kept in
  *       $SFOP_STATE_DIR or /tmp, one file per interface: the firmware takes
- *       any advance and refuses a repeat), then up to a second of
- *       CTRL_STATUS to say whether the firmware took it.  Gains left out are
- *       the reference wing's (plant/configs/hale.ini [controller]).
+ *       any advance and refuses a repeat) and its CTRL_AUTH, signed with
+ *       the key (hil/op_auth.h: the freshness counter in FILE.fresh, moved
+ *       past the firmware's AUTH_STATUS first), then up to a second of
+ *       telemetry to say whether the firmware took it.  Without --key the
+ *       command goes out unauthenticated, as any node could send it, and
+ *       the firmware refuses it.  Gains left out are the reference wing's
+ *       (plant/configs/hale.ini [controller]).
  *   sfop monitor --can IFACE [--seconds S] [--every N]
  *       Every frame decoded with the DBC's signal names and SI units;
  *       WING_SENSE and CTRL_CMD only every Nth (27: ~10 a second at the
  *       wing's 3.7 ms step).  A frame that fails its checks is shown with
  *       the reason.
- *   sfop scenario --can IFACE FILE --log CAN_LOG [--dt-us DT]
+ *   sfop scenario --can IFACE FILE --log CAN_LOG [--dt-us DT] [--key FILE]
  *       The harness's operator and logger: every frame on the bus, ours
  *       included, to CAN_LOG in candump -l format with the kernel's receive
  *       time; the scenario's "at STEP mode ..." lines sent when the plant
- *       reaches STEP; its other "at STEP ..." lines printed to stdout as
+ *       reaches STEP (signed with --key); its other "at STEP ..." lines printed to stdout as
  *       "event STEP ACTION..." for the harness to carry out (hil/loop).
  *       The step is WING_SENSE's, or with --dt-us the simulated time of
  *       PLANT_HB over DT when that is further on: a scenario that cuts the
  *       sensor frames must still reach the step that restores them.
  *       Ends when the plant says STOPPING, or on SIGINT/SIGTERM.
  *
- * Exit 0; 1 the bus or a file cannot be used, or `send` saw no reply; 2 usage.
+ *   sfop keygen FILE
+ *       A new operator's key from the kernel's random source, as 32 hex
+ *       digits in FILE, created with mode 0600 (an existing FILE is never
+ *       overwritten).
+ *
+ * Exit 0; 1 the bus or a file cannot be used, or `send` saw no reply or its
+ * command not taken; 2 usage.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -36,7 +46,9 @@
 #include <string.h>
 #include <time.h>
 
+#include "op_auth.h"
 #include "sf_canlog.h"
+#include "sf_keystore.h"
 #include "sf_proto.h"
 #include "sf_socketcan.h"
 #include "sf_version.h"
@@ -60,9 +72,11 @@ static void on_signal(int sig)
 }
 
 static const char usage_text[] =
-    "usage: sfop send --can IFACE off|fixed|tracking|adaptive [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]\n"
+    "usage: sfop send --can IFACE [--key FILE] off|fixed|tracking|adaptive [--wc RAD_S] [--mu-c PER_S]\n"
+    "                 [--k3 PER_RAD]\n"
     "       sfop monitor --can IFACE [--seconds S] [--every N]\n"
-    "       sfop scenario --can IFACE FILE --log CAN_LOG [--dt-us DT]\n"
+    "       sfop scenario --can IFACE FILE --log CAN_LOG [--dt-us DT] [--key FILE]\n"
+    "       sfop keygen FILE\n"
     "       sfop --help | --version\n";
 
 static int usage(const char *why)
@@ -188,13 +202,40 @@ static int make_mode(int mode, double wc, double mu_c, double k3, sf_ctrl_mode_t
     return 0;
 }
 
-static int send_mode(sf_sock_t *sock, const sf_ctrl_mode_t *m, uint8_t alive)
+/* One CTRL_MODE, followed by its CTRL_AUTH when there is a key (auth not NULL). */
+static int send_mode(sf_sock_t *sock, op_auth_t *auth, const sf_ctrl_mode_t *m, uint8_t alive)
 {
     sf_frame_t frame;
     if (sf_ctrl_mode_pack(m, alive, &frame) != SF_OK) {
         return -1;
     }
-    return (sf_sock_send(sock, &frame) == SF_SOCK_OK) ? 0 : -1;
+    if (auth == NULL) {
+        return (sf_sock_send(sock, &frame) == SF_SOCK_OK) ? 0 : -1;
+    }
+    char err[4200];
+    uint32_t used;
+    if (op_auth_send(auth, sock, &frame, &used, err, sizeof err) != 0) {
+        fprintf(stderr, "sfop: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* The operator's key from --key, or none (a warning: the firmware will refuse what is sent). */
+static int open_key(const char *key_path, op_auth_t *auth, op_auth_t **use)
+{
+    *use = NULL;
+    if (key_path == NULL) {
+        fprintf(stderr, "sfop: warning: no --key: commands go out unauthenticated and the firmware refuses them\n");
+        return 0;
+    }
+    char err[4200];
+    if (op_auth_open(auth, key_path, err, sizeof err) != 0) {
+        fprintf(stderr, "sfop: %s\n", err);
+        return -1;
+    }
+    *use = auth;
+    return 0;
 }
 
 static int open_bus(sf_sock_t *sock, const char *iface)
@@ -240,7 +281,7 @@ static double now_s(void)
 
 static int cmd_send(int argc, char **argv)
 {
-    const char *iface = NULL;
+    const char *iface = NULL, *key_path = NULL;
     int mode = -1;
     double wc = SFOP_DEFAULT_WC, mu_c = SFOP_DEFAULT_MU_C, k3 = SFOP_DEFAULT_K3;
     for (int i = 0; i < argc && argv[i] != NULL; i++) {
@@ -250,6 +291,8 @@ static int cmd_send(int argc, char **argv)
                          : (strcmp(argv[i], "--k3") == 0) ? &k3 : NULL;
         if (strcmp(argv[i], "--can") == 0 && value != NULL) {
             iface = argv[++i];
+        } else if (strcmp(argv[i], "--key") == 0 && value != NULL) {
+            key_path = argv[++i];
         } else if (target != NULL && value != NULL) {
             if (parse_double(value, target) != 0) {
                 return usage("a gain is not a number");
@@ -268,37 +311,64 @@ static int cmd_send(int argc, char **argv)
     if (make_mode(mode, wc, mu_c, k3, &m) != 0) {
         return usage("gains: 0 <= wc <= 131.07 rad/s, 0 <= mu_c <= 65.535 1/s, |K3| <= 327.67 1/rad");
     }
+    op_auth_t key, *auth;
+    if (open_key(key_path, &key, &auth) != 0) {
+        return 1;
+    }
     sf_sock_t sock;
     if (open_bus(&sock, iface) != 0) {
         return 1;
     }
-    const uint32_t ids[] = {SF_ID_CTRL_STATUS, SF_ID_CTRL_FAULTS};
+    const uint32_t ids[] = {SF_ID_CTRL_STATUS, SF_ID_CTRL_FAULTS, SF_ID_AUTH_STATUS};
     int rc = 1;
-    if (sf_sock_set_filter(&sock, ids, 2) != SF_SOCK_OK) {
+    if (sf_sock_set_filter(&sock, ids, 3) != SF_SOCK_OK) {
         fprintf(stderr, "sfop: cannot set the receive filter on %s\n", iface);
-    } else if (send_mode(&sock, &m, next_alive(iface)) != 0) {
+        sf_sock_close(&sock);
+        return 1;
+    }
+    /* the firmware's freshness first (AUTH_STATUS, every 100 ms): after a restart of either side the
+     * command must be past it */
+    for (const double end = now_s() + 0.3; auth != NULL && now_s() < end && auth->seen == 0u;) {
+        sf_frame_t frame;
+        if (sf_sock_recv(&sock, &frame, 100, NULL, NULL) == SF_SOCK_OK) {
+            op_auth_seen(auth, &frame);
+        }
+    }
+    if (send_mode(&sock, auth, &m, next_alive(iface)) != 0) {
         fprintf(stderr, "sfop: the CTRL_MODE frame could not be sent on %s\n", iface);
     } else {
-        printf("sent CTRL_MODE mode=%s wc_fixed=%.3f rad/s mu_c=%.3f 1/s K3=%.2f 1/rad\n", mode_name(mode),
-               m.wc_fixed_mrad_s * 1e-3, m.mu_c_milli_s * 1e-3, m.k3_centi_rad * 1e-2);
+        printf("sent CTRL_MODE mode=%s wc_fixed=%.3f rad/s mu_c=%.3f 1/s K3=%.2f 1/rad%s\n", mode_name(mode),
+               m.wc_fixed_mrad_s * 1e-3, m.mu_c_milli_s * 1e-3, m.k3_centi_rad * 1e-2,
+               auth != NULL ? ", signed" : ", unauthenticated");
         /* telemetry comes every 100 ms: the second one after the command shows its effect */
         int statuses = 0;
+        int32_t mode_now = -1;
         for (const double end = now_s() + 1.0; now_s() < end && statuses < 2;) {
             sf_frame_t frame;
             if (sf_sock_recv(&sock, &frame, 100, NULL, NULL) == SF_SOCK_OK) {
                 char line[512];
                 decode(&frame, line, sizeof line);
                 printf("%s\n", line);
-                statuses += (frame.id == SF_ID_CTRL_STATUS);
+                sf_seq_t any = sf_seq_any();
+                sf_ctrl_status_t status;
+                if (frame.id == SF_ID_CTRL_STATUS && sf_ctrl_status_unpack(&frame, &any, &status) == SF_OK) {
+                    statuses++;
+                    mode_now = status.mode;
+                }
             }
         }
         if (statuses == 0) {
             fprintf(stderr, "sfop: no CTRL_STATUS within 1 s: is the firmware on %s?\n", iface);
         } else {
-            rc = 0;
+            printf("the firmware is in %s%s\n", mode_name(mode_now),
+                   mode_now == mode ? "" : ": the command was not taken (AUTH_STATUS and CTRL_FAULTS say why)");
+            rc = (mode_now == mode) ? 0 : 1;
         }
     }
     sf_sock_close(&sock);
+    if (auth != NULL) {
+        op_auth_close(auth);
+    }
     return rc;
 }
 
@@ -443,7 +513,7 @@ static int load_actions(const char *path, action_t *actions, int max)
 
 static int cmd_scenario(int argc, char **argv)
 {
-    const char *iface = NULL, *file = NULL, *log_path = NULL;
+    const char *iface = NULL, *file = NULL, *log_path = NULL, *key_path = NULL;
     long dt_us = 0;
     for (int i = 0; i < argc; i++) {
         if (strcmp(argv[i], "--can") == 0 && i + 1 < argc) {
@@ -454,6 +524,8 @@ static int cmd_scenario(int argc, char **argv)
             }
         } else if (strcmp(argv[i], "--log") == 0 && i + 1 < argc) {
             log_path = argv[++i];
+        } else if (strcmp(argv[i], "--key") == 0 && i + 1 < argc) {
+            key_path = argv[++i];
         } else if (file == NULL && argv[i][0] != '-') {
             file = argv[i];
         } else {
@@ -467,6 +539,11 @@ static int cmd_scenario(int argc, char **argv)
     const int n_actions = load_actions(file, actions, SFOP_MAX_ACTIONS);
     if (n_actions < 0) {
         return 2;
+    }
+    static op_auth_t key;
+    op_auth_t *auth;
+    if (open_key(key_path, &key, &auth) != 0) {
+        return 1;
     }
     FILE *log = fopen(log_path, "w");
     if (log == NULL) {
@@ -498,6 +575,9 @@ static int cmd_scenario(int argc, char **argv)
             break;
         }
         frames++;
+        if (auth != NULL) {
+            op_auth_seen(auth, &frame);
+        }
         if (sf_canlog_write(log, sec, usec, iface, &frame) != 0) {
             fprintf(stderr, "sfop: cannot write %s\n", log_path);
             rc = 1;
@@ -534,7 +614,7 @@ static int cmd_scenario(int argc, char **argv)
         }
         for (; next < n_actions && actions[next].step <= step; next++) {
             if (actions[next].is_mode) {
-                if (send_mode(&sock, &actions[next].mode, alive++) != 0) {
+                if (send_mode(&sock, auth, &actions[next].mode, alive++) != 0) {
                     fprintf(stderr, "sfop: step %ld: the CTRL_MODE could not be sent\n", step);
                 }
             }
@@ -545,9 +625,27 @@ static int cmd_scenario(int argc, char **argv)
     fflush(log);
     fclose(log);
     sf_sock_close(&sock);
+    if (auth != NULL) {
+        op_auth_close(auth);
+    }
     fprintf(stderr, "sfop: %lu frames logged to %s up to step %ld, %d of %d actions done\n", frames, log_path, step,
             next, n_actions);
     return rc;
+}
+
+static int cmd_keygen(int argc, char **argv)
+{
+    if (argc != 1 || argv[0][0] == '-') {
+        return usage("keygen takes the new key file's path");
+    }
+    char err[4200];
+    if (sf_keystore_new_key(argv[0], err, sizeof err) != 0) {
+        fprintf(stderr, "sfop: %s\n", err);
+        return 1;
+    }
+    printf("sfop: a new key in %s (mode 0600): give it to the firmware (satctl --key, firmware/tools/provision)\n",
+           argv[0]);
+    return 0;
 }
 
 int main(int argc, char **argv)
@@ -571,6 +669,9 @@ int main(int argc, char **argv)
     }
     if (strcmp(argv[1], "scenario") == 0) {
         return cmd_scenario(argc - 2, argv + 2);
+    }
+    if (strcmp(argv[1], "keygen") == 0) {
+        return cmd_keygen(argc - 2, argv + 2);
     }
     return usage("unknown command");
 }

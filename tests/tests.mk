@@ -18,7 +18,8 @@ TEST_PLANT  := tests/plant/wing/test_wing_config tests/plant/wing/test_airfoil t
 # The suites of the controller core alone (the firmware core and the protocol it ships): make coverage
 # and make mutants build and run exactly these against FW_CORE_SRC and COMMON_CORE_SRC.
 TEST_CORE   := tests/firmware/test_fw_osc tests/firmware/test_fw_env tests/firmware/test_fw_zc tests/firmware/test_fw_ctl \
-               tests/firmware/test_fw_app tests/common/test_crc8 tests/common/test_proto
+               tests/firmware/test_fw_app tests/firmware/test_fw_aes tests/firmware/test_fw_cmac \
+               tests/firmware/test_fw_auth tests/common/test_crc8 tests/common/test_proto
 TEST_FW     := $(filter tests/firmware/%,$(TEST_CORE)) \
                tests/firmware/test_board_clock tests/firmware/test_can_queue tests/firmware/test_byte_ring tests/firmware/test_slcan
 TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/control/test_can_node tests/hil/test_feed
@@ -51,6 +52,17 @@ $(TEST_FW:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o $(FW_CORE_OBJ) $(COMMON_CORE_O
 
 $(TEST_FW:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(FW_CORE_SAN_OBJ) $(COMMON_CORE_SAN_OBJ)
 	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(TEST_LIBS)
+
+# The crypto suites check the firmware's AES and CMAC against OpenSSL's.
+SF_CRYPTO_SUITES := tests/firmware/test_fw_aes tests/firmware/test_fw_cmac tests/firmware/test_fw_auth \
+                    tests/firmware/test_fw_app
+$(SF_CRYPTO_SUITES:%=$(BUILD)/%) $(SF_CRYPTO_SUITES:%=$(BUILD)/san/%): TEST_LIBS += -lcrypto
+
+# satctl's suite is its operator too: it signs with hil/op_auth (OpenSSL) and runs sfop.
+$(BUILD)/tests/firmware/test_satctl: $(BUILD)/hil/op_auth.o
+$(BUILD)/ubsan/tests/firmware/test_satctl: $(BUILD)/ubsan/hil/op_auth.o
+$(BUILD)/tests/firmware/test_satctl $(BUILD)/ubsan/tests/firmware/test_satctl: TEST_LIBS += -lcrypto
+$(BUILD)/tests/firmware/test_satctl.o $(BUILD)/ubsan/tests/firmware/test_satctl.o: CPPFLAGS += -Ihil
 
 # The plant's CAN node against a scripted firmware on vcan0.
 $(BUILD)/tests/plant/control/test_can_node: $(BUILD)/plant/control/can_node.o

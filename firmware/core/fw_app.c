@@ -15,6 +15,10 @@ _Static_assert((int)FW_CTL_OFF == SF_MODE_OFF && (int)FW_CTL_FIXED == SF_MODE_FI
 #define FW_APP_F_MAX_MHZ 65535u
 #define FW_APP_WC_MAX_MRAD_S 131070u
 #define FW_APP_LOOP_MAX_US 25500u /* FW_PERF.loop_max saturates here */
+#define FW_APP_SUBJECT_MODE 0
+#define FW_APP_SUBJECT_ADAPT 1
+_Static_assert(SF_ID_CTRL_ADAPT - SF_ID_CTRL_MODE == FW_APP_SUBJECT_ADAPT,
+               "CTRL_AUTH.subject is the command's CAN ID less CTRL_MODE's");
 
 /* true once `deadline` is reached on the wrapping microsecond clock */
 static bool due(uint32_t now_us, uint32_t deadline_us)
@@ -37,9 +41,11 @@ fw_app_status_t fw_app_init(fw_app_t *self, const fw_app_cfg_t *cfg, uint32_t no
     const bool sense_ready = sf_seq_init(&self->sense_seq, cfg->sense_max_delta) == SF_OK;
     const bool mode_ready = sf_seq_init(&self->mode_seq, SF_ALIVE_MODULO - 1u) == SF_OK;
     const bool adapt_ready = sf_seq_init(&self->adapt_seq, SF_ALIVE_MODULO - 1u) == SF_OK;
-    if (!(ctl_ready & sense_ready & mode_ready & adapt_ready)) {
+    const bool auth_ready = sf_seq_init(&self->auth_seq, SF_ALIVE_MODULO - 1u) == SF_OK;
+    if (!(ctl_ready & sense_ready & mode_ready & adapt_ready & auth_ready)) {
         return FW_APP_ERR_ARG;
     }
+    fw_auth_init(&self->auth, NULL, 0u); /* unprovisioned until the port says otherwise */
     self->dt_us = cfg->ctl.tracker.dt_us;
     self->stale_us = (uint32_t)cfg->stale_periods * self->dt_us;
     self->telemetry_us = cfg->telemetry_us;
@@ -148,26 +154,61 @@ static bool operator_frame_ok(fw_app_t *self, sf_status_t status)
     return false;
 }
 
-static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
+/* A command frame that passed its CRC, counter and ranges waits for its CTRL_AUTH; one it replaces
+ * before its authenticator came is a command refused (counted: every frame that changes nothing is). */
+static void hold(fw_app_t *self, fw_app_pending_t *pending, const sf_frame_t *frame, uint32_t now_us)
+{
+    if (pending->held) {
+        fw_count_u32(&self->counts.rejected_cmds);
+    }
+    pending->frame = *frame;
+    pending->at_us = now_us;
+    pending->held = true;
+}
+
+/* A held command whose authenticator has not come within FW_APP_AUTH_WAIT_US is dropped and counted. */
+static void expire(fw_app_t *self, fw_app_pending_t *pending, uint32_t now_us)
+{
+    if (pending->held && (now_us - pending->at_us) > FW_APP_AUTH_WAIT_US) {
+        pending->held = false;
+        fw_count_u32(&self->counts.rejected_cmds);
+    }
+}
+
+static void on_mode_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
 {
     sf_ctrl_mode_t request;
-    if (!operator_frame_ok(self, sf_ctrl_mode_unpack(frame, &self->mode_seq, &request))) {
-        return;
+    if (operator_frame_ok(self, sf_ctrl_mode_unpack(frame, &self->mode_seq, &request))) {
+        self->mode_request = request;
+        hold(self, &self->pending[FW_APP_SUBJECT_MODE], frame, now_us);
     }
+}
+
+static void on_adapt_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
+{
+    sf_ctrl_adapt_t request;
+    if (operator_frame_ok(self, sf_ctrl_adapt_unpack(frame, &self->adapt_seq, &request))) {
+        self->adapt_request = request;
+        hold(self, &self->pending[FW_APP_SUBJECT_ADAPT], frame, now_us);
+    }
+}
+
+static void apply_mode(fw_app_t *self, const sf_ctrl_mode_t *request, uint32_t now_us)
+{
     const fw_ctl_gains_t gains = {
-        .wc_fixed_mrad_s = (uint32_t)request.wc_fixed_mrad_s, /* the table bounds these to >= 0 */
-        .mu_c_milli_s = (uint32_t)request.mu_c_milli_s,
-        .k3_centi_rad = request.k3_centi_rad,
+        .wc_fixed_mrad_s = (uint32_t)request->wc_fixed_mrad_s, /* the table bounds these to >= 0 */
+        .mu_c_milli_s = (uint32_t)request->mu_c_milli_s,
+        .k3_centi_rad = request->k3_centi_rad,
     };
     /* turning the controller off is accepted from any state, whatever gains come with it */
-    const bool off = request.mode == SF_MODE_OFF;
+    const bool off = request->mode == SF_MODE_OFF;
     if (!off && fw_ctl_set_gains(&self->ctl, &gains) != FW_CTL_OK) {
         fw_count_u32(&self->counts.rejected_cmds);
         return;
     }
     const bool was_active = fw_ctl_active(&self->ctl);
     /* the table bounds mode to 0..4; set_mode refuses 3, FAILSAFE, which only the supervisor enters */
-    if (fw_ctl_set_mode(&self->ctl, (fw_ctl_mode_t)request.mode, now_us) != FW_CTL_OK) {
+    if (fw_ctl_set_mode(&self->ctl, (fw_ctl_mode_t)request->mode, now_us) != FW_CTL_OK) {
         fw_count_u32(&self->counts.rejected_cmds);
         return;
     }
@@ -177,22 +218,55 @@ static void on_mode(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
     }
 }
 
-static void on_adapt(fw_app_t *self, const sf_frame_t *frame)
+static void apply_adapt(fw_app_t *self, const sf_ctrl_adapt_t *request)
 {
-    sf_ctrl_adapt_t request;
-    if (!operator_frame_ok(self, sf_ctrl_adapt_unpack(frame, &self->adapt_seq, &request))) {
-        return;
-    }
     const fw_ctl_adapt_t adapt = { /* the table bounds each field to its type's range (sf_msg_table.h) */
-        .k3_max_centi_rad = (uint16_t)request.k3_max_centi_rad,
-        .env_hold_ms = (uint16_t)request.env_hold_ms,
-        .k3_release_pct = (uint8_t)request.k3_release_pct,
-        .v_limit_pct = (uint8_t)request.v_limit_pct,
-        .mu_limit_s = (uint8_t)request.mu_limit_s,
-        .amp_damping_rad_s = (uint8_t)request.amp_damping_rad_s,
+        .k3_max_centi_rad = (uint16_t)request->k3_max_centi_rad,
+        .env_hold_ms = (uint16_t)request->env_hold_ms,
+        .k3_release_pct = (uint8_t)request->k3_release_pct,
+        .v_limit_pct = (uint8_t)request->v_limit_pct,
+        .mu_limit_s = (uint8_t)request->mu_limit_s,
+        .amp_damping_rad_s = (uint8_t)request->amp_damping_rad_s,
     };
     if (fw_ctl_set_adapt(&self->ctl, &adapt) != FW_CTL_OK) {
         fw_count_u32(&self->counts.rejected_cmds);
+    }
+}
+
+/*
+ * A CTRL_AUTH: the command it names is applied when it is held, no older
+ * than FW_APP_AUTH_WAIT_US, and fw_auth takes the MAC and the freshness.
+ * An authenticator for nothing (or for a command that waited too long),
+ * or on an unprovisioned board, counts as a rejected command; fw_auth
+ * counts its own causes.  A rejected authenticator leaves the command
+ * held: the operator's own may follow.
+ */
+static void on_auth(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us)
+{
+    sf_ctrl_auth_t auth;
+    if (!operator_frame_ok(self, sf_ctrl_auth_unpack(frame, &self->auth_seq, &auth))) {
+        return;
+    }
+    fw_app_pending_t *pending = &self->pending[auth.subject]; /* the table bounds subject to 0..1 */
+    expire(self, pending, now_us);
+    if (!pending->held) {
+        fw_count_u32(&self->counts.rejected_cmds);
+        return;
+    }
+    const uint32_t mac = (uint32_t)auth.mac_hi << 16 | (uint32_t)auth.mac_lo;
+    const fw_auth_verdict_t verdict = fw_auth_check(&self->auth, pending->frame.id, pending->frame.data,
+                                                    (uint32_t)auth.fresh_low, mac, now_us);
+    if (verdict == FW_AUTH_NO_KEY) {
+        fw_count_u32(&self->counts.rejected_cmds);
+    }
+    if (verdict != FW_AUTH_ACCEPTED) {
+        return;
+    }
+    pending->held = false;
+    if (auth.subject == FW_APP_SUBJECT_MODE) {
+        apply_mode(self, &self->mode_request, now_us);
+    } else {
+        apply_adapt(self, &self->adapt_request);
     }
 }
 
@@ -201,10 +275,12 @@ void fw_app_on_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, f
     tx->count = 0u;
     if (frame->id == (uint32_t)SF_ID_WING_SENSE) {
         on_sense(self, frame, now_us, tx);
+    } else if (frame->id == (uint32_t)SF_ID_CTRL_AUTH) {
+        on_auth(self, frame, now_us);
     } else if (frame->id == (uint32_t)SF_ID_CTRL_MODE) {
-        on_mode(self, frame, now_us);
+        on_mode_frame(self, frame, now_us);
     } else if (frame->id == (uint32_t)SF_ID_CTRL_ADAPT) {
-        on_adapt(self, frame);
+        on_adapt_frame(self, frame, now_us);
     } else {
         fw_count_u32(&self->counts.ignored_frames);
     }
@@ -255,6 +331,13 @@ FW_NOINLINE static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
         .envelope_urad = fw_ctl_envelope_urad(&self->ctl),
         .gain_updates = wrapped(self->ctl.gain_updates, 65536u),
     };
+    const fw_auth_counts_t *a = &self->auth.counts;
+    const sf_auth_status_t auth = {
+        .freshness = (int32_t)self->auth.freshness, /* <= FW_AUTH_FRESHNESS_MAX = INT32_MAX */
+        .bad_mac = wrapped(a->bad_mac, 128u),
+        .stale = wrapped(a->stale, 128u),
+        .limited = wrapped(a->limited, 128u),
+    };
     const sf_fw_hb_t heartbeat = {
         .state = SF_NODE_RUNNING,
         .uptime_ms = at_most(self->uptime_ms, (uint32_t)INT32_MAX),
@@ -263,6 +346,7 @@ FW_NOINLINE static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
     send(self, SF_MSG_CTRL_FAULTS, &faults, tx);
     send(self, SF_MSG_FW_PERF, &perf, tx);
     send(self, SF_MSG_ADAPT_STATUS, &adapt, tx);
+    send(self, SF_MSG_AUTH_STATUS, &auth, tx);
     send(self, SF_MSG_FW_HB, &heartbeat, tx);
     self->perf = (fw_app_perf_t){.link_losses = p->link_losses}; /* a new window */
 }
@@ -286,6 +370,21 @@ void fw_app_note_link_losses(fw_app_t *self, uint32_t link_losses)
     self->perf.link_losses = link_losses;
 }
 
+void fw_app_provision(fw_app_t *self, const uint8_t *key, uint32_t durable)
+{
+    fw_auth_init(&self->auth, key, durable);
+}
+
+bool fw_app_reserve_due(const fw_app_t *self, uint32_t *value)
+{
+    return fw_auth_reserve_due(&self->auth, value);
+}
+
+void fw_app_reserve_written(fw_app_t *self, uint32_t value)
+{
+    fw_auth_reserve_written(&self->auth, value);
+}
+
 void fw_app_after_frame(fw_app_t *self)
 {
     fw_ctl_poll(&self->ctl);
@@ -295,6 +394,8 @@ void fw_app_poll(fw_app_t *self, uint32_t now_us, fw_app_tx_t *tx)
 {
     tx->count = 0u;
     fw_ctl_poll(&self->ctl); /* the slow work (a new period's coefficient, ADAPTIVE's gain) off the step */
+    expire(self, &self->pending[FW_APP_SUBJECT_MODE], now_us);
+    expire(self, &self->pending[FW_APP_SUBJECT_ADAPT], now_us);
     const uint32_t since_poll_us = now_us - self->last_poll_us;
     self->last_poll_us = now_us;
     self->uptime_rem_us += since_poll_us % 1000u;

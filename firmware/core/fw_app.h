@@ -13,18 +13,24 @@
  *               is the sample period in nominal periods; d = 0 (the same
  *               step again) is answered without stepping; a larger jump
  *               re-synchronises with d = 1 and counts a sequence error.
- *   CTRL_MODE   mode and gains; applied only when the frame is valid and
- *               the gains lie inside the configured bounds, else counted
- *               (rejected_cmds) and nothing changes.  Any valid CTRL_MODE
- *               re-arms from FAILSAFE.  A valid frame asking for OFF is
- *               always applied, from any state, and its gains are ignored:
- *               turning the controller off must never be refused.
- *   CTRL_ADAPT  ADAPTIVE's schedule (K3_max, envelope hold), applied like
- *               CTRL_MODE's gains: only inside the configured bounds.
+ *   CTRL_MODE   mode and gains; held until its CTRL_AUTH, then applied
+ *               only when the gains lie inside the configured bounds, else
+ *               counted (rejected_cmds) and nothing changes.  Any
+ *               authenticated CTRL_MODE re-arms from FAILSAFE.  An
+ *               authenticated OFF is always applied, from any state, and
+ *               its gains are ignored: turning the controller off must
+ *               never be refused to the operator.
+ *   CTRL_ADAPT  ADAPTIVE's schedule (K3_max, envelope hold), held and
+ *               applied like CTRL_MODE's gains: only inside the bounds.
+ *   CTRL_AUTH   the authenticator of the command held (fw_auth.h: MAC and
+ *               freshness); nothing an operator sends acts without one.  A
+ *               command whose authenticator does not come within
+ *               FW_APP_AUTH_WAIT_US, or that another replaces first, is
+ *               counted (rejected_cmds), as is an authenticator for none.
  *   other IDs   ignored and counted.
  * Sent: CTRL_CMD (per WING_SENSE; while the inputs are stale, every dt
  * until the failsafe fade reaches 0), and every telemetry period
- * CTRL_STATUS, CTRL_FAULTS, FW_PERF, ADAPT_STATUS and FW_HB.  FW_PERF reports what the port
+ * CTRL_STATUS, CTRL_FAULTS, FW_PERF, ADAPT_STATUS, AUTH_STATUS and FW_HB.  FW_PERF reports what the port
  * measured (fw_app_note_step, fw_app_note_loop, fw_app_note_link_losses)
  * since the previous report.
  *
@@ -36,7 +42,8 @@
  * Counters are free-running (saturating here, wrapping at their width on
  * the bus).
  *
- * Work per call: bounded by one controller step, one unpack and five packs;
+ * Work per call: bounded by one controller step, one unpack and one CMAC
+ * (fw_auth: at most one a millisecond), or six packs;
  * a poll also runs the controller's slow work (fw_ctl_poll).
  */
 #ifndef FW_APP_H
@@ -45,10 +52,12 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "fw_auth.h"
 #include "fw_ctl.h"
 #include "sf_proto.h"
 
-#define FW_APP_TX_MAX 6u /* a poll's CTRL_CMD and five telemetry frames */
+#define FW_APP_TX_MAX 7u /* a poll's CTRL_CMD and six telemetry frames */
+#define FW_APP_AUTH_WAIT_US 100000u /* the longest a command waits for its CTRL_AUTH */
 
 /* Frames for the port to send, in order. */
 typedef struct {
@@ -73,7 +82,7 @@ typedef struct {
     uint32_t crc_errors;       /* frames with a wrong CRC */
     uint32_t seq_errors;       /* repeated or jumped alive counters, step jumps */
     uint32_t format_errors;    /* WING_SENSE with a wrong DLC or a field out of range */
-    uint32_t rejected_cmds;    /* CTRL_MODE not applied: DLC, range, gain bounds */
+    uint32_t rejected_cmds;    /* commands not applied: DLC, range, gain bounds, never or wrongly authenticated */
     uint32_t stale_events;     /* FAILSAFE entries for stale input */
     uint32_t failsafe_entries; /* all FAILSAFE entries */
     uint32_t ignored_frames;   /* IDs the firmware does not take */
@@ -86,11 +95,22 @@ typedef struct {
     uint32_t link_losses;                              /* the transport's free-running count */
 } fw_app_perf_t;
 
+/* A command frame waiting for its authenticator. */
+typedef struct {
+    sf_frame_t frame;              /* as received: the MAC covers its eight bytes */
+    uint32_t at_us;
+    bool held;
+} fw_app_pending_t;
+
 typedef struct {
     fw_ctl_t ctl;
+    fw_auth_t auth;
     fw_app_perf_t perf;
     fw_app_counts_t counts;
-    sf_seq_t sense_seq, mode_seq, adapt_seq;
+    fw_app_pending_t pending[2];   /* CTRL_MODE, CTRL_ADAPT: CTRL_AUTH.subject */
+    sf_ctrl_mode_t mode_request;   /* the held frames, decoded */
+    sf_ctrl_adapt_t adapt_request;
+    sf_seq_t sense_seq, mode_seq, adapt_seq, auth_seq;
     uint8_t alive[SF_MSG_COUNT];   /* next alive counter of each message sent */
     uint32_t stale_us, telemetry_us, dt_us;
     uint8_t error_streak_max, error_streak;
@@ -105,6 +125,18 @@ typedef struct {
 
 /* Check cfg, start in OFF with the default gains; the first telemetry is due at once. */
 FW_CHECK_RESULT fw_app_status_t fw_app_init(fw_app_t *self, const fw_app_cfg_t *cfg, uint32_t now_us);
+
+/*
+ * Give the firmware its key (16 bytes; NULL leaves it unprovisioned: every
+ * command refused) and the freshness reservation its non-volatile memory
+ * holds (fw_auth.h).  The port calls this once, after fw_app_init and
+ * before any frame; the key is expanded and may be wiped by the caller.
+ */
+void fw_app_provision(fw_app_t *self, const uint8_t *key, uint32_t durable);
+
+/* A freshness reservation for the port to write durably (true, with its value), then to confirm. */
+bool fw_app_reserve_due(const fw_app_t *self, uint32_t *value);
+void fw_app_reserve_written(fw_app_t *self, uint32_t value);
 
 /* Handle one received frame; tx is reset, then filled with the replies. */
 void fw_app_on_frame(fw_app_t *self, const sf_frame_t *frame, uint32_t now_us, fw_app_tx_t *tx);

@@ -25,12 +25,25 @@ static uint32_t cycles_overhead(void)
     return least;
 }
 
+/* The port's key and reservation into the app; a frame of its own, off the init's deep path. */
+FW_NOINLINE static void provision(fw_app_t *app)
+{
+    uint8_t key[16];
+    const bool keyed = fw_port_key(key);
+    fw_app_provision(app, keyed ? key : NULL, fw_port_fresh_load());
+    volatile uint8_t *wipe = key; /* the expanded schedule is all the firmware keeps */
+    for (uint32_t i = 0u; i < sizeof key; i++) {
+        wipe[i] = 0u;
+    }
+}
+
 int fw_main_run(fw_app_t *app, fw_app_tx_t *tx, fw_main_counts_t *counts)
 {
     *counts = (fw_main_counts_t){0};
     if (fw_app_init(app, fw_port_config(), fw_port_now_us()) != FW_APP_OK) {
         return -1;
     }
+    provision(app);
     const uint32_t overhead = cycles_overhead();
     uint32_t next_poll_us = fw_port_now_us();
     uint32_t last_turn_us = next_poll_us;
@@ -64,6 +77,10 @@ int fw_main_run(fw_app_t *app, fw_app_tx_t *tx, fw_main_counts_t *counts)
             fw_app_poll(app, after_us, tx);
             send_all(tx, counts);
             next_poll_us = after_us + FW_MAIN_POLL_US;
+        }
+        uint32_t reservation;
+        if (fw_app_reserve_due(app, &reservation) && fw_port_fresh_store(reservation)) {
+            fw_app_reserve_written(app, reservation);
         }
         const uint32_t turn_us = fw_port_now_us();
         fw_app_note_loop(app, turn_us - last_turn_us);

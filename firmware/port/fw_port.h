@@ -5,7 +5,7 @@
  *   port/cortex-m/  an STM32F405 with its bxCAN peripheral (build/arm/satctl.elf),
  *                   or with CAN carried as SLCAN over USART1 (build/arm/satctl-slcan.elf)
  *   port/template/  compiles and does nothing: the contract, to copy from
- * fw_main.c runs the firmware on top of these ten functions.
+ * fw_main.c runs the firmware on top of these thirteen functions.
  */
 #ifndef FW_PORT_H
 #define FW_PORT_H
@@ -57,6 +57,22 @@ void fw_port_step_end(void);
  * 0 where the transport cannot lose anything unseen.
  */
 uint32_t fw_port_link_losses(void);
+
+/*
+ * The operator's key, provisioned outside the source tree (firmware/README.md,
+ * "Keys"): true with its 16 bytes, false on an unprovisioned board (which
+ * then refuses every command).
+ */
+bool fw_port_key(uint8_t key[16]);
+
+/*
+ * The freshness reservation (fw_auth.h) in non-volatile memory: the value
+ * last stored (0 on a new board), and a store that returns true only once
+ * the value is durable (it will be read back after any reset).  Called at
+ * boot and once per 2048 commands, from the main loop.
+ */
+uint32_t fw_port_fresh_load(void);
+bool fw_port_fresh_store(uint32_t value);
 
 /* true once the firmware should stop (SIGINT/SIGTERM on Linux; never on a board). */
 bool fw_port_stop_requested(void);

@@ -7,8 +7,10 @@ With -singlestep every executed instruction is one "Trace" line naming its
 function.  A control step is one call of fw_app_on_frame that handled a
 WING_SENSE frame (decode + track + integrate + encode): from its first
 instruction until control is back in the function that called it.  Other
-calls (CTRL_MODE commands, whose gain set-up divides in 64 bits) are
-counted apart.  Prints key=value lines for `make bench` and the worst step's
+calls are counted apart: commands (CTRL_MODE held, CTRL_ADAPT), and the
+CTRL_AUTH calls that verified a MAC (one AES-CMAC: fw_auth_check and the
+cipher under it), reported as the whole call (the command applied too,
+whose gain set-up divides in 64 bits) and as the verification alone.  Prints key=value lines for `make bench` and the worst step's
 instructions by function.  SysTick under -icount counts in 40-instruction
 ticks; this count is exact.
 """
@@ -17,7 +19,9 @@ import sys
 
 
 def main():
-    steps, commands = [], []
+    steps, commands, verifications, mac_alone = [], [], [], []
+    crypto = ("fw_auth_check", "fw_cmac", "fw_aes_encrypt", "sub_shift", "mix_columns", "add_round_key", "xtime",
+              "sf_secoc_data", "sf_secoc_mac", "rebuilt", "mac_matches")
     worst = None
     current, caller, prev = None, None, None
     for line in sys.stdin:
@@ -34,6 +38,9 @@ def main():
                 steps.append(total)
                 if worst is None or total > sum(worst.values()):
                     worst = current
+            elif "fw_aes_encrypt" in current:
+                verifications.append(total)
+                mac_alone.append(sum(current[k] for k in crypto))
             else:
                 commands.append(total)
             current = None
@@ -48,6 +55,10 @@ def main():
     print(f"fw_steps_counted={len(steps)}")
     if commands:
         print(f"fw_instructions_per_command_max={max(commands)}")
+    if verifications:
+        print(f"fw_instructions_per_ctrl_auth_max={max(verifications)}")
+        print(f"fw_instructions_per_mac_verification_max={max(mac_alone)}")
+        print(f"fw_mac_verifications_counted={len(verifications)}")
     print("fw_worst_step_by_function=" + ",".join(f"{k}:{v}" for k, v in worst.most_common()))
     if len(sys.argv) > 1:
         bar = int(sys.argv[1])

@@ -68,9 +68,9 @@ int can_node_open(can_node_t *node, const can_node_cfg_t *cfg, char *err, size_t
         return -1;
     }
     node->is_open = true;
-    const uint32_t ids[] = {SF_ID_CTRL_CMD, SF_ID_CTRL_MODE};
+    const uint32_t ids[] = {SF_ID_CTRL_CMD, SF_ID_CTRL_MODE, SF_ID_CTRL_AUTH};
     /* every advance of the firmware's counter is taken (a restarted firmware starts anywhere); a repeat is a duplicate */
-    if (sf_sock_set_filter(&node->sock, ids, 2) != SF_SOCK_OK || sf_seq_init(&node->cmd_seq, 15u) != SF_OK) {
+    if (sf_sock_set_filter(&node->sock, ids, 3) != SF_SOCK_OK || sf_seq_init(&node->cmd_seq, 15u) != SF_OK) {
         snprintf(err, err_size, "cannot set the receive filter on %s", cfg->iface);
         can_node_close(node);
         return -1;
@@ -168,7 +168,16 @@ static bool is_hold(const can_node_t *node, long step)
     return false;
 }
 
-/* A hold step: the operator's CTRL_MODE before the next step, within timeout_ms; commands meanwhile are late. */
+/* An operator's frame: its command is complete once its CTRL_AUTH is on the bus (the firmware acts then). */
+static bool operator_frame(can_node_t *node, const sf_frame_t *in)
+{
+    if (in->id == (uint32_t)SF_ID_CTRL_AUTH) {
+        node->mode_seen = true; /* for a hold; the firmware judges the command */
+    }
+    return in->id == (uint32_t)SF_ID_CTRL_AUTH || in->id == (uint32_t)SF_ID_CTRL_MODE;
+}
+
+/* A hold step: the operator's command before the next step, within timeout_ms; commands meanwhile are late. */
 static void wait_for_operator(can_node_t *node)
 {
     const int64_t give_up = mono_us() + (int64_t)node->cfg.timeout_ms * 1000;
@@ -176,8 +185,8 @@ static void wait_for_operator(can_node_t *node)
     for (int64_t now = mono_us(); !node->mode_seen && now < give_up; now = mono_us()) {
         sf_frame_t in;
         const sf_sock_status_t st = sf_sock_recv(&node->sock, &in, (int)((give_up - now + 999) / 1000), NULL, NULL);
-        if (st == SF_SOCK_OK && in.id == (uint32_t)SF_ID_CTRL_MODE) {
-            node->mode_seen = true;
+        if (st == SF_SOCK_OK && operator_frame(node, &in)) {
+            continue;
         } else if (st == SF_SOCK_OK) {
             node->stats.late++; /* a second command for a step already answered */
         } else if (st != SF_SOCK_TIMEOUT) {
@@ -233,8 +242,8 @@ double can_node_exchange(can_node_t *node, long step, double t_s, double y2, dou
         int32_t usec = 0;
         const int timeout_ms = (int)((give_up - now + 999) / 1000);
         const sf_sock_status_t st = sf_sock_recv(&node->sock, &in, timeout_ms, &sec, &usec);
-        if (st == SF_SOCK_OK && in.id == (uint32_t)SF_ID_CTRL_MODE) {
-            node->mode_seen = true; /* the operator's, for a hold; the firmware judges its content */
+        if (st == SF_SOCK_OK && operator_frame(node, &in)) {
+            continue;
         } else if (st == SF_SOCK_OK) {
             answered = take_command(node, &in, step, sent_wall, sec * 1000000 + usec);
         } else if (st != SF_SOCK_TIMEOUT) {

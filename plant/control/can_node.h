@@ -25,8 +25,9 @@
  * simulated time.
  *
  * Operator holds (LOCKSTEP): at each of hold_steps, once the step's
- * command is in, the plant also waits (within timeout_ms) for a CTRL_MODE
- * on the bus, the operator's answer to that step's WING_SENSE, before it
+ * command is in, the plant also waits (within timeout_ms) for a CTRL_AUTH
+ * on the bus (the end of the operator's command: the firmware acts on it),
+ * the operator's answer to that step's WING_SENSE, before it
  * computes the next step.  The firmware then takes the mode change before
  * the next sample whatever the machines' speeds: without the hold a plant
  * that stepped faster than the operator reacted put a TRACKING activation 3
@@ -55,7 +56,7 @@ typedef struct {
     int timeout_ms;            /* LOCKSTEP: wait for a command at most this long (1..10000) */
     int deadline_us;           /* REALTIME: a command later than this after its sensor frame is missing */
     long steps;                /* the run's length, to size the round-trip record */
-    const long *hold_steps;    /* LOCKSTEP: steps that wait for the operator's CTRL_MODE (above); may be NULL */
+    const long *hold_steps;    /* LOCKSTEP: steps that wait for the operator's command (above); may be NULL */
     size_t n_hold;
 } can_node_cfg_t;
 
@@ -73,7 +74,7 @@ typedef struct {
     unsigned long overruns;    /* REALTIME: the schedule started again, more than 10 periods behind */
     double max_late_s;         /* REALTIME: the latest sensor frame, after its tick */
     double wall_s;             /* from the first exchange to the last */
-    unsigned long held;        /* hold steps whose CTRL_MODE came */
+    unsigned long held;        /* hold steps whose command came */
     unsigned long hold_timeouts; /* hold steps that went on without one */
 } can_node_stats_t;
 
@@ -89,7 +90,7 @@ typedef struct {
     int64_t first_us, last_us;
     int32_t *rtt_us;           /* one per answered step */
     size_t n_rtt, rtt_cap;
-    bool mode_seen;            /* a CTRL_MODE since the last WING_SENSE */
+    bool mode_seen;            /* an operator's CTRL_AUTH since the last WING_SENSE */
     can_node_stats_t stats;
 } can_node_t;
 

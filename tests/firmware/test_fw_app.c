@@ -8,8 +8,13 @@
 #include <math.h>
 #include <string.h>
 
+#include <openssl/core_names.h>
+#include <openssl/evp.h>
+#include <openssl/params.h>
+
 #include "fw_app.h"
 #include "fw_test_cfg.h"
+#include "sf_secoc.h"
 
 #define DT_US 1000u
 
@@ -25,19 +30,71 @@ static fw_app_cfg_t app_cfg(void)
     return cfg;
 }
 
+static const uint8_t OPERATOR_KEY[16] = {0x00, 0x11, 0x22, 0x33, 0x44, 0x55, 0x66, 0x77,
+                                         0x88, 0x99, 0xaa, 0xbb, 0xcc, 0xdd, 0xee, 0xff};
+
 typedef struct {
     fw_app_t app;
     fw_app_tx_t tx;
     uint32_t now_us;
     uint32_t step;
-    uint8_t sense_alive, mode_alive, adapt_alive;
+    uint32_t freshness;        /* the operator's counter */
+    uint8_t sense_alive, mode_alive, adapt_alive, auth_alive;
 } rig_t;
+
+/* A provisioned board on `cfg` whose first freshness reservation is written, as the port does at boot. */
+static void rig_init_with(rig_t *r, const fw_app_cfg_t *cfg)
+{
+    memset(r, 0, sizeof *r);
+    assert_int_equal(fw_app_init(&r->app, cfg, 0), FW_APP_OK);
+    fw_app_provision(&r->app, OPERATOR_KEY, 0u);
+    uint32_t reservation;
+    assert_true(fw_app_reserve_due(&r->app, &reservation));
+    fw_app_reserve_written(&r->app, reservation);
+}
 
 static void rig_init(rig_t *r)
 {
-    memset(r, 0, sizeof *r);
     const fw_app_cfg_t cfg = app_cfg();
-    assert_int_equal(fw_app_init(&r->app, &cfg, 0), FW_APP_OK);
+    rig_init_with(r, &cfg);
+}
+
+/* The operator's MAC (OpenSSL's CMAC, not the firmware's) over the SecOC data of `command`. */
+static uint32_t operator_mac(const uint8_t key[16], const sf_frame_t *command, uint32_t freshness)
+{
+    uint8_t data[SF_SECOC_DATA_LEN], tag[16];
+    sf_secoc_data(command->id, command->data, freshness, data);
+    EVP_MAC *mac = EVP_MAC_fetch(NULL, "CMAC", NULL);
+    EVP_MAC_CTX *ctx = EVP_MAC_CTX_new(mac);
+    char cipher[] = "AES-128-CBC";
+    const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_CIPHER, cipher, 0),
+                                 OSSL_PARAM_construct_end()};
+    size_t len = 0;
+    assert_int_equal(EVP_MAC_init(ctx, key, 16, params), 1);
+    assert_int_equal(EVP_MAC_update(ctx, data, sizeof data), 1);
+    assert_int_equal(EVP_MAC_final(ctx, tag, &len, sizeof tag), 1);
+    EVP_MAC_CTX_free(ctx);
+    EVP_MAC_free(mac);
+    return sf_secoc_mac(tag);
+}
+
+/* The CTRL_AUTH for `command` at `freshness` with `mac`. */
+static sf_frame_t auth_frame(rig_t *r, const sf_frame_t *command, uint32_t freshness, uint32_t mac)
+{
+    const sf_ctrl_auth_t auth = {.subject = (int32_t)(command->id - SF_ID_CTRL_MODE),
+                                 .fresh_low = (int32_t)(freshness & 0xffffu), .mac_hi = (int32_t)(mac >> 16),
+                                 .mac_lo = (int32_t)(mac & 0xffffu)};
+    sf_frame_t frame;
+    assert_int_equal(sf_pack(SF_MSG_CTRL_AUTH, &auth, r->auth_alive, &frame), SF_OK);
+    r->auth_alive = (uint8_t)((r->auth_alive + 1u) % 16u);
+    return frame;
+}
+
+/* The operator's CTRL_AUTH for `command` with the next freshness value, as sfop signs it. */
+static sf_frame_t signed_auth(rig_t *r, const sf_frame_t *command)
+{
+    r->freshness++;
+    return auth_frame(r, command, r->freshness, operator_mac(OPERATOR_KEY, command, r->freshness));
 }
 
 static sf_frame_t sense_frame(rig_t *r, int32_t y_urad, int32_t ydot_urad_s)
@@ -61,9 +118,30 @@ static sf_frame_t mode_frame(rig_t *r, int32_t mode, int32_t wc_mrad_s, int32_t 
     return frame;
 }
 
-static void deliver(rig_t *r, const sf_frame_t *frame)
+/* One frame as it is; no authenticator follows. */
+static void deliver_alone(rig_t *r, const sf_frame_t *frame)
 {
     fw_app_on_frame(&r->app, frame, r->now_us, &r->tx);
+}
+
+/*
+ * One frame as the bus brings it from its sender: an operator's command is
+ * followed by its signed CTRL_AUTH (the replies are those of the last frame;
+ * a command's own are none).  The rig's time moves on by the verification
+ * limit first when the last one was sooner, as an operator's commands are
+ * far apart.
+ */
+static void deliver(rig_t *r, const sf_frame_t *frame)
+{
+    deliver_alone(r, frame);
+    if (frame->id == SF_ID_CTRL_MODE || frame->id == SF_ID_CTRL_ADAPT) {
+        const fw_auth_t *a = &r->app.auth;
+        if (a->verified_once && r->now_us - a->last_verify_us < FW_AUTH_VERIFY_US) {
+            r->now_us = a->last_verify_us + FW_AUTH_VERIFY_US;
+        }
+        const sf_frame_t auth = signed_auth(r, frame);
+        deliver_alone(r, &auth);
+    }
 }
 
 /* One plant step of an 11 Hz LCO: WING_SENSE in, the CTRL_CMD out (checked). */
@@ -184,10 +262,9 @@ static void test_ctrl_adapt_takes_the_whole_schedule_inside_the_bounds(void **st
 {
     (void)state;
     rig_t r;
-    memset(&r, 0, sizeof r);
     fw_app_cfg_t cfg = app_cfg();
     cfg.ctl.adapt_max.amp_damping_rad_s = 60;
-    assert_int_equal(fw_app_init(&r.app, &cfg, 0), FW_APP_OK);
+    rig_init_with(&r, &cfg);
     sf_ctrl_adapt_t request = {.k3_max_centi_rad = 5000, .env_hold_ms = 300, .k3_release_pct = 10,
                                .v_limit_pct = 70, .mu_limit_s = 15, .amp_damping_rad_s = 35};
     const sf_frame_t inside = adapt_frame(&r, &request);
@@ -641,6 +718,164 @@ static void test_the_error_streak_saturates(void **state)
     assert_int_equal(r.app.ctl.mode, FW_CTL_FAILSAFE);
 }
 
+
+/* ---- authentication: nothing an operator sends acts without its CTRL_AUTH (fw_auth.h) ---- */
+
+/* A command alone, or with a forged, replayed, late or orphan authenticator, changes nothing. */
+static void test_no_command_acts_without_its_authenticator(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    (void)plant_step(&r);
+    const sf_frame_t arm = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver_alone(&r, &arm); /* what `sfop send` without --key sends */
+    for (int n = 0; n < 200; n++) {
+        (void)plant_step(&r);
+    }
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+    const sf_frame_t late = signed_auth(&r, &arm); /* 200 ms later: the command no longer waits */
+    deliver_alone(&r, &late);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+    assert_int_equal(r.app.counts.rejected_cmds, 2); /* the command dropped, and its authenticator */
+    const sf_frame_t orphan = signed_auth(&r, &arm); /* nothing held: an authenticator for nothing */
+    deliver_alone(&r, &orphan);
+    assert_int_equal(r.app.counts.rejected_cmds, 3);
+    const sf_frame_t unsigned_off = mode_frame(&r, SF_MODE_OFF, 0, 0, 0); /* never authenticated */
+    deliver_alone(&r, &unsigned_off);
+    const sf_frame_t replaced = mode_frame(&r, SF_MODE_OFF, 0, 0, 0); /* replaces the first unauthenticated */
+    deliver_alone(&r, &replaced);
+    assert_int_equal(r.app.counts.rejected_cmds, 4);
+    r.now_us += FW_APP_AUTH_WAIT_US + 1u;
+    poll(&r); /* the second one expires */
+    assert_int_equal(r.app.counts.rejected_cmds, 5);
+
+    /* forged: one MAC bit wrong, then the right MAC on the wrong bytes */
+    const sf_frame_t again = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver_alone(&r, &again);
+    const uint32_t mac = operator_mac(OPERATOR_KEY, &again, r.freshness + 1u);
+    const sf_frame_t forged = auth_frame(&r, &again, r.freshness + 1u, mac ^ 0x00010000u);
+    deliver_alone(&r, &forged);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+    assert_int_equal(r.app.auth.counts.bad_mac, 1);
+    /* the operator's own authenticator after the forged one still finds the command held */
+    r.now_us += FW_AUTH_VERIFY_US;
+    r.freshness++;
+    const sf_frame_t genuine = auth_frame(&r, &again, r.freshness, mac);
+    deliver_alone(&r, &genuine);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_TRACKING);
+
+    /* the recorded pair played back after the operator's next command: the command is held again (its
+     * alive counter is not the last one), its freshness is old */
+    const sf_frame_t fixed = mode_frame(&r, SF_MODE_FIXED, 34558, 1000, 3000);
+    deliver(&r, &fixed);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_FIXED);
+    r.now_us += FW_AUTH_VERIFY_US;
+    deliver_alone(&r, &again);
+    deliver_alone(&r, &genuine);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_FIXED);
+    assert_int_equal(r.app.auth.counts.stale, 1);
+    /* the real OFF is taken at once */
+    const sf_frame_t off = mode_frame(&r, SF_MODE_OFF, 0, 0, 0);
+    deliver(&r, &off);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+}
+
+/* A command under another key, or on a board with no key, is refused and counted. */
+static void test_other_keys_and_unprovisioned_boards_refuse(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    uint8_t other[16];
+    memcpy(other, OPERATOR_KEY, sizeof other);
+    other[15] ^= 1u;
+    const sf_frame_t arm = mode_frame(&r, SF_MODE_FIXED, 34558, 1000, 3000);
+    deliver_alone(&r, &arm);
+    const sf_frame_t wrong = auth_frame(&r, &arm, 1u, operator_mac(other, &arm, 1u));
+    deliver_alone(&r, &wrong);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+    assert_int_equal(r.app.auth.counts.bad_mac, 1);
+
+    fw_app_t bare; /* never provisioned */
+    const fw_app_cfg_t cfg = app_cfg();
+    assert_int_equal(fw_app_init(&bare, &cfg, 0), FW_APP_OK);
+    fw_app_tx_t tx;
+    fw_app_on_frame(&bare, &arm, 0u, &tx);
+    const sf_frame_t right = auth_frame(&r, &arm, 1u, operator_mac(OPERATOR_KEY, &arm, 1u));
+    fw_app_on_frame(&bare, &right, 0u, &tx);
+    assert_int_equal(bare.ctl.mode, FW_CTL_OFF);
+    assert_int_equal(bare.counts.rejected_cmds, 1);
+}
+
+/*
+ * A flood of forged authenticators, one with every sensor frame and nine
+ * more between: every WING_SENSE is still answered, at most one MAC is
+ * computed a millisecond, the rest are counted as limited, and the
+ * controller keeps the mode it was given.
+ */
+static void test_a_flood_of_forgeries_neither_changes_the_mode_nor_starves_the_step(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    const sf_frame_t arm = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver(&r, &arm);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_TRACKING);
+    uint32_t forged_frames = 0;
+    for (int n = 0; n < 500; n++) {
+        const sf_ctrl_cmd_t cmd = plant_step(&r); /* checks that the step is answered */
+        assert_int_equal(cmd.mode, SF_MODE_TRACKING);
+        const sf_frame_t off = mode_frame(&r, SF_MODE_OFF, 0, 0, 0);
+        deliver_alone(&r, &off);
+        for (uint32_t k = 0; k < 10u; k++) {
+            const sf_frame_t forged = auth_frame(&r, &off, r.freshness + 1u, (uint32_t)n * 7919u + k);
+            deliver_alone(&r, &forged);
+            forged_frames++;
+        }
+    }
+    const fw_auth_counts_t *c = &r.app.auth.counts;
+    assert_int_equal(r.app.ctl.mode, FW_CTL_TRACKING);
+    assert_int_equal(c->bad_mac + c->limited, forged_frames);
+    assert_int_between(c->bad_mac, 499, 501); /* one a millisecond: the plant's step here */
+    assert_int_equal(r.app.auth.freshness, 1u);
+}
+
+/* AUTH_STATUS carries the freshness and each cause's count, every telemetry period. */
+static void test_auth_status_reports_freshness_and_rejections(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    const sf_frame_t arm = mode_frame(&r, SF_MODE_FIXED, 34558, 1000, 3000);
+    deliver(&r, &arm);
+    const sf_frame_t held = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver_alone(&r, &held);
+    const sf_frame_t replay = auth_frame(&r, &held, r.freshness, operator_mac(OPERATOR_KEY, &held, r.freshness));
+    deliver_alone(&r, &replay); /* stale */
+    r.now_us += FW_AUTH_VERIFY_US;
+    const sf_frame_t forged = auth_frame(&r, &held, r.freshness + 1u, 0u);
+    deliver_alone(&r, &forged); /* bad MAC */
+    const sf_frame_t rushed = auth_frame(&r, &held, r.freshness + 1u, 1u);
+    deliver_alone(&r, &rushed); /* limited */
+    r.now_us += 200000u;
+    poll(&r);
+    sf_auth_status_t status = {0};
+    bool seen = false;
+    for (uint8_t i = 0; i < r.tx.count; i++) {
+        sf_seq_t any = sf_seq_any();
+        if (r.tx.frame[i].id == SF_ID_AUTH_STATUS) {
+            assert_int_equal(sf_unpack_frame(SF_MSG_AUTH_STATUS, &r.tx.frame[i], &any, &status), SF_OK);
+            seen = true;
+        }
+    }
+    assert_true(seen);
+    assert_int_equal(status.freshness, 1);
+    assert_int_equal(status.stale, 1);
+    assert_int_equal(status.bad_mac, 1);
+    assert_int_equal(status.limited, 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -663,6 +898,10 @@ int main(void)
         cmocka_unit_test(test_a_repeated_ctrl_mode_is_a_sequence_error),
         cmocka_unit_test(test_the_error_streak_saturates),
         cmocka_unit_test(test_stale_commands_once_a_period_until_zero_is_sent),
+        cmocka_unit_test(test_no_command_acts_without_its_authenticator),
+        cmocka_unit_test(test_other_keys_and_unprovisioned_boards_refuse),
+        cmocka_unit_test(test_a_flood_of_forgeries_neither_changes_the_mode_nor_starves_the_step),
+        cmocka_unit_test(test_auth_status_reports_freshness_and_rejections),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,7 +1,9 @@
 /*
  * build/satctl as a process on a real SocketCAN bus (vcan0; run through
  * hil/uml-run): lockstep answers, telemetry, failsafe when the plant falls
- * silent, and a clean stop on SIGTERM.
+ * silent, a clean stop on SIGTERM, and commands only with the operator's
+ * key: sfop without it changes nothing, a recorded command is refused
+ * after a restart, and the operator's tool resynchronises past it.
  */
 #include "sf_test.h"
 
@@ -12,27 +14,64 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <stdlib.h>
+#include <sys/stat.h>
+
+#include "op_auth.h"
 #include "sf_socketcan.h"
 
 #define IFACE "vcan0"
 #define DT_US 1000
 
-/* satctl on the bus with dt 1 ms, and the K3 sign option when k3_sign is not NULL */
-static pid_t start_satctl(const char *k3_sign)
+static char g_dir[64];
+static char g_key[128];   /* the operator's key file, made for this run */
+
+static int make_key(void **state)
+{
+    (void)state;
+    snprintf(g_dir, sizeof g_dir, "/tmp/test_satctl.XXXXXX");
+    if (mkdtemp(g_dir) == NULL) {
+        return -1;
+    }
+    snprintf(g_key, sizeof g_key, "%s/operator.key", g_dir);
+    FILE *f = fopen(g_key, "w");
+    if (f == NULL || chmod(g_key, 0600) != 0) {
+        return -1;
+    }
+    srand((unsigned)time(NULL));
+    for (int i = 0; i < 16; i++) {
+        fprintf(f, "%02x", (unsigned)rand() & 0xffu);
+    }
+    fputc('\n', f);
+    return fclose(f);
+}
+
+static int remove_key(void **state)
+{
+    (void)state;
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", g_dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+/* satctl on the bus with dt 1 ms, the run's key and one more option and its value (both NULL for none) */
+static pid_t start_satctl_with(const char *option, const char *value)
 {
     const pid_t pid = fork();
     assert_true(pid >= 0);
     if (pid == 0) {
-        if (k3_sign != NULL) {
-            execl(SF_BUILD_DIR "/satctl", "satctl", "--can", IFACE, "--dt-us", "1000", "--k3-sign", k3_sign,
-                  (char *)NULL);
-        } else {
-            execl(SF_BUILD_DIR "/satctl", "satctl", "--can", IFACE, "--dt-us", "1000", (char *)NULL);
-        }
+        execl(SF_BUILD_DIR "/satctl", "satctl", "--can", IFACE, "--dt-us", "1000", "--key", g_key, option, value,
+              (char *)NULL);
         _exit(127);
     }
     usleep(200000); /* let it open its socket */
     return pid;
+}
+
+/* ... with the K3 sign option when k3_sign is not NULL */
+static pid_t start_satctl(const char *k3_sign)
+{
+    return start_satctl_with(k3_sign != NULL ? "--k3-sign" : NULL, k3_sign);
 }
 
 static int stop_satctl(pid_t pid, double *seconds)
@@ -51,8 +90,8 @@ static sf_sock_t open_bus(void)
 {
     sf_sock_t sock;
     assert_int_equal(sf_sock_open(&sock, IFACE), SF_SOCK_OK);
-    const uint32_t ids[] = {SF_ID_CTRL_CMD, SF_ID_CTRL_STATUS};
-    assert_int_equal(sf_sock_set_filter(&sock, ids, 2), SF_SOCK_OK);
+    const uint32_t ids[] = {SF_ID_CTRL_CMD, SF_ID_CTRL_STATUS, SF_ID_AUTH_STATUS};
+    assert_int_equal(sf_sock_set_filter(&sock, ids, 3), SF_SOCK_OK);
     return sock;
 }
 
@@ -62,6 +101,39 @@ static void send_msg(sf_sock_t *sock, sf_msg_t msg, const void *values, uint8_t 
     assert_int_equal(sf_pack(msg, values, *alive, &frame), SF_OK);
     *alive = (uint8_t)((*alive + 1u) % 16u);
     assert_int_equal(sf_sock_send(sock, &frame), SF_SOCK_OK);
+}
+
+/* A CTRL_MODE and its CTRL_AUTH, signed with the run's key as sfop signs. */
+static void send_signed_mode(sf_sock_t *sock, op_auth_t *auth, const sf_ctrl_mode_t *mode, uint8_t *alive)
+{
+    sf_frame_t frame;
+    assert_int_equal(sf_pack(SF_MSG_CTRL_MODE, mode, *alive, &frame), SF_OK);
+    *alive = (uint8_t)((*alive + 1u) % 16u);
+    char err[4200];
+    uint32_t used;
+    if (op_auth_send(auth, sock, &frame, &used, err, sizeof err) != 0) {
+        fail_msg("%s", err);
+    }
+}
+
+/* The operator's key, its counter moved past the freshness the firmware on `bus` reports (as sfop does). */
+static op_auth_t operator_key(sf_sock_t *bus)
+{
+    op_auth_t auth;
+    char err[4200];
+    if (op_auth_open(&auth, g_key, err, sizeof err) != 0) {
+        fail_msg("%s", err);
+    }
+    bool heard = false;
+    for (int n = 0; n < 50 && !heard; n++) { /* AUTH_STATUS comes every 100 ms */
+        sf_frame_t frame;
+        if (sf_sock_recv(bus, &frame, 100, NULL, NULL) == SF_SOCK_OK && frame.id == SF_ID_AUTH_STATUS) {
+            op_auth_seen(&auth, &frame);
+            heard = true;
+        }
+    }
+    assert_true(heard);
+    return auth;
 }
 
 /* Wait for the CTRL_CMD answering `step` (telemetry frames in between are skipped). */
@@ -96,7 +168,8 @@ static void test_lockstep_telemetry_failsafe_and_clean_stop(void **state)
     uint8_t sense_alive = 0, mode_alive = 0;
     const sf_ctrl_mode_t arm = {.mode = SF_MODE_TRACKING, .wc_fixed_mrad_s = 34558, .mu_c_milli_s = 3000,
                                 .k3_centi_rad = 10000};
-    send_msg(&bus, SF_MSG_CTRL_MODE, &arm, &mode_alive);
+    op_auth_t auth = operator_key(&bus);
+    send_signed_mode(&bus, &auth, &arm, &mode_alive);
     sf_seq_t seq;
     assert_int_equal(sf_seq_init(&seq, 15), SF_OK);
     sf_ctrl_cmd_t cmd = {0};
@@ -165,6 +238,7 @@ static void test_the_default_k3_sign_is_the_reference_wings(void **state)
     sf_sock_t bus = open_bus();
     const pid_t pid = start_satctl(NULL);
     uint8_t sense_alive = 0, mode_alive = 0;
+    op_auth_t auth = operator_key(&bus);
     sf_seq_t seq;
     assert_int_equal(sf_seq_init(&seq, 15), SF_OK);
     const int32_t k3s[] = {-10000, 10000};
@@ -172,7 +246,7 @@ static void test_the_default_k3_sign_is_the_reference_wings(void **state)
     for (int i = 0; i < 2; i++) {
         const sf_ctrl_mode_t arm = {.mode = SF_MODE_TRACKING, .wc_fixed_mrad_s = 34558, .mu_c_milli_s = 3000,
                                     .k3_centi_rad = k3s[i]};
-        send_msg(&bus, SF_MSG_CTRL_MODE, &arm, &mode_alive);
+        send_signed_mode(&bus, &auth, &arm, &mode_alive);
         const sf_wing_sense_t sense = {.step = i, .y2_urad = 1000, .y2dot_urad_s = 0};
         send_msg(&bus, SF_MSG_WING_SENSE, &sense, &sense_alive);
         sf_ctrl_cmd_t cmd = {0};
@@ -188,11 +262,140 @@ static void test_the_default_k3_sign_is_the_reference_wings(void **state)
     sf_sock_close(&bus);
 }
 
+/* sfop send, in TRACKING; its exit status and the mode CTRL_STATUS reports after it. */
+static int sfop_send(const char *args, int32_t *mode_after)
+{
+    char cmd[512], line[512];
+    snprintf(cmd, sizeof cmd, SF_BUILD_DIR "/sfop send --can " IFACE " %s 2>&1", args);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    *mode_after = -1;
+    for (int lines = 0; lines < 100 && fgets(line, sizeof line, p) != NULL; lines++) {
+        const char *at = strstr(line, "the firmware is in ");
+        if (at != NULL) {
+            static const char *const names[] = {"OFF", "FIXED", "TRACKING", "FAILSAFE", "ADAPTIVE"};
+            for (int32_t m = 0; m < 5; m++) {
+                if (strncmp(at + 19, names[m], strlen(names[m])) == 0) {
+                    *mode_after = m;
+                }
+            }
+        }
+    }
+    const int status = pclose(p);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/* A plant that only talks: a WING_SENSE every millisecond for at most `seconds`, so an active mode stays live. */
+static pid_t start_plant(int seconds)
+{
+    const pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        sf_sock_t bus;
+        if (sf_sock_open(&bus, IFACE) != SF_SOCK_OK) {
+            _exit(3);
+        }
+        uint8_t alive = 0;
+        for (int n = 0; n < seconds * 1000; n++) {
+            const sf_wing_sense_t sense = {.step = n % 4096, .y2_urad = (int32_t)lround(5000 * sin(0.069 * n)),
+                                           .y2dot_urad_s = 0};
+            sf_frame_t frame;
+            if (sf_pack(SF_MSG_WING_SENSE, &sense, alive, &frame) != SF_OK) {
+                _exit(4);
+            }
+            alive = (uint8_t)((alive + 1u) % 16u);
+            if (sf_sock_send(&bus, &frame) != SF_SOCK_OK) {
+                usleep(1000); /* a full queue: the next frame tries again */
+            }
+            usleep(1000);
+        }
+        _exit(0);
+    }
+    return pid;
+}
+
+/*
+ * The operator's key decides: sfop without --key cannot switch TRACKING off,
+ * with it it can; after satctl restarts from its non-volatile memory, a
+ * recorded authentic command is stale, and sfop moves past the firmware's
+ * freshness (AUTH_STATUS) by itself.
+ */
+static void test_only_the_operators_key_commands(void **state)
+{
+    (void)state;
+    const pid_t plant = start_plant(30);
+    /* the guest's sleeps are coarse: a plant a millisecond apart must not look stale */
+    pid_t pid = start_satctl_with("--stale-periods", "255");
+    int32_t mode = -1;
+    char with_key[256];
+    snprintf(with_key, sizeof with_key, "--key %s", g_key);
+    char arm[300];
+    snprintf(arm, sizeof arm, "%s tracking", with_key);
+    assert_int_equal(sfop_send(arm, &mode), 0);
+    assert_int_equal(mode, SF_MODE_TRACKING);
+    assert_int_equal(sfop_send("off", &mode), 1); /* no key: refused, and sfop says so in its exit status */
+    assert_int_equal(mode, SF_MODE_TRACKING);
+
+    /* an authentic OFF recorded off the bus, then satctl restarts */
+    sf_sock_t bus;
+    assert_int_equal(sf_sock_open(&bus, IFACE), SF_SOCK_OK);
+    const uint32_t ids[] = {SF_ID_CTRL_MODE, SF_ID_CTRL_AUTH, SF_ID_CTRL_STATUS};
+    assert_int_equal(sf_sock_set_filter(&bus, ids, 3), SF_SOCK_OK);
+    char off[300];
+    snprintf(off, sizeof off, "%s off", with_key);
+    assert_int_equal(sfop_send(off, &mode), 0);
+    assert_int_equal(mode, SF_MODE_OFF);
+    sf_frame_t recorded[2];
+    int kept = 0;
+    for (int n = 0; n < 100 && kept < 2; n++) {
+        sf_frame_t f;
+        if (sf_sock_recv(&bus, &f, 200, NULL, NULL) != SF_SOCK_OK) {
+            break;
+        }
+        if (f.id == SF_ID_CTRL_MODE || f.id == SF_ID_CTRL_AUTH) {
+            recorded[kept++] = f;
+        }
+    }
+    assert_int_equal(kept, 2);
+    assert_int_equal(sfop_send(arm, &mode), 0);
+    double stop_s;
+    assert_int_equal(stop_satctl(pid, &stop_s), 0);
+    pid = start_satctl_with("--stale-periods", "255");
+    assert_int_equal(sfop_send(arm, &mode), 0); /* the tool resynchronises: TRACKING again after the restart */
+    assert_int_equal(mode, SF_MODE_TRACKING);
+    for (int i = 0; i < 2; i++) { /* the recorded OFF played back */
+        assert_int_equal(sf_sock_send(&bus, &recorded[i]), SF_SOCK_OK);
+    }
+    /* what the bus kept from before is not the answer: the status after two telemetry periods is */
+    struct timespec t0, t;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    int32_t reported = -1;
+    for (int n = 0; n < 1000 && reported < 0; n++) {
+        sf_frame_t f;
+        sf_ctrl_status_t status;
+        sf_seq_t any = sf_seq_any();
+        const bool got = sf_sock_recv(&bus, &f, 200, NULL, NULL) == SF_SOCK_OK;
+        clock_gettime(CLOCK_MONOTONIC, &t);
+        const double since = (double)(t.tv_sec - t0.tv_sec) + 1e-9 * (double)(t.tv_nsec - t0.tv_nsec);
+        if (got && since > 0.25 && f.id == SF_ID_CTRL_STATUS &&
+            sf_unpack_frame(SF_MSG_CTRL_STATUS, &f, &any, &status) == SF_OK) {
+            reported = status.mode;
+        }
+    }
+    print_message("satctl: recorded OFF replayed after a restart -> mode %d\n", reported);
+    assert_int_equal(reported, SF_MODE_TRACKING);
+    assert_int_equal(stop_satctl(pid, &stop_s), 0);
+    kill(plant, SIGKILL);
+    waitpid(plant, NULL, 0);
+    sf_sock_close(&bus);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lockstep_telemetry_failsafe_and_clean_stop),
         cmocka_unit_test(test_the_default_k3_sign_is_the_reference_wings),
+        cmocka_unit_test(test_only_the_operators_key_commands),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, make_key, remove_key);
 }

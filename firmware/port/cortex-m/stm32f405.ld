@@ -19,5 +19,7 @@ SECTIONS
     .bss (NOLOAD) : { _sbss = .; *(.bss*) *(COMMON) . = ALIGN(4); _ebss = .; } > RAM
     /* kept across a reset (not zeroed): the HardFault record for the next boot */
     .noinit (NOLOAD) : { *(.noinit*) . = ALIGN(4); } > RAM
+    /* the provisioning record (board_keys.c): the last sector's first 32 bytes, erased in every build */
+    .sf_provision 0x080E0000 : { KEEP(*(.sf_provision)) } > FLASH
     /DISCARD/ : { *(.ARM.attributes) *(.comment) }
 }

@@ -1,8 +1,14 @@
 /*
  * The Linux port: the firmware as a process on a SocketCAN interface.
  *
- *   build/satctl --can IFACE [--dt-us N] [--k3-sign any|positive|negative] [--stale-periods N]
+ *   build/satctl --can IFACE --key FILE [--nv FILE] [--dt-us N] [--k3-sign any|positive|negative]
+ *                [--stale-periods N]
  *
+ * --key FILE is the operator's key (common/sf_keystore.h: 32 hex digits,
+ * mode 0600); without it the firmware runs unprovisioned and refuses every
+ * command, which it says at start.  --nv FILE is this board's non-volatile
+ * memory: the freshness reservation (fw_auth.h), FILE.nv beside the key by
+ * default.
  * --stale-periods widens the input timeout (2..255 nominal periods, 20 by
  * default as on the board): a lockstep bench whose plant computes slower
  * than real time would otherwise look stale to the firmware's wall clock.
@@ -21,12 +27,17 @@
 #include "fw_config.h"
 #include "fw_main.h"
 #include "fw_port.h"
+#include "sf_keystore.h"
 #include "sf_socketcan.h"
 #include "sf_version.h"
 
 static sf_sock_t g_sock;
 static fw_app_cfg_t g_cfg;
 static volatile sig_atomic_t g_stop;
+static uint8_t g_key[16];
+static bool g_keyed;
+static char g_nv_path[4096];
+static uint32_t g_nv_value;
 
 static void on_signal(int signo)
 {
@@ -84,6 +95,32 @@ uint32_t fw_port_link_losses(void)
     return 0u; /* the kernel's socket counts its own drops (ip -s link) */
 }
 
+bool fw_port_key(uint8_t key[16])
+{
+    memcpy(key, g_key, sizeof g_key);
+    memset(g_key, 0, sizeof g_key); /* handed over once: the firmware keeps only its expanded schedule */
+    return g_keyed;
+}
+
+uint32_t fw_port_fresh_load(void)
+{
+    return g_nv_value;
+}
+
+bool fw_port_fresh_store(uint32_t value)
+{
+    char err[4200];
+    if (g_nv_path[0] == '\0' || sf_keystore_write_counter(g_nv_path, value, err, sizeof err) != 0) {
+        static bool told;
+        if (!told) {
+            fprintf(stderr, "satctl: %s\n", g_nv_path[0] == '\0' ? "no --nv file to reserve freshness in" : err);
+            told = true;
+        }
+        return false;
+    }
+    return true;
+}
+
 bool fw_port_stop_requested(void)
 {
     return g_stop != 0;
@@ -95,7 +132,8 @@ void fw_port_loop_alive(void)
 }
 
 static const char usage_text[] =
-    "usage: satctl --can IFACE [--dt-us N] [--k3-sign any|positive|negative] [--stale-periods N]\n"
+    "usage: satctl --can IFACE --key FILE [--nv FILE] [--dt-us N] [--k3-sign any|positive|negative]\n"
+    "              [--stale-periods N]\n"
     "       satctl --help | --version\n";
 
 static int usage(const char *why)
@@ -114,7 +152,7 @@ static long parse_int(const char *text, long lo, long hi)
 
 int main(int argc, char **argv)
 {
-    const char *iface = NULL;
+    const char *iface = NULL, *key_path = NULL, *nv_path = NULL;
     uint16_t dt_us = FW_CONFIG_DT_US;
     long stale_periods = 0;
     fw_config_k3_sign_t k3_sign = FW_CONFIG_K3_REFERENCE;
@@ -129,6 +167,10 @@ int main(int argc, char **argv)
             return 0;
         } else if (strcmp(argv[i], "--can") == 0 && value != NULL) {
             iface = value;
+        } else if (strcmp(argv[i], "--key") == 0 && value != NULL) {
+            key_path = value;
+        } else if (strcmp(argv[i], "--nv") == 0 && value != NULL) {
+            nv_path = value;
         } else if (strcmp(argv[i], "--dt-us") == 0 && value != NULL) {
             const long dt = parse_int(value, 100, 65535);
             if (dt < 0) {
@@ -162,6 +204,25 @@ int main(int argc, char **argv)
         fprintf(stderr, "satctl: warning: --k3-sign any accepts a K3 of either sign; with the wrong one (not the sign "
                         "of alpha_2 K1 K2) the coupling pumps the flutter instead of absorbing it\n");
     }
+    char err[4200];
+    if (key_path != NULL) {
+        if (sf_keystore_read_key(key_path, g_key, err, sizeof err) != 0) {
+            fprintf(stderr, "satctl: %s\n", err);
+            return 1;
+        }
+        g_keyed = true;
+        const int n = (nv_path != NULL) ? snprintf(g_nv_path, sizeof g_nv_path, "%s", nv_path)
+                                        : snprintf(g_nv_path, sizeof g_nv_path, "%s.nv", key_path);
+        if (n < 0 || (size_t)n >= sizeof g_nv_path) {
+            return usage("the --nv path is too long");
+        }
+        if (sf_keystore_read_counter(g_nv_path, &g_nv_value, err, sizeof err) != 0) {
+            fprintf(stderr, "satctl: %s\n", err);
+            return 1;
+        }
+    } else {
+        fprintf(stderr, "satctl: warning: no --key: the firmware is unprovisioned and refuses every command\n");
+    }
     fw_config_reference(dt_us, k3_sign, &g_cfg);
     if (stale_periods > 0) {
         g_cfg.stale_periods = (uint8_t)stale_periods;
@@ -178,7 +239,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "satctl: cannot open %s: %s\n", iface, sf_sock_status_name(opened));
         return 1;
     }
-    const uint32_t ids[] = {SF_ID_WING_SENSE, SF_ID_CTRL_MODE, SF_ID_CTRL_ADAPT};
+    const uint32_t ids[] = {SF_ID_WING_SENSE, SF_ID_CTRL_MODE, SF_ID_CTRL_ADAPT, SF_ID_CTRL_AUTH};
     if (sf_sock_set_filter(&g_sock, ids, sizeof ids / sizeof ids[0]) != SF_SOCK_OK) {
         fprintf(stderr, "satctl: cannot set the receive filter on %s\n", iface);
         sf_sock_close(&g_sock);
@@ -192,9 +253,10 @@ int main(int argc, char **argv)
     const fw_app_counts_t *c = &app.counts;
     fprintf(stderr,
             "satctl: stopped; frames in %u, out %u, send errors %u; crc %u, seq %u, format %u, rejected cmds %u, "
-            "stale %u, failsafe %u, clamped steps %u\n",
+            "stale %u, failsafe %u, clamped steps %u; auth: bad mac %u, stale %u, limited %u, freshness %u\n",
             counts.frames_in, counts.frames_out, counts.send_errors, c->crc_errors, c->seq_errors, c->format_errors,
-            c->rejected_cmds, c->stale_events, c->failsafe_entries, app.ctl.clamp_steps);
+            c->rejected_cmds, c->stale_events, c->failsafe_entries, app.ctl.clamp_steps, app.auth.counts.bad_mac,
+            app.auth.counts.stale, app.auth.counts.limited, app.auth.freshness);
     sf_sock_close(&g_sock);
     if (rc != 0) {
         fprintf(stderr, "satctl: the configuration was rejected\n");

@@ -48,6 +48,23 @@ uint32_t fw_port_link_losses(void)
     return 0u;
 }
 
+bool fw_port_key(uint8_t key[16])
+{
+    (void)key;
+    return false; /* a new port starts unprovisioned: it refuses every command */
+}
+
+uint32_t fw_port_fresh_load(void)
+{
+    return 0u;
+}
+
+bool fw_port_fresh_store(uint32_t value)
+{
+    (void)value;
+    return false;
+}
+
 bool fw_port_stop_requested(void)
 {
     return true;

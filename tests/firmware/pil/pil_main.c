@@ -25,6 +25,8 @@
 #include <string.h>
 
 #include "fw_app.h"
+#include "fw_cmac.h"
+#include "sf_secoc.h"
 
 #if defined(__arm__)
 #include "pil_expected.h"
@@ -69,17 +71,24 @@ typedef struct {
     fw_app_tx_t tx;
     uint32_t now_us, dt_us;
     uint32_t step;
-    uint8_t sense_alive, mode_alive, adapt_alive;
+    uint8_t sense_alive, mode_alive, adapt_alive, auth_alive;
+    fw_cmac_t signer;    /* the operator's, with the rig's key */
+    uint32_t freshness;  /* the operator's counter */
     uint32_t hash;
     int32_t v_max_seen;
     int32_t last_v;
     uint8_t last_mode;
     bool broken;         /* the harness could not pack a frame: the scenario fails */
-    /* timing of WING_SENSE handling (target only) */
+    /* timing of WING_SENSE handling and of CTRL_AUTH (a MAC verified, and the command applied) (target only) */
     uint32_t steps_timed;
     uint64_t instructions_sum;
     uint32_t instructions_max;
+    uint32_t auth_instructions_max;
 } pil_rig_t;
+
+/* The rig's key: RFC 4493's example key, a published test vector, not anyone's secret. */
+static const uint8_t PIL_KEY[16] = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
+                                    0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
 
 static void fold(pil_rig_t *r)
 {
@@ -128,7 +137,16 @@ static bool rig_init(pil_rig_t *r, uint32_t dt_us)
     r->dt_us = dt_us;
     r->hash = 2166136261u;
     const fw_app_cfg_t cfg = rig_cfg(dt_us);
-    return fw_app_init(&r->app, &cfg, 0u) == FW_APP_OK;
+    if (fw_app_init(&r->app, &cfg, 0u) != FW_APP_OK) {
+        return false;
+    }
+    fw_app_provision(&r->app, PIL_KEY, 0u);
+    uint32_t reservation;
+    if (fw_app_reserve_due(&r->app, &reservation)) {
+        fw_app_reserve_written(&r->app, reservation); /* the port's first write at boot */
+    }
+    fw_cmac_init(&r->signer, PIL_KEY);
+    return true;
 }
 
 static void deliver(pil_rig_t *r, const sf_frame_t *frame, bool timed)
@@ -139,16 +157,48 @@ static void deliver(pil_rig_t *r, const sf_frame_t *frame, bool timed)
     fw_app_on_frame(&r->app, frame, r->now_us, &r->tx);
 #if defined(__arm__)
     const uint32_t after = SYST_CVR;
+    const uint32_t instructions = ((before - after) & 0xFFFFFFu) * PIL_INSTRUCTIONS_PER_TICK;
     if (timed) {
-        const uint32_t instructions = ((before - after) & 0xFFFFFFu) * PIL_INSTRUCTIONS_PER_TICK;
         r->instructions_sum += instructions;
         r->instructions_max = instructions > r->instructions_max ? instructions : r->instructions_max;
         r->steps_timed++;
+    } else if (frame->id == SF_ID_CTRL_AUTH) {
+        r->auth_instructions_max = instructions > r->auth_instructions_max ? instructions : r->auth_instructions_max;
     }
 #else
     (void)timed;
 #endif
     fold(r);
+}
+
+/* The CTRL_AUTH for `command` at `freshness`, its MAC XORed with `flip` (0: the operator's own). */
+static sf_frame_t auth_for(pil_rig_t *r, const sf_frame_t *command, uint32_t freshness, uint32_t flip)
+{
+    uint8_t data[SF_SECOC_DATA_LEN], tag[FW_AES_BLOCK];
+    sf_secoc_data(command->id, command->data, freshness, data);
+    if (fw_cmac(&r->signer, data, sizeof data, tag) != 0) {
+        r->broken = true;
+    }
+    const uint32_t mac = sf_secoc_mac(tag) ^ flip;
+    const sf_ctrl_auth_t auth = {.subject = (int32_t)(command->id - SF_ID_CTRL_MODE),
+                                 .fresh_low = (int32_t)(freshness & 0xffffu), .mac_hi = (int32_t)(mac >> 16),
+                                 .mac_lo = (int32_t)(mac & 0xffffu)};
+    sf_frame_t frame;
+    if (sf_pack(SF_MSG_CTRL_AUTH, &auth, r->auth_alive, &frame) != SF_OK) {
+        r->broken = true;
+    }
+    r->auth_alive = (uint8_t)((r->auth_alive + 1u) % 16u);
+    return frame;
+}
+
+/* A command and its signed CTRL_AUTH, as the operator sends them (a verification's time apart from the last). */
+static void deliver_signed(pil_rig_t *r, const sf_frame_t *command)
+{
+    deliver(r, command, false);
+    r->now_us += FW_AUTH_VERIFY_US;
+    r->freshness++;
+    const sf_frame_t auth = auth_for(r, command, r->freshness, 0u);
+    deliver(r, &auth, false);
 }
 
 static sf_frame_t sense_frame(pil_rig_t *r, int32_t y_urad, int32_t ydot_urad_s)
@@ -173,7 +223,7 @@ static void send_mode(pil_rig_t *r, int32_t mode)
         r->broken = true;
     }
     r->mode_alive = (uint8_t)((r->mode_alive + 1u) % 16u);
-    deliver(r, &frame, false);
+    deliver_signed(r, &frame);
 }
 
 static void send_adapt(pil_rig_t *r, int32_t k3_max_centi_rad, int32_t hold_ms, int32_t release_pct)
@@ -186,7 +236,7 @@ static void send_adapt(pil_rig_t *r, int32_t k3_max_centi_rad, int32_t hold_ms, 
         r->broken = true;
     }
     r->adapt_alive = (uint8_t)((r->adapt_alive + 1u) % 16u);
-    deliver(r, &frame, false);
+    deliver_signed(r, &frame);
 }
 
 static void poll(pil_rig_t *r)
@@ -317,6 +367,59 @@ static bool adaptive(pil_rig_t *r)
            r->app.ctl.gain_updates > 20u && r->v_max_seen <= 1400000 && r->app.counts.rejected_cmds == 0u;
 }
 
+/*
+ * Authentication under attack: TRACKING, then for 500 steps an unsigned OFF
+ * and forged authenticators with every sensor frame, and the recorded
+ * authentic TRACKING played back; the mode holds, every step is answered,
+ * each cause is counted; the operator's OFF at the end is taken.
+ */
+static bool auth(pil_rig_t *r)
+{
+    if (!rig_init(r, 1000u)) {
+        return false;
+    }
+    const sf_ctrl_mode_t arm = {.mode = SF_MODE_TRACKING, .wc_fixed_mrad_s = 34558, .mu_c_milli_s = 1000,
+                                .k3_centi_rad = 3000};
+    const sf_ctrl_mode_t off = {.mode = SF_MODE_OFF};
+    sf_frame_t armed;
+    if (sf_pack(SF_MSG_CTRL_MODE, &arm, r->mode_alive++, &armed) != SF_OK) {
+        return false;
+    }
+    deliver_signed(r, &armed);
+    const sf_frame_t recorded = auth_for(r, &armed, r->freshness, 0u);
+    pil_gen_t g;
+    gen_init(&g, 5000, 11000u, 1000u);
+    uint32_t answered = 0u;
+    for (uint32_t n = 0u; n < 500u; n++) {
+        const uint32_t before = r->app.counts.crc_errors;
+        plant_step(r, &g, 0);
+        answered += (r->last_mode == SF_MODE_TRACKING && r->app.counts.crc_errors == before) ? 1u : 0u;
+        sf_frame_t forged_off;
+        if (sf_pack(SF_MSG_CTRL_MODE, &off, (uint8_t)(r->mode_alive++ % 16u), &forged_off) != SF_OK) {
+            return false;
+        }
+        deliver(r, &forged_off, false);
+        for (uint32_t k = 1u; k <= 4u; k++) {
+            const sf_frame_t forged = auth_for(r, &forged_off, r->freshness + 1u, k * 0x01010101u + n);
+            deliver(r, &forged, false);
+        }
+        if (n % 100u == 50u) {
+            deliver(r, &armed, false);
+            deliver(r, &recorded, false);
+        }
+    }
+    const fw_auth_counts_t *c = &r->app.auth.counts;
+    const bool held = r->last_mode == SF_MODE_TRACKING && answered == 500u && c->bad_mac >= 400u &&
+                      c->bad_mac + c->limited == 2000u + 0u && c->stale == 5u;
+    sf_frame_t real_off;
+    if (sf_pack(SF_MSG_CTRL_MODE, &off, (uint8_t)(r->mode_alive++ % 16u), &real_off) != SF_OK) {
+        return false;
+    }
+    deliver_signed(r, &real_off);
+    plant_step(r, &g, 0);
+    return held && r->last_mode == SF_MODE_OFF;
+}
+
 /* The tracker alone on tones: 2, 7.77 and 29 Hz at 1 kHz. */
 static bool tracker(pil_rig_t *r)
 {
@@ -361,6 +464,7 @@ static const pil_scenario_t scenarios[] = {
     {"supervisor", supervisor},
     {"tracker", tracker},
     {"adaptive", adaptive},
+    {"auth", auth},
 };
 #define PIL_SCENARIOS (sizeof scenarios / sizeof scenarios[0])
 
@@ -373,7 +477,7 @@ int main(int argc, char **argv)
     SYST_RVR = 0xFFFFFFu;
     SYST_CVR = 0u;
     SYST_CSR = 5u; /* enable, core clock, no interrupt */
-    uint32_t worst = 0u, timed = 0u;
+    uint32_t worst = 0u, timed = 0u, auth_worst = 0u;
     uint64_t sum = 0u;
 #endif
     unsigned passed = 0u, failed = 0u;
@@ -389,6 +493,7 @@ int main(int argc, char **argv)
         printf("pil: %-13s hash %08lx %s, checks %s\n", scenarios[i].name, (unsigned long)rig.hash,
                same ? "= host" : "!= host", checks ? "ok" : "FAILED");
         worst = rig.instructions_max > worst ? rig.instructions_max : worst;
+        auth_worst = rig.auth_instructions_max > auth_worst ? rig.auth_instructions_max : auth_worst;
         sum += rig.instructions_sum;
         timed += rig.steps_timed;
 #else
@@ -411,8 +516,9 @@ int main(int argc, char **argv)
     }
 #if defined(__arm__)
     printf("fw_systick_instructions_per_step_max=%lu\nfw_systick_instructions_per_step_mean=%lu\n"
-           "fw_systick_steps_timed=%lu\n",
-           (unsigned long)worst, (unsigned long)(timed ? sum / timed : 0u), (unsigned long)timed);
+           "fw_systick_steps_timed=%lu\nfw_systick_instructions_per_ctrl_auth_max=%lu\n",
+           (unsigned long)worst, (unsigned long)(timed ? sum / timed : 0u), (unsigned long)timed,
+           (unsigned long)auth_worst);
 #endif
     printf("%u passed, %u failed\n", passed, failed);
     return (int)failed;

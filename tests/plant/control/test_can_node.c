@@ -69,12 +69,14 @@ static void fake_firmware(const script_t *script, const double *values, int n)
             send_cmd(&bus, sense.step, values[k], alive++, false);
             break;
         case SILENT: break;
-        case ANSWER_THEN_MODE: { /* the operator's CTRL_MODE after the step's command, as sfop sends it */
+        case ANSWER_THEN_MODE: { /* the operator's CTRL_MODE and its CTRL_AUTH after the step's command, as sfop */
             send_cmd(&bus, sense.step, values[k], alive++, false);
             const sf_ctrl_mode_t mode = {.mode = SF_MODE_TRACKING, .wc_fixed_mrad_s = 0, .mu_c_milli_s = 1000,
                                          .k3_centi_rad = 50};
-            sf_frame_t m;
-            if (sf_pack(SF_MSG_CTRL_MODE, &mode, 0, &m) != SF_OK || sf_sock_send(&bus, &m) != SF_SOCK_OK) {
+            const sf_ctrl_auth_t auth = {.subject = 0, .fresh_low = 1, .mac_hi = 0x1234, .mac_lo = 0x5678};
+            sf_frame_t m, a;
+            if (sf_pack(SF_MSG_CTRL_MODE, &mode, 0, &m) != SF_OK || sf_sock_send(&bus, &m) != SF_SOCK_OK ||
+                sf_pack(SF_MSG_CTRL_AUTH, &auth, 0, &a) != SF_OK || sf_sock_send(&bus, &a) != SF_SOCK_OK) {
                 _exit(5);
             }
             break;

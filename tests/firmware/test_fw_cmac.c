@@ -1,0 +1,123 @@
+/*
+ * AES-CMAC (firmware/core/fw_cmac) against RFC 4493's four examples and
+ * subkeys, and against OpenSSL's CMAC over random keys and messages of every
+ * length up to the bound.
+ */
+#include "sf_test.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include <openssl/core_names.h>
+#include <openssl/evp.h>
+#include <openssl/params.h>
+
+#include "fw_cmac.h"
+
+static void hex(const char *s, uint8_t *out, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        unsigned v;
+        assert_int_equal(sscanf(&s[2 * i], "%2x", &v), 1);
+        out[i] = (uint8_t)v;
+    }
+}
+
+static void openssl_cmac(const uint8_t key[16], const uint8_t *msg, size_t len, uint8_t tag[16])
+{
+    EVP_MAC *mac = EVP_MAC_fetch(NULL, "CMAC", NULL);
+    assert_non_null(mac);
+    EVP_MAC_CTX *ctx = EVP_MAC_CTX_new(mac);
+    assert_non_null(ctx);
+    char cipher[] = "AES-128-CBC";
+    const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_CIPHER, cipher, 0),
+                                 OSSL_PARAM_construct_end()};
+    size_t out_len = 0;
+    assert_int_equal(EVP_MAC_init(ctx, key, 16, params), 1);
+    assert_int_equal(EVP_MAC_update(ctx, msg, len), 1);
+    assert_int_equal(EVP_MAC_final(ctx, tag, &out_len, 16), 1);
+    assert_int_equal(out_len, 16);
+    EVP_MAC_CTX_free(ctx);
+    EVP_MAC_free(mac);
+}
+
+static const char *const RFC_MESSAGE = "6bc1bee22e409f96e93d7e117393172aae2d8a571e03ac9c9eb76fac45af8e51"
+                                       "30c81c46a35ce411e5fbc1191a0a52eff69f2445df4f9b17ad2b417be66c3710";
+
+static void test_rfc4493_examples(void **state)
+{
+    (void)state;
+    uint8_t key[16], msg[64], want[16], tag[16];
+    hex("2b7e151628aed2a6abf7158809cf4f3c", key, 16);
+    hex(RFC_MESSAGE, msg, 64);
+    fw_cmac_t cmac;
+    fw_cmac_init(&cmac, key);
+    hex("fbeed618357133667c85e08f7236a8de", want, 16);
+    assert_memory_equal(cmac.k1, want, 16);
+    hex("f7ddac306ae266ccf90bc11ee46d513b", want, 16);
+    assert_memory_equal(cmac.k2, want, 16);
+    static const struct {
+        size_t len;
+        const char *tag;
+    } examples[] = {
+        {0, "bb1d6929e95937287fa37d129b756746"},
+        {16, "070a16b46b4d4144f79bdd9dd04a287c"},
+        {40, "dfa66747de9ae63030ca32611497c827"},
+        {64, "51f0bebf7e3b9d92fc49741779363cfe"},
+    };
+    for (size_t e = 0; e < sizeof examples / sizeof examples[0]; e++) {
+        hex(examples[e].tag, want, 16);
+        assert_int_equal(fw_cmac(&cmac, msg, examples[e].len, tag), 0);
+        assert_memory_equal(tag, want, 16);
+    }
+    assert_int_equal(fw_cmac(&cmac, NULL, 0, tag), 0); /* the empty message reads nothing */
+    hex("bb1d6929e95937287fa37d129b756746", want, 16);
+    assert_memory_equal(tag, want, 16);
+}
+
+static void test_random_messages_match_openssl(void **state)
+{
+    (void)state;
+    srand(38);
+    for (int n = 0; n < 1300; n++) {
+        uint8_t key[16], msg[FW_CMAC_MAX_LEN], ours[16], ref[16];
+        const size_t len = (size_t)n % (FW_CMAC_MAX_LEN + 1u); /* every length 0..64, 20 times */
+        for (int i = 0; i < 16; i++) {
+            key[i] = (uint8_t)rand();
+        }
+        for (size_t i = 0; i < len; i++) {
+            msg[i] = (uint8_t)rand();
+        }
+        fw_cmac_t cmac;
+        fw_cmac_init(&cmac, key);
+        assert_int_equal(fw_cmac(&cmac, msg, len, ours), 0);
+        openssl_cmac(key, msg, len, ref);
+        assert_memory_equal(ours, ref, 16);
+    }
+}
+
+static void test_longer_messages_are_refused(void **state)
+{
+    (void)state;
+    uint8_t key[16] = {0}, msg[FW_CMAC_MAX_LEN + 1u] = {0}, tag[16];
+    memset(tag, 0x5a, sizeof tag);
+    fw_cmac_t cmac;
+    fw_cmac_init(&cmac, key);
+    assert_int_equal(fw_cmac(&cmac, msg, sizeof msg, tag), -1);
+    for (size_t i = 0; i < 16; i++) {
+        assert_int_equal(tag[i], 0x5a); /* no tag written */
+    }
+    fw_cmac_wipe(&cmac);
+    static const fw_cmac_t zero;
+    assert_memory_equal(&cmac, &zero, sizeof cmac);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rfc4493_examples),
+        cmocka_unit_test(test_random_messages_match_openssl),
+        cmocka_unit_test(test_longer_messages_are_refused),
+    };
+    return cmocka_run_group_tests_name("fw_cmac", tests, NULL, NULL);
+}
