@@ -357,14 +357,16 @@ def attack(out, ev, on, timeline, fields, bars):
             for line in f:
                 m = re.search(r"commands=(\d+) authenticators=(\d+)", line)
                 sent += int(m.group(1)) + int(m.group(2)) if m else 0
-    counted = None
+    counted = dropped = None
     with open(os.path.join(out, "satctl.log")) as f:
         for line in f:
             m = re.search(r"crc (\d+), seq (\d+), format \d+, rejected cmds (\d+),.*bad mac (\d+), stale (\d+), "
-                          r"limited (\d+)", line)
+                          r"limited (\d+),.*kernel drops (\d+)", line)
             if m:
-                counted = sum(int(g) for g in m.groups())
-    fields += [("rogue_frames", sent), ("rejections_counted", counted if counted is not None else "none")]
+                counted = sum(int(g) for g in m.groups()[:6])
+                dropped = int(m.group(7))
+    fields += [("rogue_frames", sent), ("rejections_counted", counted if counted is not None else "none"),
+               ("kernel_drops", dropped if dropped is not None else "none")]
     bars.append(("attack: every rogue frame counted by cause (CRC, counter, rejected, bad MAC, stale, limited)",
                  sent > 0 and counted == sent))
 

@@ -19,10 +19,14 @@ PLANT_LIB_SRC := plant/wing/wing_config.c plant/wing/airfoil.c \
 PLANT_CLI_SRC := $(addprefix plant/commands/,cmd_modes.c cmd_steady.c cmd_run.c cmd_flutter.c cmd_sweep.c cmd_lift.c \
                  cmd_replay.c cmd_fft.c wingsim.c)
 
-# The protocol, the SocketCAN socket and the candump log: the plant's CAN node (can_node.c) and replay.
-PLANT_COMMON_SRC  := common/sf_crc8.c common/sf_proto.c common/sf_socketcan.c common/sf_canlog.c
+# The protocol, the SocketCAN socket and the candump log: the plant's CAN node (can_node.c) and replay;
+# and the firmware's command receiver, through which replay takes the commands the firmware took.
+PLANT_COMMON_SRC  := common/sf_crc8.c common/sf_proto.c common/sf_socketcan.c common/sf_canlog.c \
+                     common/sf_secoc.c common/sf_keystore.c \
+                     firmware/core/fw_aes.c firmware/core/fw_cmac.c firmware/core/fw_auth.c
 PLANT_LIB_OBJ     := $(PLANT_LIB_SRC:%.c=$(BUILD)/%.o) $(PLANT_COMMON_SRC:%.c=$(BUILD)/%.o)
 PLANT_LIB_SAN_OBJ := $(PLANT_LIB_SRC:%.c=$(BUILD)/san/%.o) $(PLANT_COMMON_SRC:%.c=$(BUILD)/san/%.o)
+$(BUILD)/plant/commands/cmd_replay.o $(BUILD)/san/plant/commands/cmd_replay.o: CPPFLAGS += -Ifirmware/core
 WINGSIM := $(BUILD)/wingsim
 PLANT_ALL := $(WINGSIM)
 

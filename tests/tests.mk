@@ -8,7 +8,7 @@
 TEST_LIBS := -lcmocka -lm
 TEST_CPPFLAGS := -Itests -DSF_SOURCE_DIR=\"$(CURDIR)\" -DSF_BUILD_DIR=\"$(CURDIR)/$(BUILD)\"
 
-TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog \
+TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog tests/common/test_keystore \
                tests/common/test_dbc
 TEST_PLANT  := tests/plant/wing/test_wing_config tests/plant/wing/test_airfoil tests/plant/structure/test_beam \
                tests/plant/numerics/test_hamming tests/plant/aero/test_uvlm tests/plant/aero/test_vortex_far \
@@ -63,6 +63,9 @@ $(BUILD)/tests/firmware/test_satctl: $(BUILD)/hil/op_auth.o
 $(BUILD)/ubsan/tests/firmware/test_satctl: $(BUILD)/ubsan/hil/op_auth.o
 $(BUILD)/tests/firmware/test_satctl $(BUILD)/ubsan/tests/firmware/test_satctl: TEST_LIBS += -lcrypto
 $(BUILD)/tests/firmware/test_satctl.o $(BUILD)/ubsan/tests/firmware/test_satctl.o: CPPFLAGS += -Ihil
+
+# replay's suite signs its logs with the firmware's own CMAC.
+$(BUILD)/tests/plant/commands/test_replay.o $(BUILD)/san/tests/plant/commands/test_replay.o: CPPFLAGS += -Ifirmware/core
 
 # The plant's CAN node against a scripted firmware on vcan0.
 $(BUILD)/tests/plant/control/test_can_node: $(BUILD)/plant/control/can_node.o

@@ -1,5 +1,7 @@
 #include "fw_aes.h"
 
+#include <stddef.h>
+
 /*
  * The S-box, mutable on purpose: a const table would go to flash, behind the
  * ART cache (fw_aes.h); as initialised data it is copied to SRAM at start-up
@@ -79,7 +81,7 @@ static void sub_shift(uint8_t s[FW_AES_BLOCK])
 
 static void mix_columns(uint8_t s[FW_AES_BLOCK])
 {
-    for (uint32_t c = 0u; c < 4u; c++) {
+    for (size_t c = 0u; c < 4u; c++) {
         uint8_t *col = &s[4u * c];
         const uint8_t a0 = col[0], a1 = col[1], a2 = col[2], a3 = col[3];
         const uint8_t all = (uint8_t)(a0 ^ a1 ^ a2 ^ a3);
@@ -98,7 +100,7 @@ void fw_aes_encrypt(const fw_aes_t *self, const uint8_t in[FW_AES_BLOCK], uint8_
         s[i] = in[i];
     }
     add_round_key(s, self->round_key);
-    for (uint32_t round = 1u; round <= FW_AES_ROUNDS; round++) {
+    for (size_t round = 1u; round <= FW_AES_ROUNDS; round++) {
         sub_shift(s);
         if (round < FW_AES_ROUNDS) {
             mix_columns(s);

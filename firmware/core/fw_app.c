@@ -17,7 +17,7 @@ _Static_assert((int)FW_CTL_OFF == SF_MODE_OFF && (int)FW_CTL_FIXED == SF_MODE_FI
 #define FW_APP_LOOP_MAX_US 25500u /* FW_PERF.loop_max saturates here */
 #define FW_APP_SUBJECT_MODE 0
 #define FW_APP_SUBJECT_ADAPT 1
-_Static_assert(SF_ID_CTRL_ADAPT - SF_ID_CTRL_MODE == FW_APP_SUBJECT_ADAPT,
+_Static_assert((int)SF_ID_CTRL_ADAPT - (int)SF_ID_CTRL_MODE == FW_APP_SUBJECT_ADAPT,
                "CTRL_AUTH.subject is the command's CAN ID less CTRL_MODE's");
 
 /* true once `deadline` is reached on the wrapping microsecond clock */

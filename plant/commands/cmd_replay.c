@@ -5,8 +5,15 @@
  * candump -l log (hil/run's can.log) is fed, frame by frame and in the
  * log's order, to the plant's double-precision reference controller
  * (refctl.h, [controller] of CONFIG at the step of V m/s), with the
- * CTRL_MODE frames applied where they sit in the log, and each CTRL_CMD
- * that answers the latest sensor frame is compared with the reference.
+ * operator's commands applied where the firmware applied them, and each
+ * CTRL_CMD that answers the latest sensor frame is compared with the
+ * reference.  A CTRL_MODE or CTRL_ADAPT is held, as the firmware holds it,
+ * until a CTRL_AUTH names it; with --key FILE (the operator's key) the
+ * authenticator goes through the firmware's own receiver
+ * (firmware/core/fw_auth.h, the log's times as its clock), so a forged,
+ * replayed or unsigned command in the log is left out as the firmware left
+ * it out; without --key every command with an authenticator is taken
+ * (said on stderr: right for a log no rogue node wrote).
  * Two comparisons (hil/README.md says why there are two):
  *
  *   one step   before each sample the reference is put where the firmware
@@ -24,7 +31,8 @@
  *              difference while it pumps, so this is reported
  *              (replay_free_error_rel=), not a bar.
  *
- * --out writes step,v_firmware,v_one_step,v_free_run.  Exit 0; 2 usage,
+ * --out writes step,v_firmware,v_one_step,v_free_run.  replay_modes= counts
+ * the commands taken.  Exit 0; 2 usage,
  * configuration or an unreadable log; 3 when the log holds no command to
  * compare.
  */
@@ -35,11 +43,13 @@
 #include <string.h>
 
 #include "cli.h"
+#include "fw_auth.h"
 #include "refctl.h"
 #include "sf_canlog.h"
+#include "sf_keystore.h"
 #include "sf_proto.h"
 
-const char cmd_replay_usage[] = "usage: wingsim replay CONFIG --log CAN_LOG --speed V [--out FILE]\n";
+const char cmd_replay_usage[] = "usage: wingsim replay CONFIG --log CAN_LOG --speed V [--out FILE] [--key FILE]\n";
 
 /* A sensor frame or a CTRL_MODE, in log order, waiting for the command that answers it. */
 typedef struct {
@@ -62,6 +72,11 @@ typedef struct {
     int usable;                    /* how many of them, in a row, are active, unclamped and consecutive */
     long compared, modes, worst_line;
     double worst, worst_free;
+    pending_t held[2];             /* CTRL_MODE, CTRL_ADAPT waiting for their CTRL_AUTH (CTRL_AUTH.subject) */
+    sf_frame_t held_frame[2];
+    bool is_held[2];
+    fw_auth_t auth;                /* the firmware's receiver, with --key */
+    bool verify;
 } replay_t;
 
 static void apply_operator(replay_t *r, const pending_t *p)
@@ -116,6 +131,37 @@ static void enqueue(replay_t *r, const pending_t *p)
     r->count++;
 }
 
+/* A command's CTRL_AUTH: the held command goes into the queue when the firmware would have taken it. */
+static void take_auth(replay_t *r, const sf_ctrl_auth_t *auth, uint32_t now_us)
+{
+    const int subject = (int)auth->subject; /* 0..1: the table bounds it */
+    if (!r->is_held[subject]) {
+        return;
+    }
+    if (r->verify) {
+        const uint32_t mac = (uint32_t)auth->mac_hi << 16 | (uint32_t)auth->mac_lo;
+        const sf_frame_t *f = &r->held_frame[subject];
+        if (fw_auth_check(&r->auth, f->id, f->data, (uint32_t)auth->fresh_low, mac, now_us) != FW_AUTH_ACCEPTED) {
+            return;
+        }
+        uint32_t reservation; /* the firmware's reservations were all written: keep the window open */
+        if (fw_auth_reserve_due(&r->auth, &reservation)) {
+            fw_auth_reserve_written(&r->auth, reservation);
+        }
+    }
+    r->is_held[subject] = false;
+    enqueue(r, &r->held[subject]);
+    r->modes++;
+}
+
+/* A command frame, held for its authenticator. */
+static void hold(replay_t *r, int subject, const pending_t *p, const sf_frame_t *frame)
+{
+    r->held[subject] = *p;
+    r->held_frame[subject] = *frame;
+    r->is_held[subject] = true;
+}
+
 /* A CTRL_CMD: the entries up to the sensor frame it answers go through, that one is compared. */
 static void take_command(replay_t *r, const sf_ctrl_cmd_t *cmd, long lineno)
 {
@@ -155,12 +201,13 @@ static void take_command(replay_t *r, const sf_ctrl_cmd_t *cmd, long lineno)
 
 int cmd_replay(int argc, char **argv)
 {
-    const char *config = NULL, *log_path = NULL, *out_path = NULL;
+    const char *config = NULL, *log_path = NULL, *out_path = NULL, *key_path = NULL;
     double speed = -1.0;
     const cli_opt_t opts[] = {
         {"--log", CLI_STRING, &log_path, NULL},
         {"--speed", CLI_DOUBLE, &speed, NULL},
         {"--out", CLI_STRING, &out_path, NULL},
+        {"--key", CLI_STRING, &key_path, NULL},
     };
     const int parsed = cli_parse("replay", cmd_replay_usage, argc, argv, opts, sizeof opts / sizeof opts[0], &config);
     if (parsed != CLI_EXIT_OK) {
@@ -182,6 +229,14 @@ int cmd_replay(int argc, char **argv)
         fprintf(stderr, "wingsim replay: %s: [controller] %s\n", config, err);
         return CLI_EXIT_USAGE;
     }
+    uint8_t key[16];
+    if (key_path != NULL && sf_keystore_read_key(key_path, key, err, sizeof err) != 0) {
+        fprintf(stderr, "wingsim replay: %s\n", err);
+        return CLI_EXIT_USAGE;
+    }
+    if (key_path == NULL) {
+        fprintf(stderr, "wingsim replay: no --key: every command with a CTRL_AUTH is taken, unverified\n");
+    }
     FILE *log = fopen(log_path, "r");
     if (log == NULL) {
         fprintf(stderr, "wingsim replay: %s: %s\n", log_path, strerror(errno));
@@ -197,7 +252,13 @@ int cmd_replay(int argc, char **argv)
         }
         fprintf(out, "step,v_firmware,v_one_step,v_free_run\n");
     }
-    replay_t r = {.free_run = ctl, .anchored = ctl, .dt = dt, .out = out, .worst_line = -1};
+    static replay_t r; /* a few kilobytes: off the stack */
+    r = (replay_t){.free_run = ctl, .anchored = ctl, .dt = dt, .out = out, .worst_line = -1, .verify = key_path != NULL};
+    if (r.verify) {
+        fw_auth_init(&r.auth, key, 0u); /* the log's commands from the first: any freshness is new */
+        fw_auth_reserve_written(&r.auth, FW_AUTH_RESERVE);
+        memset(key, 0, sizeof key);
+    }
     char line[256];
     long lineno = 0, unreadable = 0;
     sf_seq_t sense_seq = sf_seq_any(); /* a repeated sensor frame is dropped, as the firmware drops it */
@@ -214,16 +275,17 @@ int cmd_replay(int argc, char **argv)
         sf_seq_t seq = sf_seq_any();
         pending_t in = {0};
         sf_ctrl_cmd_t cmd;
+        sf_ctrl_auth_t auth;
         if (frame.id == SF_ID_WING_SENSE && sf_wing_sense_unpack(&frame, &sense_seq, &in.sense) == SF_OK) {
             enqueue(&r, &in);
         } else if (frame.id == SF_ID_CTRL_MODE && sf_ctrl_mode_unpack(&frame, &seq, &in.mode) == SF_OK) {
             in.is_mode = true;
-            enqueue(&r, &in);
-            r.modes++;
+            hold(&r, 0, &in, &frame);
         } else if (frame.id == SF_ID_CTRL_ADAPT && sf_ctrl_adapt_unpack(&frame, &seq, &in.adapt) == SF_OK) {
             in.is_mode = in.is_adapt = true;
-            enqueue(&r, &in);
-            r.modes++;
+            hold(&r, 1, &in, &frame);
+        } else if (frame.id == SF_ID_CTRL_AUTH && sf_ctrl_auth_unpack(&frame, &seq, &auth) == SF_OK) {
+            take_auth(&r, &auth, (uint32_t)((uint64_t)sec * 1000000u + (uint64_t)usec));
         } else if (frame.id == SF_ID_CTRL_CMD && sf_ctrl_cmd_unpack(&frame, &seq, &cmd) == SF_OK) {
             take_command(&r, &cmd, lineno);
         }

@@ -204,8 +204,11 @@ int main(int argc, char **argv)
         fprintf(stderr, "satctl: warning: --k3-sign any accepts a K3 of either sign; with the wrong one (not the sign "
                         "of alpha_2 K1 K2) the coupling pumps the flutter instead of absorbing it\n");
     }
-    char err[4200];
+    if (key_path == NULL && nv_path != NULL) {
+        return usage("--nv is the memory of a provisioned board: it needs --key");
+    }
     if (key_path != NULL) {
+        char err[4200];
         if (sf_keystore_read_key(key_path, g_key, err, sizeof err) != 0) {
             fprintf(stderr, "satctl: %s\n", err);
             return 1;
@@ -253,10 +256,12 @@ int main(int argc, char **argv)
     const fw_app_counts_t *c = &app.counts;
     fprintf(stderr,
             "satctl: stopped; frames in %u, out %u, send errors %u; crc %u, seq %u, format %u, rejected cmds %u, "
-            "stale %u, failsafe %u, clamped steps %u; auth: bad mac %u, stale %u, limited %u, freshness %u\n",
+            "stale %u, failsafe %u, clamped steps %u; auth: bad mac %u, stale %u, limited %u, freshness %u; "
+            "kernel drops %llu\n",
             counts.frames_in, counts.frames_out, counts.send_errors, c->crc_errors, c->seq_errors, c->format_errors,
             c->rejected_cmds, c->stale_events, c->failsafe_entries, app.ctl.clamp_steps, app.auth.counts.bad_mac,
-            app.auth.counts.stale, app.auth.counts.limited, app.auth.freshness);
+            app.auth.counts.stale, app.auth.counts.limited, app.auth.freshness,
+            (unsigned long long)g_sock.rx_overflows);
     sf_sock_close(&g_sock);
     if (rc != 0) {
         fprintf(stderr, "satctl: the configuration was rejected\n");
