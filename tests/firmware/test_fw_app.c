@@ -8,13 +8,9 @@
 #include <math.h>
 #include <string.h>
 
-#include <openssl/core_names.h>
-#include <openssl/evp.h>
-#include <openssl/params.h>
-
 #include "fw_app.h"
 #include "fw_test_cfg.h"
-#include "sf_secoc.h"
+#include "openssl_cmac.h"
 
 #define DT_US 1000u
 
@@ -62,20 +58,7 @@ static void rig_init(rig_t *r)
 /* The operator's MAC (OpenSSL's CMAC, not the firmware's) over the SecOC data of `command`. */
 static uint32_t operator_mac(const uint8_t key[16], const sf_frame_t *command, uint32_t freshness)
 {
-    uint8_t data[SF_SECOC_DATA_LEN], tag[16];
-    sf_secoc_data(command->id, command->data, freshness, data);
-    EVP_MAC *mac = EVP_MAC_fetch(NULL, "CMAC", NULL);
-    EVP_MAC_CTX *ctx = EVP_MAC_CTX_new(mac);
-    char cipher[] = "AES-128-CBC";
-    const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_CIPHER, cipher, 0),
-                                 OSSL_PARAM_construct_end()};
-    size_t len = 0;
-    assert_int_equal(EVP_MAC_init(ctx, key, 16, params), 1);
-    assert_int_equal(EVP_MAC_update(ctx, data, sizeof data), 1);
-    assert_int_equal(EVP_MAC_final(ctx, tag, &len, sizeof tag), 1);
-    EVP_MAC_CTX_free(ctx);
-    EVP_MAC_free(mac);
-    return sf_secoc_mac(tag);
+    return openssl_command_mac(key, command->id, command->data, freshness);
 }
 
 /* The CTRL_AUTH for `command` at `freshness` with `mac`. */

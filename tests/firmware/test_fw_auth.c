@@ -7,34 +7,18 @@
 
 #include <string.h>
 
-#include <openssl/core_names.h>
-#include <openssl/evp.h>
-#include <openssl/params.h>
-
 #include "fw_auth.h"
+#include "openssl_cmac.h"
 
 static const uint8_t KEY[16] = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
                                 0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
 static const uint8_t COMMAND[8] = {0x4c, 0x12, 0x34, 0x56, 0x78, 0x9a, 0xbc, 0xde};
 #define COMMAND_ID 0x080u
 
-/* The operator's MAC: OpenSSL's AES-128-CMAC over the SecOC layout, truncated to its first four bytes. */
+/* The operator's MAC: OpenSSL's, not the firmware's. */
 static uint32_t sign(const uint8_t *key, uint32_t id, const uint8_t data[8], uint32_t freshness)
 {
-    uint8_t msg[SF_SECOC_DATA_LEN], tag[16];
-    sf_secoc_data(id, data, freshness, msg);
-    EVP_MAC *mac = EVP_MAC_fetch(NULL, "CMAC", NULL);
-    EVP_MAC_CTX *ctx = EVP_MAC_CTX_new(mac);
-    char cipher[] = "AES-128-CBC";
-    const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_CIPHER, cipher, 0),
-                                 OSSL_PARAM_construct_end()};
-    size_t len = 0;
-    assert_int_equal(EVP_MAC_init(ctx, key, 16, params), 1);
-    assert_int_equal(EVP_MAC_update(ctx, msg, sizeof msg), 1);
-    assert_int_equal(EVP_MAC_final(ctx, tag, &len, sizeof tag), 1);
-    EVP_MAC_CTX_free(ctx);
-    EVP_MAC_free(mac);
-    return (uint32_t)tag[0] << 24 | (uint32_t)tag[1] << 16 | (uint32_t)tag[2] << 8 | tag[3];
+    return openssl_command_mac(key, id, data, freshness);
 }
 
 /* The command with freshness `fresh` as the wire carries it, checked at `now`. */

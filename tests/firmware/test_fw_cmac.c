@@ -8,11 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <openssl/core_names.h>
-#include <openssl/evp.h>
-#include <openssl/params.h>
-
 #include "fw_cmac.h"
+#include "openssl_cmac.h"
 
 static void hex(const char *s, uint8_t *out, size_t n)
 {
@@ -21,24 +18,6 @@ static void hex(const char *s, uint8_t *out, size_t n)
         assert_int_equal(sscanf(&s[2 * i], "%2x", &v), 1);
         out[i] = (uint8_t)v;
     }
-}
-
-static void openssl_cmac(const uint8_t key[16], const uint8_t *msg, size_t len, uint8_t tag[16])
-{
-    EVP_MAC *mac = EVP_MAC_fetch(NULL, "CMAC", NULL);
-    assert_non_null(mac);
-    EVP_MAC_CTX *ctx = EVP_MAC_CTX_new(mac);
-    assert_non_null(ctx);
-    char cipher[] = "AES-128-CBC";
-    const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_CIPHER, cipher, 0),
-                                 OSSL_PARAM_construct_end()};
-    size_t out_len = 0;
-    assert_int_equal(EVP_MAC_init(ctx, key, 16, params), 1);
-    assert_int_equal(EVP_MAC_update(ctx, msg, len), 1);
-    assert_int_equal(EVP_MAC_final(ctx, tag, &out_len, 16), 1);
-    assert_int_equal(out_len, 16);
-    EVP_MAC_CTX_free(ctx);
-    EVP_MAC_free(mac);
 }
 
 static const char *const RFC_MESSAGE = "6bc1bee22e409f96e93d7e117393172aae2d8a571e03ac9c9eb76fac45af8e51"
@@ -91,7 +70,7 @@ static void test_random_messages_match_openssl(void **state)
         fw_cmac_t cmac;
         fw_cmac_init(&cmac, key);
         assert_int_equal(fw_cmac(&cmac, msg, len, ours), 0);
-        openssl_cmac(key, msg, len, ref);
+        assert_int_equal(openssl_cmac(key, msg, len, ref), 0);
         assert_memory_equal(ours, ref, 16);
     }
 }
