@@ -764,6 +764,45 @@ static void test_no_command_acts_without_its_authenticator(void **state)
     assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
 }
 
+/* Operator frames that fail their CRC or repeat their counter are counted there and hold nothing. */
+static void test_bad_operator_frames_are_counted_and_hold_nothing(void **state)
+{
+    (void)state;
+    rig_t r;
+    rig_init(&r);
+    const sf_ctrl_adapt_t request = {.k3_max_centi_rad = 5000, .env_hold_ms = 300, .k3_release_pct = 10,
+                                     .v_limit_pct = 70, .mu_limit_s = 15, .amp_damping_rad_s = 35};
+    sf_frame_t adapt = adapt_frame(&r, &request);
+    adapt.data[5] ^= 0x01u; /* the CRC no longer matches */
+    deliver_alone(&r, &adapt);
+    assert_false(r.app.pending[1].held);
+    assert_int_equal(r.app.counts.crc_errors, 1);
+    const sf_frame_t arm = mode_frame(&r, SF_MODE_TRACKING, 34558, 1000, 3000);
+    deliver_alone(&r, &arm);
+    sf_frame_t auth = signed_auth(&r, &arm);
+    sf_frame_t corrupt = auth;
+    corrupt.data[6] ^= 0x80u;
+    deliver_alone(&r, &corrupt); /* its CRC fails: the command stays held, unapplied */
+    assert_int_equal(r.app.counts.crc_errors, 2);
+    assert_true(r.app.pending[0].held);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_OFF);
+    deliver_alone(&r, &auth); /* the real one */
+    assert_int_equal(r.app.ctl.mode, FW_CTL_TRACKING);
+    deliver_alone(&r, &auth); /* again: its alive counter repeats */
+    assert_int_equal(r.app.counts.seq_errors, 1);
+    assert_int_equal(r.app.auth.counts.stale, 0); /* the E2E layer caught it before the freshness did */
+    assert_int_equal(r.app.counts.rejected_cmds, 0);
+    sf_frame_t short_auth = signed_auth(&r, &arm);
+    short_auth.dlc = 7u; /* malformed: a command rejected */
+    deliver_alone(&r, &short_auth);
+    sf_frame_t other_subject = signed_auth(&r, &arm);
+    other_subject.data[1] = (uint8_t)((other_subject.data[1] & 0x0fu) | 0x20u); /* subject 2: no such command */
+    other_subject.data[0] = sf_frame_crc(other_subject.id, other_subject.data);
+    deliver_alone(&r, &other_subject);
+    assert_int_equal(r.app.counts.rejected_cmds, 2);
+    assert_int_equal(r.app.ctl.mode, FW_CTL_TRACKING);
+}
+
 /* A command under another key, or on a board with no key, is refused and counted. */
 static void test_other_keys_and_unprovisioned_boards_refuse(void **state)
 {
@@ -883,6 +922,7 @@ int main(void)
         cmocka_unit_test(test_stale_commands_once_a_period_until_zero_is_sent),
         cmocka_unit_test(test_no_command_acts_without_its_authenticator),
         cmocka_unit_test(test_other_keys_and_unprovisioned_boards_refuse),
+        cmocka_unit_test(test_bad_operator_frames_are_counted_and_hold_nothing),
         cmocka_unit_test(test_a_flood_of_forgeries_neither_changes_the_mode_nor_starves_the_step),
         cmocka_unit_test(test_auth_status_reports_freshness_and_rejections),
     };

@@ -766,6 +766,93 @@ static void test_repeated_transitions_change_nothing(void **state)
     assert_memory_equal(&ctl, &failing, sizeof ctl);
 }
 
+
+/* ADAPTIVE's edges: a bucket shorter than a sample or longer than 65535 of them is clamped; entering
+ * ADAPTIVE again keeps its reference; with no flutter to divide by the schedule goes to K3_max; a poll
+ * with no controller does nothing. */
+static void test_adaptive_edges(void **state)
+{
+    (void)state;
+    fw_ctl_cfg_t slow = fw_test_ctl_cfg(1000.0);
+    slow.tracker.dt_us = 65535; /* 15 Hz: the band's top must fall under a quarter of it */
+    slow.tracker.f_min_mhz = 200;
+    slow.tracker.f_max_mhz = 3000;
+    slow.tracker.f_default_mhz = 1000;
+    slow.gains_min.wc_fixed_mrad_s = 1000; /* wc T < 1 rad at this step */
+    slow.gains_default.wc_fixed_mrad_s = 5000;
+    slow.gains_max.wc_fixed_mrad_s = 10000;
+    fw_ctl_t ctl;
+    assert_int_equal(fw_ctl_init(&ctl, &slow), FW_CTL_OK);
+    fw_ctl_adapt_t a = slow.adapt_default;
+    a.env_hold_ms = 10; /* 10 ms against a 65.5 ms sample: a bucket of one sample */
+    assert_int_equal(fw_ctl_set_adapt(&ctl, &a), FW_CTL_OK);
+    assert_int_equal(ctl.env.length, 1);
+
+    fw_ctl_cfg_t fast = fw_test_ctl_cfg(1000.0);
+    fast.tracker.dt_us = 100; /* 10 kHz: the band's bottom within the tracker's longest period */
+    fast.tracker.f_min_mhz = 20000;
+    fast.tracker.f_max_mhz = 30000;
+    fast.tracker.f_default_mhz = 25000;
+    fast.adapt_max.env_hold_ms = 10000;
+    assert_int_equal(fw_ctl_init(&ctl, &fast), FW_CTL_OK);
+    a = fast.adapt_default;
+    a.env_hold_ms = 10000; /* 50,000 samples a bucket: inside */
+    assert_int_equal(fw_ctl_set_adapt(&ctl, &a), FW_CTL_OK);
+    assert_int_equal(ctl.env.length, 50000);
+    fast.adapt_max.env_hold_ms = 60000;
+    fast.adapt_default.env_hold_ms = 60000; /* 300,000 samples: clamped to the counter's 65535 */
+    assert_int_equal(fw_ctl_init(&ctl, &fast), FW_CTL_OK);
+    assert_int_equal(ctl.env.length, 65535);
+
+    /* no flutter at all: the envelope is 0, so the schedule takes K3 to its ceiling */
+    const fw_ctl_cfg_t cfg = fw_test_ctl_cfg(1000.0);
+    assert_int_equal(fw_ctl_init(&ctl, &cfg), FW_CTL_OK);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_ADAPTIVE, 0), FW_CTL_OK);
+    const uint32_t reference = ctl.a_ref_q8;
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_ADAPTIVE, 0), FW_CTL_OK); /* again: the reference stays */
+    assert_int_equal(ctl.a_ref_q8, reference);
+    for (uint32_t n = 1; n <= 1000u; n++) { /* 1 s of silence: five buckets of 100 ms */
+        (void)fw_ctl_step(&ctl, 0, 0, 1, n * 1000u);
+        fw_ctl_poll(&ctl);
+    }
+    assert_true(ctl.gain_updates > 0u);
+    assert_int_equal(fw_ctl_k3_centi_rad(&ctl), (int32_t)cfg.adapt_default.k3_max_centi_rad);
+    fw_ctl_poll(NULL);
+
+    /* a negative K3 (the other sign convention): the schedule and the amplitude damping keep to |K3|,
+     * the K3 in use keeps its sign, and the damping it adds is a damping (V stays bounded) */
+    fw_ctl_cfg_t neg = fw_test_ctl_cfg(1000.0);
+    neg.gains_min.k3_centi_rad = -30000;
+    neg.gains_default.k3_centi_rad = -3000;
+    assert_int_equal(fw_ctl_init(&ctl, &neg), FW_CTL_OK);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_ADAPTIVE, 0), FW_CTL_OK);
+    int32_t v_peak = 0;
+    for (uint32_t n = 1; n <= 2000u; n++) {
+        const double t = n * 1e-3, w = 2 * M_PI * 11.0;
+        const int32_t v = fw_ctl_step(&ctl, (int32_t)lround(5000 * sin(w * t)), (int32_t)lround(5000 * w * cos(w * t)),
+                                      1, n * 1000u);
+        fw_ctl_poll(&ctl);
+        v_peak = (abs(v) > v_peak) ? abs(v) : v_peak;
+        assert_true(fw_ctl_k3_centi_rad(&ctl) < 0);
+    }
+    assert_true(ctl.amp_g_q31 != 0);
+    assert_true(v_peak <= FW_TEST_V_MAX_UV);
+
+    /* K3 = 0: no coupling to schedule; ADAPTIVE keeps it 0 whatever the envelope does */
+    assert_int_equal(fw_ctl_init(&ctl, &cfg), FW_CTL_OK);
+    const fw_ctl_gains_t uncoupled = {.wc_fixed_mrad_s = 34558, .mu_c_milli_s = 1000, .k3_centi_rad = 0};
+    assert_int_equal(fw_ctl_set_gains(&ctl, &uncoupled), FW_CTL_OK);
+    assert_int_equal(fw_ctl_set_adapt(&ctl, &cfg.adapt_default), FW_CTL_OK);
+    assert_int_equal(fw_ctl_set_mode(&ctl, FW_CTL_ADAPTIVE, 0), FW_CTL_OK);
+    for (uint32_t n = 1; n <= 1000u; n++) {
+        const int32_t y = (n < 500u) ? (int32_t)lround(5000 * sin(0.069 * n)) : 0; /* the flutter, then none */
+        (void)fw_ctl_step(&ctl, y, 0, 1, n * 1000u);
+        fw_ctl_poll(&ctl);
+        assert_int_equal(fw_ctl_k3_centi_rad(&ctl), 0);
+    }
+    assert_true(ctl.gain_updates > 0u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -788,6 +875,7 @@ int main(void)
         cmocka_unit_test(test_two_half_runs_equal_one_run),
         cmocka_unit_test(test_init_rejects_bad_configurations),
         cmocka_unit_test(test_adaptive_bounds_are_each_checked),
+        cmocka_unit_test(test_adaptive_edges),
         cmocka_unit_test(test_repeated_transitions_change_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
