@@ -6,12 +6,10 @@
 #include <string.h>
 #include <time.h>
 
-#include <openssl/core_names.h>
 #include <openssl/crypto.h>
-#include <openssl/evp.h>
-#include <openssl/params.h>
 
 #include "sf_keystore.h"
+#include "sf_openssl_cmac.h"
 #include "sf_secoc.h"
 
 int op_auth_open(op_auth_t *self, const char *key_path, char *err, size_t err_len)
@@ -36,27 +34,6 @@ void op_auth_seen(op_auth_t *self, const sf_frame_t *frame)
         (uint32_t)status.freshness > self->seen) {
         self->seen = (uint32_t)status.freshness;
     }
-}
-
-int op_auth_mac(const uint8_t key[16], const sf_frame_t *command, uint32_t freshness, uint32_t *mac)
-{
-    uint8_t data[SF_SECOC_DATA_LEN], tag[16];
-    sf_secoc_data(command->id, command->data, freshness, data);
-    EVP_MAC *cmac = EVP_MAC_fetch(NULL, "CMAC", NULL);
-    EVP_MAC_CTX *ctx = (cmac != NULL) ? EVP_MAC_CTX_new(cmac) : NULL;
-    char cipher[] = "AES-128-CBC";
-    const OSSL_PARAM params[] = {OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_CIPHER, cipher, 0),
-                                 OSSL_PARAM_construct_end()};
-    size_t len = 0;
-    const bool ok = ctx != NULL && EVP_MAC_init(ctx, key, 16, params) == 1 &&
-                    EVP_MAC_update(ctx, data, sizeof data) == 1 && EVP_MAC_final(ctx, tag, &len, sizeof tag) == 1 &&
-                    len == sizeof tag;
-    EVP_MAC_CTX_free(ctx);
-    EVP_MAC_free(cmac);
-    if (ok) {
-        *mac = sf_secoc_mac(tag);
-    }
-    return ok ? 0 : -1;
 }
 
 static double mono_s(void)
@@ -85,7 +62,7 @@ int op_auth_send(op_auth_t *self, sf_sock_t *sock, const sf_frame_t *command, ui
     }
     self->counter = fresh;
     uint32_t mac = 0;
-    if (op_auth_mac(self->key, command, fresh, &mac) != 0) {
+    if (sf_openssl_command_mac(self->key, command->id, command->data, fresh, &mac) != 0) {
         snprintf(err, err_len, "OpenSSL could not compute the CMAC");
         return -1;
     }

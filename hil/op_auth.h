@@ -49,9 +49,6 @@ void op_auth_seen(op_auth_t *self, const sf_frame_t *frame);
 int op_auth_send(op_auth_t *self, sf_sock_t *sock, const sf_frame_t *command, uint32_t *used, char *err,
                  size_t err_len);
 
-/* The CMAC tag of the SecOC data for `command` at `freshness` (for tools that forge and replay in tests). */
-int op_auth_mac(const uint8_t key[16], const sf_frame_t *command, uint32_t freshness, uint32_t *mac);
-
 void op_auth_close(op_auth_t *self);
 
 #endif

@@ -6,8 +6,9 @@
  *       $SFOP_STATE_DIR or /tmp, one file per interface: the firmware takes
  *       any advance and refuses a repeat) and its CTRL_AUTH, signed with
  *       the key (hil/op_auth.h: the freshness counter in FILE.fresh, moved
- *       past the firmware's AUTH_STATUS first), then up to a second of
- *       telemetry to say whether the firmware took it.  Without --key the
+ *       past the firmware's AUTH_STATUS first), then telemetry until
+ *       CTRL_STATUS shows the mode asked for (at most 2 s) to say whether
+ *       the firmware took it.  Without --key the
  *       command goes out unauthenticated, as any node could send it, and
  *       the firmware refuses it.  Gains left out are the reference wing's
  *       (plant/configs/hale.ini [controller]).
@@ -328,10 +329,12 @@ static int cmd_send(int argc, char **argv)
     }
     /* the firmware's freshness first (AUTH_STATUS, every 100 ms): after a restart of either side the
      * command must be past it */
-    for (const double end = now_s() + 0.3; auth != NULL && now_s() < end && auth->seen == 0u;) {
+    bool heard = false;
+    for (const double end = now_s() + 0.5; auth != NULL && now_s() < end && !heard;) {
         sf_frame_t frame;
         if (sf_sock_recv(&sock, &frame, 100, NULL, NULL) == SF_SOCK_OK) {
             op_auth_seen(auth, &frame);
+            heard = frame.id == SF_ID_AUTH_STATUS;
         }
     }
     if (send_mode(&sock, auth, &m, next_alive(iface)) != 0) {
@@ -340,10 +343,11 @@ static int cmd_send(int argc, char **argv)
         printf("sent CTRL_MODE mode=%s wc_fixed=%.3f rad/s mu_c=%.3f 1/s K3=%.2f 1/rad%s\n", mode_name(mode),
                m.wc_fixed_mrad_s * 1e-3, m.mu_c_milli_s * 1e-3, m.k3_centi_rad * 1e-2,
                auth != NULL ? ", signed" : ", unauthenticated");
-        /* telemetry comes every 100 ms: the second one after the command shows its effect */
+        /* telemetry comes every 100 ms: the first CTRL_STATUS in the mode asked for says it was taken; two
+         * seconds of others say it was not (on a loaded machine the first one or two may predate it) */
         int statuses = 0;
         int32_t mode_now = -1;
-        for (const double end = now_s() + 1.0; now_s() < end && statuses < 2;) {
+        for (const double end = now_s() + 2.0; now_s() < end && (statuses < 2 || mode_now != mode);) {
             sf_frame_t frame;
             if (sf_sock_recv(&sock, &frame, 100, NULL, NULL) == SF_SOCK_OK) {
                 char line[512];
@@ -358,7 +362,7 @@ static int cmd_send(int argc, char **argv)
             }
         }
         if (statuses == 0) {
-            fprintf(stderr, "sfop: no CTRL_STATUS within 1 s: is the firmware on %s?\n", iface);
+            fprintf(stderr, "sfop: no CTRL_STATUS within 2 s: is the firmware on %s?\n", iface);
         } else {
             printf("the firmware is in %s%s\n", mode_name(mode_now),
                    mode_now == mode ? "" : ": the command was not taken (AUTH_STATUS and CTRL_FAULTS say why)");

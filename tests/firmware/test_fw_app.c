@@ -10,7 +10,7 @@
 
 #include "fw_app.h"
 #include "fw_test_cfg.h"
-#include "openssl_cmac.h"
+#include "sf_openssl_cmac.h"
 
 #define DT_US 1000u
 
@@ -58,7 +58,9 @@ static void rig_init(rig_t *r)
 /* The operator's MAC (OpenSSL's CMAC, not the firmware's) over the SecOC data of `command`. */
 static uint32_t operator_mac(const uint8_t key[16], const sf_frame_t *command, uint32_t freshness)
 {
-    return openssl_command_mac(key, command->id, command->data, freshness);
+    uint32_t mac = 0;
+    assert_int_equal(sf_openssl_command_mac(key, command->id, command->data, freshness, &mac), 0);
+    return mac;
 }
 
 /* The CTRL_AUTH for `command` at `freshness` with `mac`. */

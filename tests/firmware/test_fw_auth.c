@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "fw_auth.h"
-#include "openssl_cmac.h"
+#include "sf_openssl_cmac.h"
 
 static const uint8_t KEY[16] = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
                                 0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
@@ -18,7 +18,9 @@ static const uint8_t COMMAND[8] = {0x4c, 0x12, 0x34, 0x56, 0x78, 0x9a, 0xbc, 0xd
 /* The operator's MAC: OpenSSL's, not the firmware's. */
 static uint32_t sign(const uint8_t *key, uint32_t id, const uint8_t data[8], uint32_t freshness)
 {
-    return openssl_command_mac(key, id, data, freshness);
+    uint32_t mac = 0;
+    assert_int_equal(sf_openssl_command_mac(key, id, data, freshness, &mac), 0);
+    return mac;
 }
 
 /* The command with freshness `fresh` as the wire carries it, checked at `now`. */

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "fw_cmac.h"
-#include "openssl_cmac.h"
+#include "sf_openssl_cmac.h"
 
 static void hex(const char *s, uint8_t *out, size_t n)
 {
@@ -70,7 +70,7 @@ static void test_random_messages_match_openssl(void **state)
         fw_cmac_t cmac;
         fw_cmac_init(&cmac, key);
         assert_int_equal(fw_cmac(&cmac, msg, len, ours), 0);
-        assert_int_equal(openssl_cmac(key, msg, len, ref), 0);
+        assert_int_equal(sf_openssl_cmac(key, msg, len, ref), 0);
         assert_memory_equal(ours, ref, 16);
     }
 }
