@@ -49,32 +49,52 @@ static int hexval(char c)
     return -1;
 }
 
-int sf_keystore_read_key(const char *path, uint8_t key[16], char *err, size_t err_len)
+/* What read_small found wrong, when it is not an open's errno (positive). */
+#define SF_KEYSTORE_NOT_REGULAR (-1)
+#define SF_KEYSTORE_UNREADABLE (-2)
+
+/* A regular file's first bytes (slurp) and its mode: 0, an open's errno, or one of the two above. */
+static int read_small(const char *path, char *buf, size_t *len, bool *longer, mode_t *mode)
 {
     const int fd = open(path, O_RDONLY | O_NOCTTY | O_NONBLOCK);
     if (fd < 0) {
-        snprintf(err, err_len, "%s: cannot open the key file: %s", path, strerror(errno));
-        return -1;
+        return errno;
     }
     struct stat st;
+    int rc = 0;
     if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        snprintf(err, err_len, "%s: the key file is not a regular file", path);
-        close(fd);
-        return -1;
+        rc = SF_KEYSTORE_NOT_REGULAR;
+    } else if (slurp(fd, buf, len, longer) != 0) {
+        rc = SF_KEYSTORE_UNREADABLE;
+    } else {
+        *mode = st.st_mode;
     }
-    if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
-        snprintf(err, err_len, "%s: the key file is open to others (mode %03o): chmod 600 it", path,
-                 (unsigned)(st.st_mode & 0777));
-        close(fd);
-        return -1;
-    }
+    close(fd);
+    return rc;
+}
+
+int sf_keystore_read_key(const char *path, uint8_t key[16], char *err, size_t err_len)
+{
     char buf[SF_KEYSTORE_MAX_BYTES + 1];
     size_t len = 0;
     bool longer = false;
-    const int rc = slurp(fd, buf, &len, &longer);
-    close(fd);
-    if (rc != 0) {
+    mode_t mode = 0;
+    const int rc = read_small(path, buf, &len, &longer, &mode);
+    if (rc > 0) {
+        snprintf(err, err_len, "%s: cannot open the key file: %s", path, strerror(rc));
+        return -1;
+    }
+    if (rc == SF_KEYSTORE_NOT_REGULAR) {
+        snprintf(err, err_len, "%s: the key file is not a regular file", path);
+        return -1;
+    }
+    if (rc == SF_KEYSTORE_UNREADABLE) {
         snprintf(err, err_len, "%s: cannot read the key file", path);
+        return -1;
+    }
+    if ((mode & (S_IRWXG | S_IRWXO)) != 0) {
+        snprintf(err, err_len, "%s: the key file is open to others (mode %03o): chmod 600 it", path,
+                 (unsigned)(mode & 0777));
         return -1;
     }
     const bool newline = len == 33 && buf[32] == '\n';
@@ -97,22 +117,19 @@ int sf_keystore_read_key(const char *path, uint8_t key[16], char *err, size_t er
 
 int sf_keystore_read_counter(const char *path, uint32_t *value, char *err, size_t err_len)
 {
-    const int fd = open(path, O_RDONLY | O_NOCTTY | O_NONBLOCK);
-    if (fd < 0 && errno == ENOENT) {
-        *value = 0;
-        return 0;
-    }
-    if (fd < 0) {
-        snprintf(err, err_len, "%s: cannot open the counter file: %s", path, strerror(errno));
-        return -1;
-    }
-    struct stat st;
     char buf[SF_KEYSTORE_MAX_BYTES + 1];
     size_t len = 0;
     bool longer = false;
-    const bool regular = fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
-    const int rc = regular ? slurp(fd, buf, &len, &longer) : -1;
-    close(fd);
+    mode_t mode = 0;
+    const int rc = read_small(path, buf, &len, &longer, &mode);
+    if (rc == ENOENT) {
+        *value = 0;
+        return 0;
+    }
+    if (rc > 0) {
+        snprintf(err, err_len, "%s: cannot open the counter file: %s", path, strerror(rc));
+        return -1;
+    }
     unsigned long long v = 0;
     size_t digits = 0;
     while (rc == 0 && digits < len && buf[digits] >= '0' && buf[digits] <= '9' && v <= UINT32_MAX) {

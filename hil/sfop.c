@@ -1,7 +1,7 @@
 /*
  * sfop - the operator's node on the satflutter bus.
  *
- *   sfop send --can IFACE --key FILE off|fixed|tracking|adaptive [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]
+ *   sfop send --can IFACE [--key FILE] off|fixed|tracking|adaptive [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]
  *       One CTRL_MODE with its CRC and a fresh alive counter (kept in
  *       $SFOP_STATE_DIR or /tmp, one file per interface: the firmware takes
  *       any advance and refuses a repeat) and its CTRL_AUTH, signed with

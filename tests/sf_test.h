@@ -34,4 +34,14 @@
         }                                                                                     \
     } while (0)
 
+/* n bytes from 2n hex digits (test vectors written as the standards print them). */
+static inline void sf_test_hex(const char *digits, uint8_t *out, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        unsigned v;
+        assert_int_equal(sscanf(&digits[2 * i], "%2x", &v), 1);
+        out[i] = (uint8_t)v;
+    }
+}
+
 #endif

@@ -111,11 +111,3 @@ void fw_aes_encrypt(const fw_aes_t *self, const uint8_t in[FW_AES_BLOCK], uint8_
         out[i] = s[i];
     }
 }
-
-void fw_aes_wipe(fw_aes_t *self)
-{
-    volatile uint8_t *w = self->round_key; /* volatile: the stores are not optimised away */
-    for (uint32_t i = 0u; i < sizeof self->round_key; i++) {
-        w[i] = 0u;
-    }
-}

@@ -35,7 +35,4 @@ void fw_aes_init(fw_aes_t *self, const uint8_t key[FW_AES_KEY]);
 /* out = AES-128(key, in); in and out may be the same buffer. */
 void fw_aes_encrypt(const fw_aes_t *self, const uint8_t in[FW_AES_BLOCK], uint8_t out[FW_AES_BLOCK]);
 
-/* Overwrite the key schedule (a key leaves no copy in RAM after use). */
-void fw_aes_wipe(fw_aes_t *self);
-
 #endif

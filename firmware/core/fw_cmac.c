@@ -49,16 +49,3 @@ int fw_cmac(const fw_cmac_t *self, const uint8_t *msg, size_t len, uint8_t tag[F
     }
     return 0;
 }
-
-void fw_cmac_wipe(fw_cmac_t *self)
-{
-    fw_aes_wipe(&self->aes);
-    volatile uint8_t *k = self->k1;
-    for (uint32_t i = 0u; i < FW_AES_BLOCK; i++) {
-        k[i] = 0u;
-    }
-    k = self->k2;
-    for (uint32_t i = 0u; i < FW_AES_BLOCK; i++) {
-        k[i] = 0u;
-    }
-}

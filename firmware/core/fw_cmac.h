@@ -27,6 +27,4 @@ void fw_cmac_init(fw_cmac_t *self, const uint8_t key[FW_AES_KEY]);
 /* tag = CMAC(key, msg[0..len)); -1 (and no tag) when len > FW_CMAC_MAX_LEN, else 0. */
 int fw_cmac(const fw_cmac_t *self, const uint8_t *msg, size_t len, uint8_t tag[FW_AES_BLOCK]);
 
-void fw_cmac_wipe(fw_cmac_t *self);
-
 #endif

@@ -11,15 +11,6 @@
 
 #include "fw_aes.h"
 
-static void hex(const char *s, uint8_t *out, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        unsigned v;
-        assert_int_equal(sscanf(&s[2 * i], "%2x", &v), 1);
-        out[i] = (uint8_t)v;
-    }
-}
-
 static void openssl_aes(const uint8_t key[16], const uint8_t in[16], uint8_t out[16])
 {
     EVP_CIPHER_CTX *ctx = EVP_CIPHER_CTX_new();
@@ -36,16 +27,16 @@ static void test_fips197_appendix_c1(void **state)
 {
     (void)state;
     uint8_t key[16], in[16], want[16], out[16];
-    hex("000102030405060708090a0b0c0d0e0f", key, 16);
-    hex("00112233445566778899aabbccddeeff", in, 16);
-    hex("69c4e0d86a7b0430d8cdb78070b4c55a", want, 16);
+    sf_test_hex("000102030405060708090a0b0c0d0e0f", key, 16);
+    sf_test_hex("00112233445566778899aabbccddeeff", in, 16);
+    sf_test_hex("69c4e0d86a7b0430d8cdb78070b4c55a", want, 16);
     fw_aes_t aes;
     fw_aes_init(&aes, key);
     fw_aes_encrypt(&aes, in, out);
     assert_memory_equal(out, want, 16);
     /* the last round key of FIPS-197 appendix A.1's expansion (key 2b7e1516...) */
-    hex("2b7e151628aed2a6abf7158809cf4f3c", key, 16);
-    hex("d014f9a8c9ee2589e13f0cc8b6630ca6", want, 16);
+    sf_test_hex("2b7e151628aed2a6abf7158809cf4f3c", key, 16);
+    sf_test_hex("d014f9a8c9ee2589e13f0cc8b6630ca6", want, 16);
     fw_aes_init(&aes, key);
     assert_memory_equal(&aes.round_key[160], want, 16);
     fw_aes_encrypt(&aes, in, in); /* in place */
@@ -71,24 +62,11 @@ static void test_random_blocks_match_openssl(void **state)
     }
 }
 
-static void test_wipe_clears_the_schedule(void **state)
-{
-    (void)state;
-    uint8_t key[16];
-    memset(key, 0xa5, sizeof key);
-    fw_aes_t aes;
-    fw_aes_init(&aes, key);
-    fw_aes_wipe(&aes);
-    static const fw_aes_t zero;
-    assert_memory_equal(&aes, &zero, sizeof aes);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fips197_appendix_c1),
         cmocka_unit_test(test_random_blocks_match_openssl),
-        cmocka_unit_test(test_wipe_clears_the_schedule),
     };
     return cmocka_run_group_tests_name("fw_aes", tests, NULL, NULL);
 }

@@ -11,15 +11,6 @@
 #include "fw_cmac.h"
 #include "sf_openssl_cmac.h"
 
-static void hex(const char *s, uint8_t *out, size_t n)
-{
-    for (size_t i = 0; i < n; i++) {
-        unsigned v;
-        assert_int_equal(sscanf(&s[2 * i], "%2x", &v), 1);
-        out[i] = (uint8_t)v;
-    }
-}
-
 static const char *const RFC_MESSAGE = "6bc1bee22e409f96e93d7e117393172aae2d8a571e03ac9c9eb76fac45af8e51"
                                        "30c81c46a35ce411e5fbc1191a0a52eff69f2445df4f9b17ad2b417be66c3710";
 
@@ -27,13 +18,13 @@ static void test_rfc4493_examples(void **state)
 {
     (void)state;
     uint8_t key[16], msg[64], want[16], tag[16];
-    hex("2b7e151628aed2a6abf7158809cf4f3c", key, 16);
-    hex(RFC_MESSAGE, msg, 64);
+    sf_test_hex("2b7e151628aed2a6abf7158809cf4f3c", key, 16);
+    sf_test_hex(RFC_MESSAGE, msg, 64);
     fw_cmac_t cmac;
     fw_cmac_init(&cmac, key);
-    hex("fbeed618357133667c85e08f7236a8de", want, 16);
+    sf_test_hex("fbeed618357133667c85e08f7236a8de", want, 16);
     assert_memory_equal(cmac.k1, want, 16);
-    hex("f7ddac306ae266ccf90bc11ee46d513b", want, 16);
+    sf_test_hex("f7ddac306ae266ccf90bc11ee46d513b", want, 16);
     assert_memory_equal(cmac.k2, want, 16);
     static const struct {
         size_t len;
@@ -45,12 +36,12 @@ static void test_rfc4493_examples(void **state)
         {64, "51f0bebf7e3b9d92fc49741779363cfe"},
     };
     for (size_t e = 0; e < sizeof examples / sizeof examples[0]; e++) {
-        hex(examples[e].tag, want, 16);
+        sf_test_hex(examples[e].tag, want, 16);
         assert_int_equal(fw_cmac(&cmac, msg, examples[e].len, tag), 0);
         assert_memory_equal(tag, want, 16);
     }
     assert_int_equal(fw_cmac(&cmac, NULL, 0, tag), 0); /* the empty message reads nothing */
-    hex("bb1d6929e95937287fa37d129b756746", want, 16);
+    sf_test_hex("bb1d6929e95937287fa37d129b756746", want, 16);
     assert_memory_equal(tag, want, 16);
 }
 
@@ -86,9 +77,6 @@ static void test_longer_messages_are_refused(void **state)
     for (size_t i = 0; i < 16; i++) {
         assert_int_equal(tag[i], 0x5a); /* no tag written */
     }
-    fw_cmac_wipe(&cmac);
-    static const fw_cmac_t zero;
-    assert_memory_equal(&cmac, &zero, sizeof cmac);
 }
 
 int main(void)
