@@ -29,23 +29,12 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plant", "tools"))
-from evaluate import read_history, scenario_lines  # noqa: E402
+from evaluate import load_scenario, read_history  # noqa: E402
 from windows import ac_rms, first_below, window_rms  # noqa: E402
 
 WINDOW = 500
 TWO_CYCLES = 110
 BAR_WORST = 20.0
-
-
-def directives(path):
-    """The scenario's lines by their first word; "law" and "disturb" may repeat."""
-    d = {"law": [], "disturb": []}
-    for w in scenario_lines(path):
-        if w[0] in ("law", "disturb"):
-            d[w[0]].append(w[1:])
-        else:
-            d[w[0]] = w[1:]
-    return d
 
 
 def figures(h, on, kicks, steps):
@@ -121,22 +110,25 @@ def plot(out, series, speeds, by_speed):
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: compare.py SCENARIO OUT")
-    d = directives(sys.argv[1])
+    sc = load_scenario(sys.argv[1])
     out = sys.argv[2]
-    on = int(d["on"][0])
-    steps = int(d["steps"][0])
-    kicks = [int(k[0]) for k in d["disturb"]]
-    base = float(d["speed"][0])
-    uf = float(d["flutter_speed"][0])
-    speeds = [base] + [round(float(x) * uf, 2) for x in d.get("speeds", [])]
-    loss = d.get("loss", ["?"])[0]
-    laws = [w[0] for w in d["law"]]
+    on = sc["on"]
+    steps = sc["steps"]
+    kicks = [k[0] for k in sc["disturb"]]
+    base = sc["speed"]
+    uf = sc["flutter_speed"]
+    if on is None or steps is None or base is None or uf is None or not sc["laws"]:
+        print(f"compare.py: {sys.argv[1]} needs 'on', 'steps', 'speed', 'flutter_speed' and a 'law'", file=sys.stderr)
+        sys.exit(2)
+    speeds = [base] + [round(x * uf, 2) for x in sc["speeds"]]
+    loss = f"{sc['loss_pct']:g}%" if sc["loss_pct"] is not None else "?"
+    laws = [law["mode"] for law in sc["laws"]]
     by_speed, series = {}, []
     table = ["| law | speed [m/s] | worst | median | suppress [s] | recovery per kick [s] | peak torque [N m/m] | "
              "peak V | static torque [N m/m] | y2 mean shift [mrad] |", "|---|---|---|---|---|---|---|---|---|---|"]
     for law in laws:
         for v in speeds:
-            p = os.path.join(out, "plant", f"{law}-{v:.2f}" if v != base else f"{law}-{d['speed'][0]}",
+            p = os.path.join(out, "plant", f"{law}-{v:.2f}" if v != base else f"{law}-{base}",
                              "history.csv")
             if not os.path.exists(p):
                 p = os.path.join(out, "plant", f"{law}-{v}", "history.csv")

@@ -22,6 +22,7 @@ Definitions (hil/README.md):
 Exit 0 when every bar of the scenario holds, 1 otherwise.
 """
 import csv
+import json
 import math
 import os
 import statistics
@@ -47,24 +48,32 @@ def read_history(path):
     return {k: [float(r[k]) for r in rows] for k in HISTORY_COLUMNS}
 
 
-def scenario_lines(path):
-    with open(path) as f:
-        for line in f:
-            words = line.split("#", 1)[0].split()
-            if words:
-                yield words
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 
 
-def events(path):
+def load_scenario(path):
+    """The scenario through its one reader (build/hil-scenario json, hil/scenario.h): a dict; a file the
+    reader refuses ends the program with its FILE:LINE message and status 2."""
+    tool = os.path.join(ROOT, "build", "hil-scenario")
+    if not os.access(tool, os.X_OK):
+        print(f"{os.path.basename(sys.argv[0])}: {tool} is missing: run 'make' first", file=sys.stderr)
+        sys.exit(2)
+    p = subprocess.run([tool, "json", path], capture_output=True, text=True)
+    if p.returncode != 0:
+        print(p.stderr.strip() or f"hil-scenario failed on {path}", file=sys.stderr)
+        sys.exit(2)
+    return json.loads(p.stdout)
+
+
+def events(sc):
     """The scenario's "at STEP ACTION..." lines as (step, [words])."""
-    return [(int(w[1]), w[2:]) for w in scenario_lines(path) if len(w) >= 3 and w[0] == "at"]
+    return [(a["step"], a["words"]) for a in sc["at"]]
 
 
-def activation(path):
-    for w in scenario_lines(path):
-        if len(w) >= 4 and w[0] == "at" and w[2] == "mode" and w[3] in ("fixed", "tracking", "adaptive"):
-            return int(w[1]), w[3]
-    return None, None
+def activation(sc):
+    """The step and law of the first "at STEP mode fixed|tracking|adaptive", or (None, None)."""
+    on = sc["activation"]
+    return (on["step"], on["law"]["mode"]) if on is not None else (None, None)
 
 
 def suppression(h, on):
@@ -376,12 +385,26 @@ def main():
         sys.exit("usage: evaluate.py SCENARIO OUT")
     scenario, out = sys.argv[1], sys.argv[2]
     name = os.path.basename(scenario)
-    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-    h = read_history(os.path.join(out, "history.csv"))
+    root = ROOT
+    sc = load_scenario(scenario)
+    history = os.path.join(out, "history.csv")
+    h = read_history(history) if os.path.isfile(history) else None
+    if h is None or len(h["y2"]) < 2:
+        print(f"evaluate: {history}: {'no step in it' if h is not None else 'not there'}: the loop flew nothing, "
+              "so there is no verdict", file=sys.stderr)
+        sys.exit(2)
     ref_path = os.path.join(out, "reference", "history.csv")
     ref = read_history(ref_path) if os.path.exists(ref_path) else None
-    on, mode = activation(scenario)
-    ev = events(scenario)
+    on, mode = activation(sc)
+    ev = events(sc)
+    if on is not None and on + 2 * WINDOW > len(h["y2"]):
+        print(f"evaluate: the law comes on at step {on} of a run of {len(h['y2']) - 1} steps: judging it takes "
+              f"{2 * WINDOW} steps after it, so there is no verdict", file=sys.stderr)
+        sys.exit(2)
+    if not os.path.isfile(os.path.join(out, "can.log")):
+        print(f"evaluate: {out}/can.log: not there: the bus's logger wrote nothing, so there is no verdict",
+              file=sys.stderr)
+        sys.exit(2)
     can_kv = key_values(os.path.join(out, "plant_can.txt"))
     rep = key_values(os.path.join(out, "replay.txt"))
     fields = [("scenario", name), ("steps", len(h["y2"]) - 1)]
@@ -400,7 +423,7 @@ def main():
         amps, _, _ = envelope(h["y2"], h["t_s"], len(h["y2"]) - 2000, len(h["y2"]))
         fields += [("lco_rms", f"{lco:.4f}"), ("lco_amplitude", f"{max(amps) if amps else math.nan:.4f}")]
     elif any(w[0] in ("netem", "fw-kill") for _, w in ev):
-        realtime = any(w[:2] == ["clock", "realtime"] for w in scenario_lines(scenario))
+        realtime = sc["clock"] == "realtime"
         faults(h, ev, on, timeline, fields, bars, realtime)
     elif mode == "fixed":
         amps, depth, period = envelope(h["y2"], h["t_s"], on, len(h["y2"]))
@@ -414,7 +437,7 @@ def main():
                    ("peak_V", f"{s['peak_V']:.3f}"), ("peak_torque", f"{s['peak_torque']:.0f}")]
         # a short run (make test's) is judged against the plant's reference alone: it ends before the law
         # reaches the full scenarios' 1/5, so that bar is not asked of it (and not printed as failing)
-        by_reference = any(w == ["judged", "reference"] for w in scenario_lines(scenario)) and ref is not None
+        by_reference = sc["judged_by_reference"] and ref is not None
         if by_reference:
             notes.append("suppression_ratio >= 5 not asked: this run is judged against the reference alone")
         else:
@@ -423,7 +446,7 @@ def main():
             fields.append(("adapt_k3_max", f"{max(timeline['k3'], default=math.nan):.2f}"))
             # the ADAPTIVE issue's bar, where the scenario kicks the wing after activation: every window
             # from one window after the last kick
-            kicks = [int(w[1]) for w in scenario_lines(scenario) if len(w) >= 4 and w[0] == "disturb"]
+            kicks = [k[0] for k in sc["disturb"]]
             if max(kicks, default=0) > on:
                 after = max(kicks) + WINDOW
                 y = h["y2"]

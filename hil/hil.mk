@@ -14,8 +14,16 @@ $(BUILD)/uml-insmod: hil/uml_insmod.c | $(DEPS_STAMP)
 SFOP := $(BUILD)/sfop
 HIL_SRC += hil/sfop.c hil/op_auth.c
 HIL_ALL += $(SFOP)
-$(SFOP): $(BUILD)/hil/sfop.o $(BUILD)/hil/op_auth.o $(COMMON_OBJ)
+$(BUILD)/hil/sfop.o: CPPFLAGS += -Ifirmware/core -Ifirmware/port
+$(SFOP): $(BUILD)/hil/sfop.o $(BUILD)/hil/op_auth.o $(BUILD)/hil/scenario.o $(COMMON_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ -lcrypto -lm
+
+# The scenario language, read in one place (hil/scenario.h): sfop links it, the scripts ask this tool.
+HIL_SCENARIO := $(BUILD)/hil-scenario
+HIL_SRC += hil/scenario.c hil/scenario_tool.c
+HIL_ALL += $(HIL_SCENARIO)
+$(HIL_SCENARIO): $(BUILD)/hil/scenario_tool.o $(BUILD)/hil/scenario.o $(COMMON_OBJ)
+	$(CC) $(CFLAGS) -o $@ $^ -lm
 
 # How late a sleeper wakes (make bench, in the guest): the floor under the real-time plant's figures.
 HIL_JITTER := $(BUILD)/hil-jitter

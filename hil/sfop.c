@@ -2,16 +2,25 @@
  * sfop - the operator's node on the satflutter bus.
  *
  *   sfop send --can IFACE [--key FILE] off|fixed|tracking|adaptive [--wc RAD_S] [--mu-c PER_S] [--k3 PER_RAD]
+ *             [--k3-max PER_RAD] [--hold S] [--release FRACTION] [--v-limit FRACTION] [--mu-limit PER_S]
+ *             [--amp-damping RAD_S]
+ *   sfop send --can IFACE [--key FILE] adapt --k3-max ... (ADAPTIVE's schedule alone)
  *       One CTRL_MODE with its CRC and a fresh alive counter (kept in
- *       $SFOP_STATE_DIR or /tmp, one file per interface: the firmware takes
- *       any advance and refuses a repeat) and its CTRL_AUTH, signed with
- *       the key (hil/op_auth.h: the freshness counter in FILE.fresh, moved
- *       past the firmware's AUTH_STATUS first), then telemetry until
- *       CTRL_STATUS shows the mode asked for (at most 2 s) to say whether
- *       the firmware took it.  Without --key the
- *       command goes out unauthenticated, as any node could send it, and
- *       the firmware refuses it.  Gains left out are the reference wing's
- *       (plant/configs/hale.ini [controller]).
+ *       $SFOP_STATE_DIR or /tmp, one file per interface and stream: the
+ *       firmware takes any advance and refuses a repeat) and its CTRL_AUTH,
+ *       signed with the key (hil/op_auth.h: the freshness counter in
+ *       FILE.fresh, moved past the firmware's AUTH_STATUS first).  With
+ *       ADAPTIVE's schedule (the options from --k3-max on: CTRL_ADAPT's
+ *       K3_max, envelope_hold, K3_release, V_limit, mu_limit, amp_damping)
+ *       a CTRL_ADAPT and its CTRL_AUTH go first; `adapt` sends that alone.
+ *       The words are read as a scenario's "at STEP mode ..." and "at STEP
+ *       adapt ..." (hil/scenario.h), with the same bounds.  Then telemetry
+ *       for at most 2 s, until CTRL_STATUS shows the mode asked for and
+ *       AUTH_STATUS has passed the commands' freshness with CTRL_FAULTS
+ *       after it, to say whether the firmware took them.  Without --key the
+ *       commands go out unauthenticated, as any node could send them, and
+ *       the firmware refuses them.  What is left out is the firmware's
+ *       default (firmware/port/fw_config.h: the reference wing's).
  *   sfop monitor --can IFACE [--seconds S] [--every N]
  *       Every frame decoded with the DBC's signal names and SI units;
  *       WING_SENSE and CTRL_CMD only every Nth (27: ~10 a second at the
@@ -20,8 +29,10 @@
  *   sfop scenario --can IFACE FILE --log CAN_LOG [--dt-us DT] [--key FILE]
  *       The harness's operator and logger: every frame on the bus, ours
  *       included, to CAN_LOG in candump -l format with the kernel's receive
- *       time; the scenario's "at STEP mode ..." lines sent when the plant
- *       reaches STEP (signed with --key); its other "at STEP ..." lines printed to stdout as
+ *       time; the scenario's (hil/scenario.h: read whole and strictly, a bad
+ *       line an error at its file and line, exit 2) "at STEP mode ..." and
+ *       "at STEP adapt ..." lines sent when the plant reaches STEP (signed
+ *       with --key), and every "at STEP ..." line printed to stdout as
  *       "event STEP ACTION..." for the harness to carry out (hil/loop).
  *       The step is WING_SENSE's, or with --dt-us the simulated time of
  *       PLANT_HB over DT when that is further on: a scenario that cuts the
@@ -47,22 +58,37 @@
 #include <string.h>
 #include <time.h>
 
+#include "fw_config.h"
 #include "op_auth.h"
+#include "scenario.h"
 #include "sf_canlog.h"
 #include "sf_keystore.h"
 #include "sf_proto.h"
 #include "sf_socketcan.h"
 #include "sf_version.h"
 
-#define SFOP_MAX_ACTIONS 64
-#define SFOP_LINE_MAX 256
 #define SFOP_STEP_MODULO 4096L
 #define SFOP_MAX_ADVANCE 64L /* steps between two sensor frames the loop can lose (netem's 20 %: a few) */
 
-/* The reference wing's gains (plant/configs/hale.ini, firmware/port/fw_config.c). */
-#define SFOP_DEFAULT_WC 15.394 /* rad/s: pi x 4.9 Hz */
-#define SFOP_DEFAULT_MU_C 1.0
-#define SFOP_DEFAULT_K3 0.5
+/* What goes out for a gain left out: the firmware's own defaults, the reference wing's (firmware/port/fw_config.h,
+ * which tests/firmware/test_fw_config holds to plant/configs/hale.ini [controller]). */
+static const fw_app_cfg_t g_reference = FW_CONFIG_REFERENCE(FW_CONFIG_DT_US, FW_CONFIG_K3_REFERENCE,
+                                                            FW_CONFIG_STALE_PERIODS);
+
+static sf_ctrl_mode_t default_mode(void)
+{
+    const fw_ctl_gains_t *g = &g_reference.ctl.gains_default;
+    return (sf_ctrl_mode_t){.wc_fixed_mrad_s = (int32_t)g->wc_fixed_mrad_s, .mu_c_milli_s = (int32_t)g->mu_c_milli_s,
+                            .k3_centi_rad = g->k3_centi_rad};
+}
+
+static sf_ctrl_adapt_t default_adapt(void)
+{
+    const fw_ctl_adapt_t *a = &g_reference.ctl.adapt_default;
+    return (sf_ctrl_adapt_t){.k3_max_centi_rad = a->k3_max_centi_rad, .env_hold_ms = a->env_hold_ms,
+                             .k3_release_pct = a->k3_release_pct, .v_limit_pct = a->v_limit_pct,
+                             .mu_limit_s = a->mu_limit_s, .amp_damping_rad_s = a->amp_damping_rad_s};
+}
 
 static volatile sig_atomic_t g_stop;
 
@@ -74,7 +100,9 @@ static void on_signal(int sig)
 
 static const char usage_text[] =
     "usage: sfop send --can IFACE [--key FILE] off|fixed|tracking|adaptive [--wc RAD_S] [--mu-c PER_S]\n"
-    "                 [--k3 PER_RAD]\n"
+    "                 [--k3 PER_RAD] [--k3-max PER_RAD] [--hold S] [--release FRACTION] [--v-limit FRACTION]\n"
+    "                 [--mu-limit PER_S] [--amp-damping RAD_S]\n"
+    "       sfop send --can IFACE [--key FILE] adapt [--k3-max PER_RAD] ... [--amp-damping RAD_S]\n"
     "       sfop monitor --can IFACE [--seconds S] [--every N]\n"
     "       sfop scenario --can IFACE FILE --log CAN_LOG [--dt-us DT] [--key FILE]\n"
     "       sfop keygen FILE\n"
@@ -181,45 +209,34 @@ static void decode(const sf_frame_t *frame, char *line, size_t size)
     }
 }
 
-/* ---- CTRL_MODE -------------------------------------------------------------- */
+/* ---- commands --------------------------------------------------------------- */
 
-static int parse_mode(const char *name)
+/* One command frame, followed by its CTRL_AUTH when there is a key (auth not NULL); used: its freshness. */
+static int send_command(sf_sock_t *sock, op_auth_t *auth, const sf_frame_t *frame, uint32_t *used)
 {
-    return (strcmp(name, "off") == 0)        ? SF_MODE_OFF
-           : (strcmp(name, "fixed") == 0)    ? SF_MODE_FIXED
-           : (strcmp(name, "tracking") == 0) ? SF_MODE_TRACKING
-           : (strcmp(name, "adaptive") == 0) ? SF_MODE_ADAPTIVE
-                                             : -1;
-}
-
-/* The CTRL_MODE fields from SI gains; -1 when one does not fit the message. */
-static int make_mode(int mode, double wc, double mu_c, double k3, sf_ctrl_mode_t *m)
-{
-    if (!(wc >= 0.0 && wc <= 131.07) || !(mu_c >= 0.0 && mu_c <= 65.535) || !(fabs(k3) <= 327.67)) {
-        return -1;
-    }
-    *m = (sf_ctrl_mode_t){.mode = mode, .wc_fixed_mrad_s = (int32_t)lrint(wc * 1e3),
-                          .mu_c_milli_s = (int32_t)lrint(mu_c * 1e3), .k3_centi_rad = (int32_t)lrint(k3 * 1e2)};
-    return 0;
-}
-
-/* One CTRL_MODE, followed by its CTRL_AUTH when there is a key (auth not NULL). */
-static int send_mode(sf_sock_t *sock, op_auth_t *auth, const sf_ctrl_mode_t *m, uint8_t alive)
-{
-    sf_frame_t frame;
-    if (sf_ctrl_mode_pack(m, alive, &frame) != SF_OK) {
-        return -1;
-    }
+    *used = 0u;
     if (auth == NULL) {
-        return (sf_sock_send(sock, &frame) == SF_SOCK_OK) ? 0 : -1;
+        return (sf_sock_send(sock, frame) == SF_SOCK_OK) ? 0 : -1;
     }
     char err[4200];
-    uint32_t used;
-    if (op_auth_send(auth, sock, &frame, &used, err, sizeof err) != 0) {
+    if (op_auth_send(auth, sock, frame, used, err, sizeof err) != 0) {
         fprintf(stderr, "sfop: %s\n", err);
         return -1;
     }
     return 0;
+}
+
+/* A scenario's CTRL_MODE or CTRL_ADAPT (the gains left out the firmware's defaults), packed with alive. */
+static int pack_action(const scenario_action_t *a, uint8_t alive, sf_frame_t *frame)
+{
+    if (a->verb == SCENARIO_MODE) {
+        const sf_ctrl_mode_t defaults = default_mode();
+        const sf_ctrl_mode_t m = scenario_mode_command(&a->law, &defaults);
+        return (sf_ctrl_mode_pack(&m, alive, frame) == SF_OK) ? 0 : -1;
+    }
+    const sf_ctrl_adapt_t defaults = default_adapt();
+    const sf_ctrl_adapt_t adapt = scenario_adapt_command(&a->adapt, &defaults);
+    return (sf_ctrl_adapt_pack(&adapt, alive, frame) == SF_OK) ? 0 : -1;
 }
 
 /* The operator's key from --key, or none (a warning: the firmware will refuse what is sent). */
@@ -249,12 +266,13 @@ static int open_bus(sf_sock_t *sock, const char *iface)
     return 0;
 }
 
-/* The next alive counter for CTRL_MODE on iface, remembered between calls. */
-static uint8_t next_alive(const char *iface)
+/* The next alive counter of one command stream ("mode", "adapt") on iface, remembered between calls. */
+static uint8_t next_alive(const char *iface, const char *stream)
 {
     const char *dir = getenv("SFOP_STATE_DIR");
     char path[512];
-    snprintf(path, sizeof path, "%s/sfop-%s.alive", (dir != NULL && *dir) ? dir : "/tmp", iface);
+    snprintf(path, sizeof path, "%s/sfop-%s%s%s.alive", (dir != NULL && *dir) ? dir : "/tmp", iface,
+             strcmp(stream, "mode") == 0 ? "" : "-", strcmp(stream, "mode") == 0 ? "" : stream);
     long last = 15;
     FILE *f = fopen(path, "r");
     if (f != NULL) {
@@ -280,39 +298,117 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/*
+ * send's command line as scenario actions ("adapt ..." first, then "mode ..."), so that the tool and a
+ * scenario take the same words with the same bounds (hil/scenario.h); 0, or -1 with the reason printed.
+ */
+static int send_actions(int argc, char **argv, const char **iface, const char **key_path, scenario_t *s)
+{
+    static const struct {
+        const char *option, *key;
+        bool adapt;
+    } options[] = {
+        {"--wc", "wc", false},           {"--mu-c", "mu_c", false},        {"--k3", "K3", false},
+        {"--k3-max", "K3_max", true},    {"--hold", "envelope_hold", true}, {"--release", "K3_release", true},
+        {"--v-limit", "V_limit", true},  {"--mu-limit", "mu_limit", true}, {"--amp-damping", "amp_damping", true},
+    };
+    char mode_line[SCENARIO_LINE_MAX + 1] = "", adapt_line[SCENARIO_LINE_MAX + 1] = "at 1 adapt";
+    const char *mode = NULL;
+    size_t n_mode = 0, n_adapt = strlen(adapt_line);
+    int adapt_given = 0;
+    for (int i = 0; i < argc; i++) {
+        const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
+        size_t k = 0;
+        while (k < sizeof options / sizeof options[0] && strcmp(argv[i], options[k].option) != 0) {
+            k++;
+        }
+        if (strcmp(argv[i], "--can") == 0 && value != NULL) {
+            *iface = argv[++i];
+        } else if (strcmp(argv[i], "--key") == 0 && value != NULL) {
+            *key_path = argv[++i];
+        } else if (k < sizeof options / sizeof options[0] && value != NULL) {
+            if (value[0] == '\0' || strpbrk(value, " \t#") != NULL) {
+                fprintf(stderr, "sfop: %s '%s' is not a number\n", argv[i], value);
+                return -1;
+            }
+            char *line = options[k].adapt ? adapt_line : mode_line;
+            size_t *n = options[k].adapt ? &n_adapt : &n_mode;
+            *n += (size_t)snprintf(line + *n, sizeof mode_line - *n, " %s=%s", options[k].key, value);
+            adapt_given |= options[k].adapt;
+            i++;
+        } else if (mode == NULL && argv[i][0] != '-') {
+            mode = argv[i];
+        } else {
+            fprintf(stderr, "sfop: '%s': an unknown or incomplete option\n", argv[i]);
+            return -1;
+        }
+    }
+    if (*iface == NULL || mode == NULL) {
+        fprintf(stderr, "sfop: send needs --can IFACE and off|fixed|tracking|adaptive|adapt\n");
+        return -1;
+    }
+    const bool adapt_only = strcmp(mode, "adapt") == 0;
+    if ((adapt_given && !adapt_only && strcmp(mode, "adaptive") != 0) || (adapt_only && n_mode > 0)) {
+        fprintf(stderr, "sfop: ADAPTIVE's schedule (--k3-max ... --amp-damping) goes with 'adaptive' or 'adapt', "
+                        "the gains (--wc, --mu-c, --k3) with a mode\n");
+        return -1;
+    }
+    char text[2 * SCENARIO_LINE_MAX + 64];
+    char mode_words[SCENARIO_LINE_MAX + 1];
+    snprintf(mode_words, sizeof mode_words, "%s", mode_line);
+    const int n = snprintf(text, sizeof text, "%s%s%s%s%s\n", (adapt_given || adapt_only) ? adapt_line : "",
+                           (adapt_given || adapt_only) ? "\n" : "", adapt_only ? "" : "at 1 mode ",
+                           adapt_only ? "" : mode, mode_words);
+    char err[512];
+    if (n < 0 || (size_t)n >= sizeof text ||
+        scenario_parse("sfop send", text, (size_t)n, s, err, sizeof err) != 0) {
+        fprintf(stderr, "sfop: %s\n", (n < 0 || (size_t)n >= sizeof text) ? "the command line is too long" : err);
+        return -1;
+    }
+    return 0;
+}
+
+/* The firmware's telemetry after a send: what it says about the commands sent. */
+typedef struct {
+    int statuses;          /* CTRL_STATUS frames */
+    int32_t mode_now;      /* their last mode, -1 before one */
+    uint32_t freshness;    /* AUTH_STATUS's latest */
+    bool fresh_seen;
+    int32_t rejected;      /* CTRL_FAULTS' rejected_cmds, -1 before one */
+    bool rejected_after;   /* a CTRL_FAULTS came after AUTH_STATUS passed the commands' freshness */
+} telemetry_t;
+
+static void take_telemetry(const sf_frame_t *frame, uint32_t last_used, telemetry_t *t)
+{
+    sf_seq_t any = sf_seq_any();
+    sf_ctrl_status_t status;
+    sf_ctrl_faults_t faults;
+    sf_auth_status_t auth;
+    if (frame->id == SF_ID_CTRL_STATUS && sf_ctrl_status_unpack(frame, &any, &status) == SF_OK) {
+        t->statuses++;
+        t->mode_now = status.mode;
+    } else if (frame->id == SF_ID_CTRL_FAULTS && sf_ctrl_faults_unpack(frame, &any, &faults) == SF_OK) {
+        t->rejected_after = t->fresh_seen && t->freshness >= last_used;
+        t->rejected = faults.rejected_cmds;
+    } else if (frame->id == SF_ID_AUTH_STATUS && sf_auth_status_unpack(frame, &any, &auth) == SF_OK) {
+        t->freshness = (uint32_t)auth.freshness;
+        t->fresh_seen = true;
+    }
+}
+
 static int cmd_send(int argc, char **argv)
 {
     const char *iface = NULL, *key_path = NULL;
-    int mode = -1;
-    double wc = SFOP_DEFAULT_WC, mu_c = SFOP_DEFAULT_MU_C, k3 = SFOP_DEFAULT_K3;
-    for (int i = 0; i < argc && argv[i] != NULL; i++) {
-        const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
-        double *target = (strcmp(argv[i], "--wc") == 0) ? &wc
-                         : (strcmp(argv[i], "--mu-c") == 0) ? &mu_c
-                         : (strcmp(argv[i], "--k3") == 0) ? &k3 : NULL;
-        if (strcmp(argv[i], "--can") == 0 && value != NULL) {
-            iface = argv[++i];
-        } else if (strcmp(argv[i], "--key") == 0 && value != NULL) {
-            key_path = argv[++i];
-        } else if (target != NULL && value != NULL) {
-            if (parse_double(value, target) != 0) {
-                return usage("a gain is not a number");
-            }
-            i++;
-        } else if (mode < 0 && parse_mode(argv[i]) >= 0) {
-            mode = parse_mode(argv[i]);
-        } else {
-            return usage("unknown or incomplete option");
-        }
+    static scenario_t s;
+    if (send_actions(argc, argv, &iface, &key_path, &s) != 0) {
+        return usage("send: see above");
     }
-    sf_ctrl_mode_t m;
-    if (iface == NULL || mode < 0) {
-        return usage("send needs --can IFACE and a mode");
+    const scenario_action_t *mode_action = NULL;
+    for (size_t i = 0; i < s.n_actions; i++) {
+        mode_action = (s.actions[i].verb == SCENARIO_MODE) ? &s.actions[i] : mode_action;
     }
-    if (make_mode(mode, wc, mu_c, k3, &m) != 0) {
-        return usage("gains: 0 <= wc <= 131.07 rad/s, 0 <= mu_c <= 65.535 1/s, |K3| <= 327.67 1/rad");
-    }
-    op_auth_t key, *auth;
+    static op_auth_t key;
+    op_auth_t *auth;
     if (open_key(key_path, &key, &auth) != 0) {
         return 1;
     }
@@ -321,59 +417,78 @@ static int cmd_send(int argc, char **argv)
         return 1;
     }
     const uint32_t ids[] = {SF_ID_CTRL_STATUS, SF_ID_CTRL_FAULTS, SF_ID_AUTH_STATUS};
-    int rc = 1;
     if (sf_sock_set_filter(&sock, ids, 3) != SF_SOCK_OK) {
         fprintf(stderr, "sfop: cannot set the receive filter on %s\n", iface);
         sf_sock_close(&sock);
         return 1;
     }
-    /* the firmware's freshness first (AUTH_STATUS, every 100 ms): after a restart of either side the
-     * command must be past it */
-    bool heard = false;
-    for (const double end = now_s() + 0.5; auth != NULL && now_s() < end && !heard;) {
+    /* the firmware's freshness (AUTH_STATUS, every 100 ms: after a restart of either side the command must be
+     * past it) and its count of refused commands, before anything is sent */
+    telemetry_t before = {.mode_now = -1, .rejected = -1};
+    for (const double end = now_s() + 0.5; now_s() < end && !(before.fresh_seen && before.rejected >= 0);) {
         sf_frame_t frame;
         if (sf_sock_recv(&sock, &frame, 100, NULL, NULL) == SF_SOCK_OK) {
-            op_auth_seen(auth, &frame);
-            heard = frame.id == SF_ID_AUTH_STATUS;
+            if (auth != NULL) {
+                op_auth_seen(auth, &frame);
+            }
+            take_telemetry(&frame, 0u, &before);
         }
     }
-    if (send_mode(&sock, auth, &m, next_alive(iface)) != 0) {
-        fprintf(stderr, "sfop: the CTRL_MODE frame could not be sent on %s\n", iface);
-    } else {
-        printf("sent CTRL_MODE mode=%s wc_fixed=%.3f rad/s mu_c=%.3f 1/s K3=%.2f 1/rad%s\n", mode_name(mode),
-               m.wc_fixed_mrad_s * 1e-3, m.mu_c_milli_s * 1e-3, m.k3_centi_rad * 1e-2,
+    uint32_t last_used = 0u;
+    for (size_t i = 0; i < s.n_actions; i++) {
+        const scenario_action_t *a = &s.actions[i];
+        sf_frame_t frame;
+        if (pack_action(a, next_alive(iface, a->verb == SCENARIO_MODE ? "mode" : "adapt"), &frame) != 0 ||
+            send_command(&sock, auth, &frame, &last_used) != 0) {
+            fprintf(stderr, "sfop: the %s frame could not be sent on %s\n",
+                    a->verb == SCENARIO_MODE ? "CTRL_MODE" : "CTRL_ADAPT", iface);
+            sf_sock_close(&sock);
+            return 1;
+        }
+        printf("sent %s %s%s\n", a->verb == SCENARIO_MODE ? "CTRL_MODE" : "CTRL_ADAPT", a->text,
                auth != NULL ? ", signed" : ", unauthenticated");
-        /* telemetry comes every 100 ms: the first CTRL_STATUS in the mode asked for says it was taken; two
-         * seconds of others say it was not (on a loaded machine the first one or two may predate it) */
-        int statuses = 0;
-        int32_t mode_now = -1;
-        for (const double end = now_s() + 2.0; now_s() < end && (statuses < 2 || mode_now != mode);) {
-            sf_frame_t frame;
-            if (sf_sock_recv(&sock, &frame, 100, NULL, NULL) == SF_SOCK_OK) {
-                char line[512];
-                decode(&frame, line, sizeof line);
-                printf("%s\n", line);
-                sf_seq_t any = sf_seq_any();
-                sf_ctrl_status_t status;
-                if (frame.id == SF_ID_CTRL_STATUS && sf_ctrl_status_unpack(&frame, &any, &status) == SF_OK) {
-                    statuses++;
-                    mode_now = status.mode;
-                }
-            }
+    }
+    /* telemetry comes every 100 ms: a CTRL_STATUS in the mode asked for, and (with a key) AUTH_STATUS past the
+     * commands' freshness with a CTRL_FAULTS after it, say what was taken; two seconds of others that it was not
+     * (on a loaded machine the first one or two may predate the commands) */
+    telemetry_t after = {.mode_now = -1, .rejected = -1};
+    const int32_t asked = (mode_action != NULL) ? mode_action->law.mode : -1;
+    bool done = false;
+    for (const double end = now_s() + 2.0; now_s() < end && !done;) {
+        sf_frame_t frame;
+        if (sf_sock_recv(&sock, &frame, 100, NULL, NULL) == SF_SOCK_OK) {
+            char line[512];
+            decode(&frame, line, sizeof line);
+            printf("%s\n", line);
+            take_telemetry(&frame, last_used, &after);
         }
-        if (statuses == 0) {
-            fprintf(stderr, "sfop: no CTRL_STATUS within 2 s: is the firmware on %s?\n", iface);
-        } else {
-            printf("the firmware is in %s%s\n", mode_name(mode_now),
-                   mode_now == mode ? "" : ": the command was not taken (AUTH_STATUS and CTRL_FAULTS say why)");
-            rc = (mode_now == mode) ? 0 : 1;
-        }
+        const bool mode_known = mode_action == NULL || (after.statuses >= 2 || after.mode_now == asked);
+        const bool auth_known = auth == NULL || after.rejected_after;
+        done = mode_known && auth_known;
     }
     sf_sock_close(&sock);
     if (auth != NULL) {
         op_auth_close(auth);
     }
-    return rc;
+    const bool authenticated = auth != NULL && after.fresh_seen && after.freshness >= last_used;
+    const bool refused = before.rejected >= 0 && after.rejected_after &&
+                         ((after.rejected - before.rejected) & 0xFF) != 0;
+    if (mode_action != NULL && after.statuses == 0) {
+        fprintf(stderr, "sfop: no CTRL_STATUS within 2 s: is the firmware on %s?\n", iface);
+        return 1;
+    }
+    if (mode_action != NULL) {
+        printf("the firmware is in %s\n", mode_name(after.mode_now));
+    }
+    const bool taken = authenticated && !refused && (mode_action == NULL || after.mode_now == asked);
+    if (!taken) {
+        printf("sfop: the command%s not taken (%s)\n", s.n_actions > 1 ? "s were" : " was",
+               auth == NULL        ? "unauthenticated"
+               : !authenticated    ? "AUTH_STATUS never passed its freshness: AUTH_STATUS's counts say why"
+               : refused           ? "CTRL_FAULTS counts it refused: outside the firmware's bounds"
+                                   : "the mode did not change");
+    }
+    return taken ? 0 : 1;
 }
 
 static int cmd_monitor(int argc, char **argv)
@@ -428,93 +543,6 @@ static int cmd_monitor(int argc, char **argv)
 
 /* ---- scenario ---------------------------------------------------------------- */
 
-typedef struct {
-    long step;
-    int is_mode;              /* 1: a CTRL_MODE this program sends; 0: an event for the harness */
-    sf_ctrl_mode_t mode;
-    char text[SFOP_LINE_MAX]; /* the action as written, for events */
-} action_t;
-
-/* "mode tracking mu_c=1 K3=0.5 wc=15.4" after "at STEP"; 0 or -1. */
-static int parse_mode_action(char *words, sf_ctrl_mode_t *m)
-{
-    char *save = NULL;
-    const char *name = strtok_r(words, " \t", &save);
-    const int mode = (name != NULL) ? parse_mode(name) : -1;
-    double wc = SFOP_DEFAULT_WC, mu_c = SFOP_DEFAULT_MU_C, k3 = SFOP_DEFAULT_K3;
-    for (char *kv = strtok_r(NULL, " \t", &save); kv != NULL; kv = strtok_r(NULL, " \t", &save)) {
-        char *eq = strchr(kv, '=');
-        char *end = NULL;
-        if (eq == NULL) {
-            return -1;
-        }
-        *eq = '\0';
-        const double value = strtod(eq + 1, &end);
-        if (end == eq + 1 || *end != '\0') {
-            return -1;
-        }
-        if (strcmp(kv, "wc") == 0) {
-            wc = value;
-        } else if (strcmp(kv, "mu_c") == 0) {
-            mu_c = value;
-        } else if (strcmp(kv, "K3") == 0) {
-            k3 = value;
-        } else {
-            return -1;
-        }
-    }
-    return (mode >= 0) ? make_mode(mode, wc, mu_c, k3, m) : -1;
-}
-
-/* The "at STEP ..." lines of FILE, in step order as written; count or -1 (the line is named). */
-static int load_actions(const char *path, action_t *actions, int max)
-{
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        fprintf(stderr, "sfop: %s: %s\n", path, strerror(errno));
-        return -1;
-    }
-    char line[SFOP_LINE_MAX];
-    int n = 0, lineno = 0, bad = 0;
-    long last_step = 0;
-    while (!bad && fgets(line, sizeof line, f) != NULL) {
-        lineno++;
-        char *hash = strchr(line, '#');
-        if (hash != NULL) {
-            *hash = '\0';
-        }
-        line[strcspn(line, "\r\n")] = '\0';
-        char *what = line;
-        while (*what == ' ' || *what == '\t') {
-            what++;
-        }
-        if (strncmp(what, "at ", 3) != 0 && strncmp(what, "at\t", 3) != 0) {
-            continue; /* the plant's and the harness's lines */
-        }
-        char *end = NULL;
-        const long step = strtol(what + 3, &end, 10);
-        what = end;
-        while (*what == ' ' || *what == '\t') {
-            what++;
-        }
-        action_t *a = &actions[(n < max) ? n : max - 1]; /* a line past the last is reported, not kept */
-        snprintf(a->text, sizeof a->text, "%s", what);
-        a->step = step;
-        a->is_mode = (strncmp(what, "mode ", 5) == 0);
-        if (n == max || step < last_step || step < 1 || *what == '\0' ||
-            (a->is_mode && parse_mode_action(what + 5, &a->mode) != 0)) {
-            fprintf(stderr, "sfop: %s:%d: want 'at STEP ACTION' with steps in order (at most %d), and 'mode "
-                            "off|fixed|tracking [wc=RAD_S] [mu_c=PER_S] [K3=PER_RAD]'\n",
-                    path, lineno, max);
-            bad = 1;
-        }
-        last_step = step;
-        n++;
-    }
-    fclose(f);
-    return bad ? -1 : n;
-}
-
 static int cmd_scenario(int argc, char **argv)
 {
     const char *iface = NULL, *file = NULL, *log_path = NULL, *key_path = NULL;
@@ -539,11 +567,13 @@ static int cmd_scenario(int argc, char **argv)
     if (iface == NULL || file == NULL || log_path == NULL) {
         return usage("scenario needs --can IFACE, FILE and --log CAN_LOG");
     }
-    static action_t actions[SFOP_MAX_ACTIONS];
-    const int n_actions = load_actions(file, actions, SFOP_MAX_ACTIONS);
-    if (n_actions < 0) {
+    static scenario_t s;
+    char err[512];
+    if (scenario_load(file, &s, err, sizeof err) != 0) {
+        fprintf(stderr, "sfop: %s\n", err);
         return 2;
     }
+    const size_t n_actions = s.n_actions;
     static op_auth_t key;
     op_auth_t *auth;
     if (open_key(key_path, &key, &auth) != 0) {
@@ -561,8 +591,9 @@ static int cmd_scenario(int argc, char **argv)
     }
     printf("ready\n");
     fflush(stdout);
-    int next = 0, rc = 0;
-    uint8_t alive = 0;
+    size_t next = 0;
+    int rc = 0;
+    uint8_t alive[2] = {0, 0}; /* CTRL_MODE's and CTRL_ADAPT's streams */
     long step = 0, sensed_step = 0, last_raw = -1, pending_raw = -1; /* step: the further of WING_SENSE's and PLANT_HB's */
     unsigned long frames = 0;
     while (!g_stop) {
@@ -616,13 +647,17 @@ static int cmd_scenario(int argc, char **argv)
             const long hb_step = (dt_us > 0) ? (long)((int64_t)hb.uptime_ms * 1000 / dt_us) : 0;
             step = (hb_step > step) ? hb_step : step;
         }
-        for (; next < n_actions && actions[next].step <= step; next++) {
-            if (actions[next].is_mode) {
-                if (send_mode(&sock, auth, &actions[next].mode, alive++) != 0) {
-                    fprintf(stderr, "sfop: step %ld: the CTRL_MODE could not be sent\n", step);
+        for (; next < n_actions && s.actions[next].step <= step; next++) {
+            const scenario_action_t *a = &s.actions[next];
+            if (a->verb == SCENARIO_MODE || a->verb == SCENARIO_ADAPT) {
+                uint8_t *stream = &alive[a->verb == SCENARIO_ADAPT];
+                sf_frame_t command;
+                uint32_t used;
+                if (pack_action(a, (*stream)++, &command) != 0 || send_command(&sock, auth, &command, &used) != 0) {
+                    fprintf(stderr, "sfop: step %ld: '%s' could not be sent\n", step, a->text);
                 }
             }
-            printf("event %ld %s\n", step, actions[next].text);
+            printf("event %ld %s\n", step, a->text);
             fflush(stdout);
         }
     }
@@ -632,8 +667,8 @@ static int cmd_scenario(int argc, char **argv)
     if (auth != NULL) {
         op_auth_close(auth);
     }
-    fprintf(stderr, "sfop: %lu frames logged to %s up to step %ld, %d of %d actions done\n", frames, log_path, step,
-            next, n_actions);
+    fprintf(stderr, "sfop: %lu frames logged to %s up to step %ld, %zu of %zu actions done\n", frames, log_path,
+            step, next, n_actions);
     return rc;
 }
 

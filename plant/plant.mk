@@ -17,7 +17,7 @@ PLANT_LIB_SRC := plant/wing/wing_config.c plant/wing/airfoil.c \
                  plant/control/refctl.c plant/control/can_node.c \
                  plant/commands/cli.c
 PLANT_CLI_SRC := $(addprefix plant/commands/,cmd_modes.c cmd_steady.c cmd_run.c cmd_flutter.c cmd_sweep.c cmd_lift.c \
-                 cmd_replay.c cmd_fft.c wingsim.c)
+                 cmd_replay.c cmd_fft.c cmd_step.c wingsim.c)
 
 # The protocol, the SocketCAN socket and the candump log: the plant's CAN node (can_node.c) and replay;
 # and the firmware's command receiver, through which replay takes the commands the firmware took.

@@ -10,11 +10,14 @@ TEST_CPPFLAGS := -Itests -DSF_SOURCE_DIR=\"$(CURDIR)\" -DSF_BUILD_DIR=\"$(CURDIR
 
 TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog tests/common/test_keystore \
                tests/common/test_dbc
+# The harness's own C that runs on the host beside the bus (the scenario reader), linked as the common suites are.
+TEST_HARNESS := tests/hil/test_scenario
 TEST_PLANT  := tests/plant/wing/test_wing_config tests/plant/wing/test_airfoil tests/plant/structure/test_beam \
                tests/plant/numerics/test_hamming tests/plant/aero/test_uvlm tests/plant/aero/test_vortex_far \
                tests/plant/coupling/test_transfer tests/plant/coupling/test_aeroelastic \
                tests/plant/analysis/test_flutter tests/plant/analysis/test_spectrum tests/plant/control/test_refctl \
-               tests/plant/commands/test_replay tests/plant/commands/test_wingsim tests/hil/test_uml_numbers
+               tests/plant/commands/test_replay tests/plant/commands/test_wingsim tests/hil/test_uml_numbers \
+               tests/firmware/test_fw_config
 # The suites of the controller core alone (the firmware core and the protocol it ships): make coverage
 # and make mutants build and run exactly these against FW_CORE_SRC and COMMON_CORE_SRC.
 TEST_CORE   := tests/firmware/test_fw_osc tests/firmware/test_fw_env tests/firmware/test_fw_zc tests/firmware/test_fw_ctl \
@@ -25,20 +28,20 @@ TEST_FW     := $(filter tests/firmware/%,$(TEST_CORE)) \
 TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/control/test_can_node tests/hil/test_feed
 # The closed loop through hil/run (which brings up the bus itself): run once, not under the sanitizers,
 # since the binary only starts and judges the harness.
-TEST_HIL    := tests/hil/test_hil_loop
+TEST_HIL    := tests/hil/test_hil_run tests/hil/test_hil_loop
 # The tree as documents: nothing points outside it, every document named is in it.
 TEST_DOCS   := tests/docs/test_docs
 
-TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_FW:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%) \
+TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_HARNESS:%=$(BUILD)/%) $(TEST_FW:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%) \
                         $(TEST_HIL:%=$(BUILD)/%) $(TEST_DOCS:%=$(BUILD)/%)
-TEST_HOST_SAN_BINS   := $(TEST_COMMON:%=$(BUILD)/san/%) $(TEST_FW:%=$(BUILD)/san/%) $(TEST_PLANT:%=$(BUILD)/san/%)
+TEST_HOST_SAN_BINS   := $(TEST_COMMON:%=$(BUILD)/san/%) $(TEST_HARNESS:%=$(BUILD)/san/%) $(TEST_FW:%=$(BUILD)/san/%) $(TEST_PLANT:%=$(BUILD)/san/%)
 TEST_VCAN_BINS       := $(TEST_VCAN:%=$(BUILD)/%)
 TEST_VCAN_UBSAN_BINS := $(TEST_VCAN:%=$(BUILD)/ubsan/%)
 
-$(TEST_COMMON:%=$(BUILD)/%) $(TEST_VCAN_BINS): $(BUILD)/%: $(BUILD)/%.o $(COMMON_OBJ)
+$(TEST_COMMON:%=$(BUILD)/%) $(TEST_HARNESS:%=$(BUILD)/%) $(TEST_VCAN_BINS): $(BUILD)/%: $(BUILD)/%.o $(COMMON_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(TEST_LIBS)
 
-$(TEST_COMMON:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(COMMON_SAN_OBJ)
+$(TEST_COMMON:%=$(BUILD)/san/%) $(TEST_HARNESS:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(COMMON_SAN_OBJ)
 	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(TEST_LIBS)
 
 $(TEST_VCAN_UBSAN_BINS): $(BUILD)/ubsan/%: $(BUILD)/ubsan/%.o $(COMMON_UBSAN_OBJ)
@@ -63,6 +66,15 @@ $(BUILD)/tests/firmware/test_satctl: $(BUILD)/hil/op_auth.o
 $(BUILD)/ubsan/tests/firmware/test_satctl: $(BUILD)/ubsan/hil/op_auth.o
 $(BUILD)/tests/firmware/test_satctl $(BUILD)/ubsan/tests/firmware/test_satctl: TEST_LIBS += -lcrypto
 $(BUILD)/tests/firmware/test_satctl.o $(BUILD)/ubsan/tests/firmware/test_satctl.o: CPPFLAGS += -Ihil
+
+$(BUILD)/tests/hil/test_scenario: $(BUILD)/hil/scenario.o
+$(BUILD)/san/tests/hil/test_scenario: $(BUILD)/san/hil/scenario.o
+$(BUILD)/tests/hil/test_scenario.o $(BUILD)/san/tests/hil/test_scenario.o: CPPFLAGS += -Ihil
+
+# The firmware's reference configuration against hale.ini: the plant's config reader and the firmware's port.
+$(BUILD)/tests/firmware/test_fw_config: $(BUILD)/firmware/port/fw_config.o
+$(BUILD)/san/tests/firmware/test_fw_config: $(BUILD)/san/firmware/port/fw_config.o
+$(BUILD)/tests/firmware/test_fw_config.o $(BUILD)/san/tests/firmware/test_fw_config.o: CPPFLAGS += -Ifirmware/port $(PLANT_INC)
 
 # replay's suite signs its logs with the firmware's own CMAC.
 $(BUILD)/tests/plant/commands/test_replay.o $(BUILD)/san/tests/plant/commands/test_replay.o: CPPFLAGS += -Ifirmware/core

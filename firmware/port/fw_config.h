@@ -30,8 +30,10 @@ typedef enum {
 #define FW_CONFIG_STALE_PERIODS 20u /* 74 ms at 3.692 ms: the supervisor's default */
 
 /* The reference wing is plant/configs/hale.ini: its [controller] section
- * and this configuration are one set of numbers (the HIL harness checks
- * the firmware against the plant's reference controller, hil/README.md).
+ * and this configuration are one set of numbers, and
+ * tests/firmware/test_fw_config fails on any difference between them (the
+ * HIL harness checks the firmware against the plant's reference controller,
+ * hil/README.md; sfop sends these defaults for a gain left out).
  * It flutters at 4.8-4.9 Hz (plant/README.md), so the default and FIXED
  * frequency are wc = pi * 4.9 Hz; the band 2..30 Hz leaves room either
  * side.  V_max = sqrt(2) V: K2 V_max^2 = 2 for K2 = 1 1/V^2, past which

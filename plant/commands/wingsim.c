@@ -25,6 +25,7 @@ static const struct {
     {"flutter", cmd_flutter, cmd_flutter_usage, "flutter speed from time-domain growth rates"},
     {"sweep", cmd_sweep, cmd_sweep_usage, "limit cycles and FFT moduli across speeds (Fig. 3)"},
     {"lift", cmd_lift, cmd_lift_usage, "lift against angle of attack, rigid and flexible (Fig. 2a)"},
+    {"step", cmd_step, cmd_step_usage, "the time step run takes at a speed: dt_s,dt_us"},
 };
 #define N_COMMANDS (sizeof commands / sizeof commands[0])
 

@@ -125,7 +125,7 @@ int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **o
     ae->vinf[0] = speed * cos(a);
     ae->vinf[1] = 0.0;
     ae->vinf[2] = speed * sin(a);
-    ae->dt = cfg->step_fraction * u->panel_chord / speed;
+    ae->dt = wing_config_step(cfg, speed);
     /* Hamming's method adds its own damping as h w grows (+1.6e-7 at 0.1, -1e-5 at 0.3, -2.5e-4
      * at 0.4: docs/VALIDATION.md): the structure takes as many sub-steps of the aerodynamic step as keep
      * h w <= max_hw for the highest kept mode, whatever the speed */

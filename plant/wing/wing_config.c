@@ -421,6 +421,11 @@ double wing_config_panel_chord(const wing_config_t *cfg)
     return cfg->root_chord_m / (double)cfg->chordwise_panels;
 }
 
+double wing_config_step(const wing_config_t *cfg, double speed)
+{
+    return cfg->step_fraction * wing_config_panel_chord(cfg) / speed;
+}
+
 wing_section_t wing_config_section(const wing_config_t *cfg, double eta)
 {
     const wing_section_t s = {

@@ -110,6 +110,9 @@ wing_section_t wing_config_section(const wing_config_t *cfg, double eta);
 /* One chordwise panel of the root chord [m]: the wake panel, so the time step is this over the speed. */
 double wing_config_panel_chord(const wing_config_t *cfg);
 
+/* The plant's time step at speed [s]: [coupling] step_fraction panel transits. */
+double wing_config_step(const wing_config_t *cfg, double speed);
+
 /*
  * A point of the section at chord fraction xi (0 LE .. 1 TE) lifted by dz_m
  * normal to the chord (camber), rotated by the twist about the quarter

@@ -390,12 +390,69 @@ static void test_only_the_operators_key_commands(void **state)
     sf_sock_close(&bus);
 }
 
+/* ADAPT_STATUS's K3 in use, in 10^-2 1/rad, once it reads `want` (within 3 s); the last one read otherwise. */
+static int32_t await_scheduled_k3(sf_sock_t *bus, int32_t want)
+{
+    int32_t k3 = INT32_MIN;
+    for (int n = 0; n < 60 && k3 != want; n++) {
+        sf_frame_t f;
+        sf_adapt_status_t status;
+        sf_seq_t any = sf_seq_any();
+        if (sf_sock_recv(bus, &f, 50, NULL, NULL) == SF_SOCK_OK && f.id == SF_ID_ADAPT_STATUS &&
+            sf_unpack_frame(SF_MSG_ADAPT_STATUS, &f, &any, &status) == SF_OK) {
+            k3 = status.k3_centi_rad;
+        }
+    }
+    return k3;
+}
+
+/*
+ * ADAPTIVE's schedule over the bus: sfop sends CTRL_ADAPT with its CTRL_AUTH, and the firmware's own
+ * telemetry shows it in force (with K3 above K3_max the schedule holds K3 at K3_max: ADAPT_STATUS's K3 is
+ * the ceiling sent); a schedule outside the firmware's bounds is refused and sfop says so.
+ */
+static void test_sfop_sets_adaptives_schedule(void **state)
+{
+    (void)state;
+    const pid_t plant = start_plant(30);
+    const pid_t pid = start_satctl_with("--stale-periods", "255");
+    sf_sock_t bus;
+    assert_int_equal(sf_sock_open(&bus, IFACE), SF_SOCK_OK);
+    const uint32_t ids[] = {SF_ID_ADAPT_STATUS};
+    assert_int_equal(sf_sock_set_filter(&bus, ids, 1), SF_SOCK_OK);
+    char args[400];
+    int32_t mode = -1;
+    snprintf(args, sizeof args, "--key %s adaptive --k3 2 --k3-max 0.8 --hold 0.1", g_key);
+    assert_int_equal(sfop_send(args, &mode), 0);
+    assert_int_equal(mode, SF_MODE_ADAPTIVE);
+    int32_t k3 = await_scheduled_k3(&bus, 80);
+    print_message("satctl: ADAPTIVE K3 2 under K3_max 0.8 -> K3 in use %d/100 1/rad\n", k3);
+    assert_int_equal(k3, 80);
+    snprintf(args, sizeof args, "--key %s adapt --k3-max 1.5 --hold 0.1", g_key);
+    assert_int_equal(sfop_send(args, &mode), 0);
+    k3 = await_scheduled_k3(&bus, 150);
+    print_message("satctl: adapt --k3-max 1.5 -> K3 in use %d/100 1/rad\n", k3);
+    assert_int_equal(k3, 150);
+    /* the message carries up to 327.67; the firmware takes at most 30 (fw_config.h) */
+    snprintf(args, sizeof args, "--key %s adapt --k3-max 50", g_key);
+    assert_int_equal(sfop_send(args, &mode), 1);
+    assert_int_equal(await_scheduled_k3(&bus, 150), 150);
+    snprintf(args, sizeof args, "--key %s tracking --k3-max 1", g_key);
+    assert_int_equal(sfop_send(args, &mode), 2);
+    double stop_s;
+    assert_int_equal(stop_satctl(pid, &stop_s), 0);
+    kill(plant, SIGKILL);
+    waitpid(plant, NULL, 0);
+    sf_sock_close(&bus);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lockstep_telemetry_failsafe_and_clean_stop),
         cmocka_unit_test(test_the_default_k3_sign_is_the_reference_wings),
         cmocka_unit_test(test_only_the_operators_key_commands),
+        cmocka_unit_test(test_sfop_sets_adaptives_schedule),
     };
     return cmocka_run_group_tests(tests, make_key, remove_key);
 }
