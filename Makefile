@@ -31,11 +31,19 @@ DEPS_STAMP := $(BUILD)/.deps-$(shell echo $(DEB_PKGS) | cksum | cut -d' ' -f1)
 .PHONY: all test run firmware pil hil compare bench validate check check-misra deps clean dbc help coverage mutants
 
 # ---- modules ----------------------------------------------------------------
+# Every object depends on the build's own description as well as on its source and the headers its .d
+# file names: a .d file names headers by the paths of the build that wrote it, and after a header moves
+# (its old copy left behind, or an include path dropped from a fragment) those paths may still exist
+# unchanged while the compiler would now read another file.  A changed fragment rebuilds what it
+# describes (tests/build/test_rebuild moves a header in a scratch copy to hold this).
+BUILD_FRAGMENTS := Makefile common/common.mk plant/plant.mk hil/hil.mk firmware/firmware.mk tests/tests.mk
+
 include common/common.mk
 include plant/plant.mk
 include hil/hil.mk
 include firmware/firmware.mk
 include tests/tests.mk
+
 
 # ---- top-level targets ------------------------------------------------------
 all: $(DEPS_STAMP) $(COMMON_ALL) $(PLANT_ALL) $(HIL_ALL) $(FW_ALL)
@@ -175,15 +183,15 @@ check-fuzz: $(BUILD)/fuzz/fuzz_unpack $(BUILD)/fuzz/fuzz_app $(BUILD)/fuzz/fuzz_
 	$(BUILD)/fuzz/fuzz_scenario -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 $(BUILD)/fuzz/corpus-scenario
 
 # ---- generic rules ------------------------------------------------------------
-$(BUILD)/%.o: %.c | $(DEPS_STAMP)
+$(BUILD)/%.o: %.c $(BUILD_FRAGMENTS) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) $(DEPFLAGS) -c $< -o $@
 
-$(BUILD)/san/%.o: %.c | $(DEPS_STAMP)
+$(BUILD)/san/%.o: %.c $(BUILD_FRAGMENTS) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) $(ASAN) $(DEPFLAGS) -c $< -o $@
 
-$(BUILD)/ubsan/%.o: %.c | $(DEPS_STAMP)
+$(BUILD)/ubsan/%.o: %.c $(BUILD_FRAGMENTS) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) $(UBSAN) $(DEPFLAGS) -c $< -o $@
 

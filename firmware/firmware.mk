@@ -35,7 +35,7 @@ ARM_CFLAGS := $(CSTD) $(WARN) -Os -g -ffunction-sections -fdata-sections -ffrees
 ARM_PROTO_OBJ := $(COMMON_CORE_SRC:%.c=$(BUILD)/arm/%.o) $(ARM_FW_CORE_OBJ)
 ARM_PROTO_LIB := $(BUILD)/arm/libfwcore.a
 
-$(BUILD)/arm/%.o: %.c | $(DEPS_STAMP)
+$(BUILD)/arm/%.o: %.c $(BUILD_FRAGMENTS) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(ARM_CC) $(CPPFLAGS) $(ARM_CFLAGS) $(DEPFLAGS) -c $< -o $@ -dumpbase $(basename $@)
 

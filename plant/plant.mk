@@ -4,20 +4,22 @@ PLANT_CFLAGS = $(shell pkg-config --cflags $(PLANT_PKGS) 2>/dev/null) -D_GNU_SOU
 PLANT_LIBS   = $(shell pkg-config --libs $(PLANT_PKGS) 2>/dev/null) -fopenmp -lm
 
 # The library part (everything but main), linked by wingsim and the tests, in the order data flows:
-# the wing's description, the structure, the air, the two coupled, what is read off runs, the controller.
-PLANT_DIRS    := wing structure numerics aero coupling analysis control commands
+# the wing's description, the structure, the air, the two coupled, what is read off runs, the controller,
+# the flight loop with its stages.
+PLANT_DIRS    := wing structure numerics aero coupling analysis control sim commands
 PLANT_INC     := $(PLANT_DIRS:%=-Iplant/%)
 PLANT_LIB_SRC := plant/wing/wing_config.c plant/wing/airfoil.c \
                  plant/structure/beam.c \
                  plant/numerics/linalg.c plant/numerics/hamming.c \
                  plant/aero/vortex.c plant/aero/vortex_far.c plant/aero/uvlm.c plant/aero/steady.c plant/aero/vtk.c \
-                 plant/aero/classics.c \
                  plant/coupling/transfer.c plant/coupling/aeroelastic.c \
                  plant/analysis/flutter.c plant/analysis/spectrum.c \
                  plant/control/refctl.c plant/control/can_node.c \
+                 plant/sim/sim.c plant/sim/sensor.c plant/sim/actuator.c plant/sim/disturbance.c \
+                 plant/sim/controllers.c plant/sim/record.c \
                  plant/commands/cli.c
 PLANT_CLI_SRC := $(addprefix plant/commands/,cmd_modes.c cmd_steady.c cmd_run.c cmd_flutter.c cmd_sweep.c cmd_lift.c \
-                 cmd_replay.c cmd_fft.c cmd_step.c wingsim.c)
+                 cmd_replay.c cmd_fft.c cmd_step.c wake_png.c wingsim.c)
 
 # The protocol, the SocketCAN socket and the candump log: the plant's CAN node (can_node.c) and replay;
 # and the firmware's command receiver, through which replay takes the commands the firmware took.
@@ -50,6 +52,10 @@ BENCH_UVLM := $(BUILD)/bench-uvlm
 $(BENCH_UVLM): $(BUILD)/plant/bench/bench_uvlm.o $(PLANT_LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS)
 
+# The closed-form references the validation and the suites compare against (plant/bench/classics.h).
+PLANT_REF_OBJ     := $(BUILD)/plant/bench/classics.o
+PLANT_REF_SAN_OBJ := $(BUILD)/san/plant/bench/classics.o
+
 VALIDATE := $(BUILD)/validate
-$(VALIDATE): $(BUILD)/plant/bench/validate.o $(PLANT_LIB_OBJ)
+$(VALIDATE): $(BUILD)/plant/bench/validate.o $(PLANT_REF_OBJ) $(PLANT_LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS)

@@ -17,7 +17,7 @@ TEST_PLANT  := tests/plant/wing/test_wing_config tests/plant/wing/test_airfoil t
                tests/plant/coupling/test_transfer tests/plant/coupling/test_aeroelastic \
                tests/plant/analysis/test_flutter tests/plant/analysis/test_spectrum tests/plant/control/test_refctl \
                tests/plant/commands/test_replay tests/plant/commands/test_wingsim tests/hil/test_uml_numbers \
-               tests/firmware/test_fw_config
+               tests/firmware/test_fw_config tests/plant/sim/test_sim
 # The suites of the controller core alone (the firmware core and the protocol it ships): make coverage
 # and make mutants build and run exactly these against FW_CORE_SRC and COMMON_CORE_SRC.
 TEST_CORE   := tests/firmware/test_fw_osc tests/firmware/test_fw_env tests/firmware/test_fw_zc tests/firmware/test_fw_ctl \
@@ -29,8 +29,9 @@ TEST_VCAN   := tests/common/test_vcan tests/firmware/test_satctl tests/plant/con
 # The closed loop through hil/run (which brings up the bus itself): run once, not under the sanitizers,
 # since the binary only starts and judges the harness.
 TEST_HIL    := tests/hil/test_hil_run tests/hil/test_hil_loop
-# The tree as documents: nothing points outside it, every document named is in it.
-TEST_DOCS   := tests/docs/test_docs
+# The tree as documents: nothing points outside it, every document named is in it; and as a build that
+# notices a moved header.
+TEST_DOCS   := tests/docs/test_docs tests/build/test_rebuild
 
 TEST_HOST_BINS       := $(TEST_COMMON:%=$(BUILD)/%) $(TEST_HARNESS:%=$(BUILD)/%) $(TEST_FW:%=$(BUILD)/%) $(TEST_PLANT:%=$(BUILD)/%) \
                         $(TEST_HIL:%=$(BUILD)/%) $(TEST_DOCS:%=$(BUILD)/%)
@@ -88,13 +89,14 @@ $(BUILD)/ubsan/tests/plant/%.o: CPPFLAGS += $(PLANT_INC)
 $(BUILD)/tests/firmware/test_fw_ctl: $(BUILD)/tests/firmware/fw_ref.o
 $(BUILD)/san/tests/firmware/test_fw_ctl: $(BUILD)/san/tests/firmware/fw_ref.o
 
-$(TEST_PLANT:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o $(PLANT_LIB_OBJ)
+$(TEST_PLANT:%=$(BUILD)/%): $(BUILD)/%: $(BUILD)/%.o $(PLANT_REF_OBJ) $(PLANT_LIB_OBJ)
 	$(CC) $(CFLAGS) -o $@ $^ $(PLANT_LIBS) $(TEST_LIBS)
 
-$(TEST_PLANT:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(PLANT_LIB_SAN_OBJ)
+$(TEST_PLANT:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(PLANT_REF_SAN_OBJ) $(PLANT_LIB_SAN_OBJ)
 	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(PLANT_LIBS) $(TEST_LIBS)
 
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CPPFLAGS += $(TEST_CPPFLAGS)
+$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant/bench
 # Test code may use the whole C library and doubles freely.
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CFLAGS += -D_GNU_SOURCE
 $(BUILD)/tests/firmware/%.o $(BUILD)/san/tests/firmware/%.o: CPPFLAGS += -Ifirmware/core

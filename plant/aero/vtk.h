@@ -6,8 +6,8 @@
  * on the wing, dp [Pa].  DIR/lattice.pvd lists every frame with its time and
  * is rewritten after each one, so an interrupted run leaves a readable
  * series.  The half wing is written as modelled; ParaView's Reflect filter
- * (plane Y) shows the image.  vtk_wake_png() renders the wake with gnuplot
- * for users without ParaView.
+ * (plane Y) shows the image.  For users without ParaView, wingsim draws
+ * the wake with gnuplot (plant/commands/wake_png.h).
  */
 #ifndef VTK_H
 #define VTK_H
@@ -30,8 +30,5 @@ void vtk_series_close(vtk_series_t *s);
 
 /* Write the lattice's current state as the next frame; 0 or -1 (message on stderr). */
 int vtk_series_write(vtk_series_t *s, const uvlm_t *u);
-
-/* DIR/wake.png: the wing and its wake in 3D, via gnuplot; 0 or -1. */
-int vtk_wake_png(const char *dir, const uvlm_t *u);
 
 #endif

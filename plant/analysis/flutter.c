@@ -69,8 +69,8 @@ long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m
     if (ae_create(cfg, speed, cfg->alpha_deg, &ae, err, err_size) != 0) {
         return -1;
     }
-    *dt = ae->dt;
-    for (size_t j = 0; j < ae->m; j++) {
+    *dt = ae_dt(ae);
+    for (size_t j = 0; j < ae_modes(ae); j++) {
         (void)ae_disturb(ae, j, FLUTTER_KICK);
     }
     for (long k = 0; k < steps; k++) {
@@ -81,7 +81,7 @@ long flutter_record(const wing_config_t *cfg, double speed, long steps, size_t m
             ae_destroy(ae);
             return k + 1;
         }
-        for (size_t j = 0; j < m && j < ae->m; j++) {
+        for (size_t j = 0; j < m && j < ae_modes(ae); j++) {
             y[j * (size_t)steps + (size_t)k] = ae_q(ae)[j];
         }
         if (hooks != NULL && hooks->progress != NULL && !hooks->progress(speed, k + 1, steps, hooks->user)) {

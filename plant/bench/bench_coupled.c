@@ -53,9 +53,9 @@ static int run(const wing_config_t *cfg, long fill, double *cl, timing_t *out)
             ae_destroy(ae);
             return 3;
         }
-        cl[k] = ae->uvlm->cl;
+        cl[k] = ae_lift_coefficient(ae);
     }
-    const unsigned long passes_before = ae->stats.passes, steps_before = ae->stats.steps;
+    const unsigned long passes_before = ae_stats(ae)->passes, steps_before = ae_stats(ae)->steps;
     const double t0 = now_s();
     for (long k = 0; k < COUPLED_TIMED_STEPS; k++) {
         if (ae_step(ae, 0.0) != 0) {
@@ -63,12 +63,12 @@ static int run(const wing_config_t *cfg, long fill, double *cl, timing_t *out)
             ae_destroy(ae);
             return 3;
         }
-        cl[fill + k] = ae->uvlm->cl;
+        cl[fill + k] = ae_lift_coefficient(ae);
     }
     const double wall = now_s() - t0;
-    *out = (timing_t){1e3 * wall / COUPLED_TIMED_STEPS, ae->dt * COUPLED_TIMED_STEPS / wall, ae->dt,
-                      (double)(ae->stats.passes - passes_before) / (double)(ae->stats.steps - steps_before),
-                      ae->stats.worst_passes, ae->substeps};
+    *out = (timing_t){1e3 * wall / COUPLED_TIMED_STEPS, ae_dt(ae) * COUPLED_TIMED_STEPS / wall, ae_dt(ae),
+                      (double)(ae_stats(ae)->passes - passes_before) / (double)(ae_stats(ae)->steps - steps_before),
+                      ae_stats(ae)->worst_passes, ae_substeps(ae)};
     ae_destroy(ae);
     return 0;
 }

@@ -44,9 +44,11 @@
 
 #include "aeroelastic.h"
 #include "cli.h"
-#include "can_node.h"
-#include "refctl.h"
+#include "controllers.h"
+#include "record.h"
+#include "sim.h"
 #include "vtk.h"
+#include "wake_png.h"
 
 const char cmd_run_usage[] =
     "usage: wingsim run CONFIG --speed V --steps N --out DIR [--alpha DEG] [--controller none|fixed|tracking|adaptive]\n"
@@ -56,68 +58,7 @@ const char cmd_run_usage[] =
     "                   [--can IFACE [--lockstep|--realtime] [--cmd-timeout-ms N] [--deadline-us N] [--on-miss hold|zero]\n"
     "                    [--hold-at STEP]...]\n";
 
-#define RUN_MAX_DISTURBANCES 16
 #define RUN_MAX_HOLDS 16
-
-typedef struct {
-    long step;
-    size_t mode;
-    double amp;
-} disturbance_t;
-
-/* "STEP:MODE:AMP" with 1 <= MODE <= m; 0 or -1. */
-static int parse_disturbance(const char *text, size_t m, disturbance_t *d)
-{
-    char *end;
-    const long step = strtol(text, &end, 10);
-    if (*end != ':') {
-        return -1;
-    }
-    const long mode = strtol(end + 1, &end, 10);
-    if (*end != ':') {
-        return -1;
-    }
-    const double amp = strtod(end + 1, &end);
-    if (*end != '\0' || step < 1 || mode < 1 || (size_t)mode > m || !isfinite(amp)) {
-        return -1;
-    }
-    d->step = step;
-    d->mode = (size_t)(mode - 1);
-    d->amp = amp;
-    return 0;
-}
-
-/* Upward crossings of each mode's moving mean (time constant ~0.2 s): the paper's frequency measure. */
-typedef struct {
-    double *mean, *prev, *last_t; /* ae->m each */
-    int primed;
-} crossings_t;
-
-static void note_crossings(crossings_t *c, FILE *f, const ae_t *ae)
-{
-    const size_t m = ae->m;
-    const double a = fmin(1.0, ae->dt / 0.2), t = ae_time(ae);
-    for (size_t j = 0; j < m; j++) {
-        const double y = ae_q(ae)[j];
-        if (!c->primed) {
-            c->mean[j] = y;
-            c->prev[j] = 0.0;
-            c->last_t[j] = -1.0;
-            continue;
-        }
-        c->mean[j] += a * (y - c->mean[j]);
-        const double x = y - c->mean[j];
-        if (c->prev[j] < 0.0 && x >= 0.0) {
-            const double tc = t - ae->dt * x / (x - c->prev[j]);
-            if (c->last_t[j] >= 0.0) {
-                fprintf(f, "%.6f,%zu,%.5f\n", tc, j + 1, 1.0 / (tc - c->last_t[j]));
-            }
-            c->last_t[j] = tc;
-        }
-        c->prev[j] = x;
-    }
-    c->primed = 1;
-}
 
 /* Figs. 5a/6a and 5b from the two CSV files; 0 when gnuplot drew both. */
 static int plot(const char *dir, size_t m)
@@ -142,27 +83,6 @@ static int plot(const char *dir, size_t m)
                       dir, m + 3, dir, dir, dir, m + 8, m + 8);
     }
     return (n > 0 && (size_t)n < sizeof script) ? cli_gnuplot(script) : -1;
-}
-
-static void write_header(FILE *f, size_t m)
-{
-    fprintf(f, "step,t_s");
-    for (size_t j = 0; j < m; j++) {
-        fprintf(f, ",y%zu", j + 1);
-    }
-    fprintf(f, ",V,torque,CL,tip_deflection_m,tip_twist_deg,wc_rad_s\n");
-}
-
-static void write_row(FILE *f, long step, const ae_t *ae, double v, double wc)
-{
-    double tip_w, tip_alpha;
-    ae_tip(ae, &tip_w, &tip_alpha);
-    fprintf(f, "%ld,%.6f", step, ae_time(ae));
-    for (size_t j = 0; j < ae->m; j++) {
-        fprintf(f, ",%.9e", ae_q(ae)[j]);
-    }
-    fprintf(f, ",%.6g,%.6g,%.6f,%.6e,%.6e,%.6g\n", v, ae->torque_nm_m, ae->uvlm->cl, tip_w, tip_alpha * 180.0 / M_PI,
-            wc);
 }
 
 /* The bus's account of the run: stderr, and DIR/plant_can.txt as key=value lines for the harness. */
@@ -201,6 +121,74 @@ static void report_can(const can_node_t *node, const char *dir, double simulated
     fprintf(stderr, "\n");
 }
 
+/* What a run writes as it goes: the record (record.h), the VTK series, the progress bar. */
+typedef struct {
+    sim_record_t record;
+    FILE *history, *freqs;
+    vtk_series_t vtk;
+    int have_vtk;
+    long vtk_every, steps;
+    int rc;                  /* CLI_EXIT_*: why the observer stopped the run */
+} run_output_t;
+
+/* DIR/history.csv, DIR/frequencies.csv and the VTK series; 0, or -1 with the reason on stderr. */
+static int open_output(run_output_t *o, const char *out_dir, const char *vtk_dir, const ae_t *ae)
+{
+    const int have_out = cli_make_dir(out_dir) == 0;
+    o->have_vtk = have_out && vtk_dir != NULL && vtk_series_open(&o->vtk, vtk_dir) == 0;
+    o->history = (have_out && (vtk_dir == NULL || o->have_vtk)) ? cli_create_in(out_dir, "history.csv") : NULL;
+    o->freqs = (o->history != NULL) ? cli_create_in(out_dir, "frequencies.csv") : NULL;
+    if (o->freqs != NULL && sim_record_init(&o->record, o->history, o->freqs, ae) == 0) {
+        return 0;
+    }
+    if (o->freqs != NULL) { /* the files' reasons are on stderr already, but not memory's */
+        fprintf(stderr, "wingsim run: out of memory\n");
+        fclose(o->freqs);
+    }
+    if (o->history != NULL) {
+        fclose(o->history);
+    }
+    if (o->have_vtk) {
+        vtk_series_close(&o->vtk);
+    }
+    return -1;
+}
+
+/* sim's observer: the step recorded, a VTK frame every vtk_every steps, the bar; a stop on an interrupt. */
+static int observe(void *self, long step, const ae_t *ae, double v, double wc)
+{
+    run_output_t *o = self;
+    sim_record_step(&o->record, step, ae, v, wc);
+    if (o->have_vtk && step % o->vtk_every == 0 && vtk_series_write(&o->vtk, ae_uvlm(ae)) != 0) {
+        o->rc = CLI_EXIT_USAGE; /* the disk, not the physics: the message is out, the CSV files are kept */
+        return 1;
+    }
+    cli_progress("run", "steps", step, o->steps);
+    if (cli_interrupted()) {
+        o->rc = CLI_EXIT_INTERRUPTED;
+        return 1;
+    }
+    return 0;
+}
+
+static void close_output(run_output_t *o, const char *vtk_dir, long done, const ae_t *ae)
+{
+    fclose(o->history);
+    fclose(o->freqs);
+    sim_record_free(&o->record);
+    if (!o->have_vtk) {
+        return;
+    }
+    if (done % o->vtk_every != 0 && o->rc != CLI_EXIT_USAGE) {
+        (void)vtk_series_write(&o->vtk, ae_uvlm(ae)); /* the last step, however the run ended */
+    }
+    if (wake_png(vtk_dir, ae_uvlm(ae)) != 0) {
+        fprintf(stderr, "wingsim run: gnuplot failed: no wake.png (the VTK files are written)\n");
+    }
+    fprintf(stderr, "wingsim run: %zu VTK frames in %s (lattice.pvd)\n", o->vtk.frames, vtk_dir);
+    vtk_series_close(&o->vtk);
+}
+
 /* The mode of --controller; -1 for a name it does not know. */
 static int controller_mode(const char *name)
 {
@@ -214,7 +202,7 @@ static int controller_mode(const char *name)
 int cmd_run(int argc, char **argv)
 {
     const char *config = NULL, *out_dir = NULL, *controller = "none";
-    const char *disturb_text[RUN_MAX_DISTURBANCES];
+    const char *disturb_text[SIM_MAX_KICKS];
     size_t n_disturb = 0;
     double speed = -1.0, alpha = 0.0;
     long steps = -1, controller_on = 0;
@@ -263,8 +251,8 @@ int cmd_run(int argc, char **argv)
             }
             hold_at[n_hold++] = at;
         } else if (strcmp(argv[i], "--disturb") == 0 && i + 1 < argc) {
-            if (n_disturb == RUN_MAX_DISTURBANCES) {
-                fprintf(stderr, "wingsim run: at most %d --disturb\n", RUN_MAX_DISTURBANCES);
+            if (n_disturb == SIM_MAX_KICKS) {
+                fprintf(stderr, "wingsim run: at most %d --disturb\n", SIM_MAX_KICKS);
                 return CLI_EXIT_USAGE;
             }
             disturb_text[n_disturb++] = argv[++i];
@@ -317,24 +305,23 @@ int cmd_run(int argc, char **argv)
         fprintf(stderr, "wingsim run: %s\n", err);
         return CLI_EXIT_USAGE;
     }
-    disturbance_t disturb[RUN_MAX_DISTURBANCES];
+    sim_disturbance_t disturbance = {.n = 0};
     for (size_t i = 0; i < n_disturb; i++) {
-        if (parse_disturbance(disturb_text[i], ae->m, &disturb[i]) != 0) {
-            fprintf(stderr, "wingsim run: --disturb '%s': want STEP:MODE:AMP, STEP >= 1, 1 <= MODE <= %zu\n",
-                    disturb_text[i], ae->m);
+        if (sim_disturbance_add(&disturbance, disturb_text[i], ae_modes(ae), err, sizeof err) != 0) {
+            fprintf(stderr, "wingsim run: --disturb %s\n", err);
             ae_destroy(ae);
             return CLI_EXIT_USAGE;
         }
     }
-    refctl_t ctl;
-    refctl_cfg_t ctl_cfg = cli_controller_cfg(&cfg, ae->dt);
-    ctl_cfg.firmware_scheme = strcmp(scheme, "firmware") == 0;
-    if (refctl_init(&ctl, &ctl_cfg, err, sizeof err) != 0) {
+    refctl_t law;
+    refctl_cfg_t law_cfg = cli_controller_cfg(&cfg, ae_dt(ae));
+    law_cfg.firmware_scheme = strcmp(scheme, "firmware") == 0;
+    if (refctl_init(&law, &law_cfg, err, sizeof err) != 0) {
         fprintf(stderr, "wingsim run: %s: [controller] %s\n", config, err);
         ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
-    const double alpha2 = ae->beam->torque_gain[(ae->m > 1) ? 1 : 0];
+    const double alpha2 = ae_beam(ae)->torque_gain[(ae_modes(ae) > 1) ? 1 : 0];
     if (mode != (int)REFCTL_OFF && (cfg.K1 == 0.0 || cfg.K2 == 0.0)) {
         fprintf(stderr, "wingsim run: %s: --controller %s, but [actuator] K1 and K2 give no torque\n", config,
                 controller);
@@ -354,9 +341,9 @@ int cmd_run(int argc, char **argv)
         const can_node_cfg_t node_cfg = {
             .iface = can_iface, .clock = realtime ? CAN_NODE_REALTIME : CAN_NODE_LOCKSTEP,
             .on_miss = (strcmp(on_miss, "zero") == 0) ? CAN_NODE_MISS_ZERO : CAN_NODE_MISS_HOLD,
-            .dt_s = ae->dt, .timeout_ms = (int)cmd_timeout_ms,
+            .dt_s = ae_dt(ae), .timeout_ms = (int)cmd_timeout_ms,
             /* by default half the period for the controller, half for the plant's own step */
-            .deadline_us = have_deadline ? (int)deadline_us : (int)fmax(100.0, 0.5e6 * ae->dt), .steps = steps,
+            .deadline_us = have_deadline ? (int)deadline_us : (int)fmax(100.0, 0.5e6 * ae_dt(ae)), .steps = steps,
             .hold_steps = hold_at, .n_hold = n_hold,
         };
         if (can_node_open(&node, &node_cfg, err, sizeof err) != 0) {
@@ -365,107 +352,54 @@ int cmd_run(int argc, char **argv)
             return CLI_EXIT_USAGE;
         }
     }
-    vtk_series_t vtk = {0};
-    double *crossing_block = calloc(3 * ae->m, sizeof *crossing_block);
-    const int have_out = crossing_block != NULL && cli_make_dir(out_dir) == 0;
-    const int have_vtk = have_out && vtk_dir != NULL && vtk_series_open(&vtk, vtk_dir) == 0;
-    FILE *history = (have_out && (vtk_dir == NULL || have_vtk)) ? cli_create_in(out_dir, "history.csv") : NULL;
-    FILE *freqs = (history != NULL) ? cli_create_in(out_dir, "frequencies.csv") : NULL;
-    if (freqs == NULL) { /* the reason is on stderr already, but for memory */
-        if (crossing_block == NULL) {
-            fprintf(stderr, "wingsim run: out of memory\n");
-        }
-        free(crossing_block);
-        if (history != NULL) {
-            fclose(history);
-        }
-        if (have_vtk) {
-            vtk_series_close(&vtk);
-        }
+    run_output_t output = {.vtk_every = vtk_every, .steps = steps, .rc = CLI_EXIT_OK};
+    if (open_output(&output, out_dir, vtk_dir, ae) != 0) {
         if (can_iface != NULL) {
             can_node_close(&node);
         }
         ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
-    fprintf(freqs, "t_s,mode,frequency_hz\n");
-    crossings_t crossings = {.mean = crossing_block, .prev = crossing_block + ae->m,
-                             .last_t = crossing_block + 2 * ae->m};
+    sim_refctl_t reference = {.law = &law, .mode = (refctl_mode_t)mode, .on = controller_on};
+    const sim_controller_t controller_stage = (can_iface != NULL)          ? sim_controller_can(&node)
+                                              : (mode != (int)REFCTL_OFF) ? sim_controller_refctl(&reference)
+                                                                          : sim_controller_none();
+    sim_t sim;
+    sim_init(&sim, ae, &disturbance, controller_stage);
     cli_catch_interrupts();
-    write_header(history, ae->m);
-    write_row(history, 0, ae, 0.0, 0.0);
-    rc = CLI_EXIT_OK;
     long done = 0;
-    double v = 0.0;
-    for (long k = 1; k <= steps; k++) {
-        if (k == controller_on + 1 && mode != (int)REFCTL_OFF) {
-            refctl_set_mode(&ctl, (refctl_mode_t)mode);
-        }
-        for (size_t i = 0; i < n_disturb; i++) {
-            if (disturb[i].step == k && ae_disturb(ae, disturb[i].mode, disturb[i].amp) != 0) {
-                fprintf(stderr, "wingsim run: step %ld: the disturbance could not be applied\n", k);
-            }
-        }
-        const int st = ae_step(ae, v);
-        if (st != 0) {
-            fprintf(stderr, "wingsim run: step %ld (t = %.4f s): %s\n", k, ae_time(ae),
-                    st == -1 ? "the influence matrix is singular" : "the modal state or the wake is no longer finite");
-            rc = CLI_EXIT_NUMERIC;
-            break;
-        }
-        /* this step's sample to the controller; its V acts over the next step */
-        const double *q = ae_q(ae), *qdot = ae_qdot(ae);
-        const size_t j2 = (ae->m > 1) ? 1 : 0;
-        v = (can_iface != NULL) ? can_node_exchange(&node, k, ae_time(ae), q[j2], qdot[j2])
-                                : refctl_step(&ctl, q[j2], qdot[j2]);
-        write_row(history, k, ae, v, (ctl.mode == REFCTL_OFF) ? 0.0 : ctl.wc);
-        fflush(history);
-        note_crossings(&crossings, freqs, ae);
-        done = k;
-        if (have_vtk && k % vtk_every == 0 && vtk_series_write(&vtk, ae->uvlm) != 0) {
-            rc = CLI_EXIT_USAGE; /* the disk, not the physics: the message is out, the CSV files are kept */
-            break;
-        }
-        cli_progress("run", "steps", k, steps);
-        if (cli_interrupted()) {
-            rc = CLI_EXIT_INTERRUPTED;
-            break;
-        }
+    const sim_status_t st = sim_run(&sim, steps, (sim_observer_t){.self = &output, .step = observe}, &done);
+    rc = output.rc;
+    if (st == SIM_SINGULAR || st == SIM_DIVERGED || st == SIM_BAD_KICK) {
+        fprintf(stderr, "wingsim run: step %ld (t = %.4f s): %s\n", done + 1, ae_time(ae),
+                st == SIM_SINGULAR  ? "the influence matrix is singular"
+                : st == SIM_BAD_KICK ? "the disturbance could not be applied"
+                                     : "the modal state or the wake is no longer finite");
+        rc = CLI_EXIT_NUMERIC;
     }
     cli_progress("run", "steps", steps, steps); /* an interrupted or failed run erases its bar too */
-    fclose(history);
-    fclose(freqs);
-    free(crossing_block);
-    if (have_vtk) {
-        if (done % vtk_every != 0 && rc != CLI_EXIT_USAGE) {
-            (void)vtk_series_write(&vtk, ae->uvlm); /* the last step, however the run ended */
-        }
-        if (vtk_wake_png(vtk_dir, ae->uvlm) != 0) {
-            fprintf(stderr, "wingsim run: gnuplot failed: no wake.png (the VTK files are written)\n");
-        }
-        fprintf(stderr, "wingsim run: %zu VTK frames in %s (lattice.pvd)\n", vtk.frames, vtk_dir);
-        vtk_series_close(&vtk);
-    }
-    fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s/history.csv\n", done, ae->dt, speed,
+    close_output(&output, vtk_dir, done, ae);
+    fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s/history.csv\n", done, ae_dt(ae), speed,
             rc == CLI_EXIT_INTERRUPTED ? " (interrupted)" : "", out_dir);
     if (can_iface != NULL) {
-        report_can(&node, out_dir, (double)done * ae->dt);
+        report_can(&node, out_dir, (double)done * ae_dt(ae));
         can_node_close(&node);
     }
-    if (want_plot && plot(out_dir, ae->m) != 0) {
+    if (want_plot && plot(out_dir, ae_modes(ae)) != 0) {
         fprintf(stderr, "wingsim run: gnuplot failed: no PNGs (the CSV files are written)\n");
     }
+    const ae_stats_t *stats = ae_stats(ae);
     fprintf(stderr,
             "wingsim run: structure %zu sub-steps a step (h w %.3f); load solutions a step: mean %.2f, worst %d, "
             "%lu steps ended unconverged at tol %.1e\n",
-            ae->substeps, ae->hw, ae->stats.steps ? (double)ae->stats.passes / (double)ae->stats.steps : 0.0,
-            ae->stats.worst_passes, ae->stats.unconverged, ae->cfg.coupling_tol);
+            ae_substeps(ae), ae_hw(ae), stats->steps ? (double)stats->passes / (double)stats->steps : 0.0,
+            stats->worst_passes, stats->unconverged, ae_config(ae)->coupling_tol);
     printf("step,t_s");
-    for (size_t j = 0; j < ae->m; j++) {
+    for (size_t j = 0; j < ae_modes(ae); j++) {
         printf(",y%zu", j + 1);
     }
     printf("\n%ld,%.6f", done, ae_time(ae));
-    for (size_t j = 0; j < ae->m; j++) {
+    for (size_t j = 0; j < ae_modes(ae); j++) {
         printf(",%.9e", ae_q(ae)[j]);
     }
     printf("\n");

@@ -20,6 +20,7 @@
 #include "steady.h"
 #include "uvlm.h"
 #include "vtk.h"
+#include "wake_png.h"
 
 typedef struct {
     vtk_series_t series;
@@ -35,7 +36,7 @@ static int write_frames(const uvlm_t *u, void *user)
         if (u->steps % (size_t)out->every != 0 && vtk_series_write(&out->series, u) != 0) {
             return -1;
         }
-        return vtk_wake_png(out->series.dir, u);
+        return wake_png(out->series.dir, u);
     }
     out->last_step = u->steps;
     return (u->steps % (size_t)out->every == 0) ? vtk_series_write(&out->series, u) : 0;

@@ -5,6 +5,33 @@
 #include <stdlib.h>
 #include <string.h>
 
+struct ae_s {
+    wing_config_t cfg;
+    beam_t *beam;
+    uvlm_t *uvlm;
+    hm_t *hm;
+    transfer_t *nodes;        /* surface nodes (geometry) */
+    transfer_t *cps;          /* control points: their velocities enter the no-penetration condition */
+    transfer_t *loads;        /* rings' bound-segment midpoints: where the panel forces act */
+    size_t m;                 /* modes */
+    hm_t *hm_saved;           /* the structure at the step's start, for each pass */
+    size_t substeps;          /* structural steps per aerodynamic step */
+    double hw;                /* their h times the highest kept modal frequency */
+    double *f_node[AE_NODES]; /* modal loads at t_k + dt (the end node, iterated), t_k, t_k - dt, t_k - 2 dt */
+    size_t nodes_known;       /* solved nodes at t_k and before, 1..3 */
+    double t_node;            /* t_k */
+    double *f_solved;         /* scratch: the latest load solution */
+    double *y_iter;           /* the modal state after the previous pass */
+    double *f_block;
+    ae_stats_t stats;
+    double vinf[3], dt;
+    double torque_nm_m;       /* the actuator's torque per unit span during the step */
+    double *x0, *y0, *z0;     /* surface nodes at rest */
+    double *ux, *uy, *uz;     /* scratch: node displacements */
+    double *q_force;          /* scratch: modal aerodynamic forces */
+    double *block;
+};
+
 /* Put the grid where the modal state (q, qdot) says, solve the loads with the wake frozen, and
  * bring them back to modal forces (Eqs. 19, 20). */
 static int solve_loads(ae_t *ae, const double *q, const double *qdot, double *force)
@@ -221,15 +248,10 @@ static int advance_structure(ae_t *ae)
     return 0;
 }
 
-double ae_actuator_torque(const wing_config_t *cfg, double v)
-{
-    return cfg->K1 * tanh(cfg->K2 * v * v);
-}
-
-int ae_step(ae_t *ae, double v)
+int ae_step(ae_t *ae, double torque_nm_m)
 {
     const size_t m = ae->m, n = 2 * m;
-    ae->torque_nm_m = ae_actuator_torque(&ae->cfg, v);
+    ae->torque_nm_m = torque_nm_m;
     extrapolate_end_node(ae);
     if (hm_copy(ae->hm_saved, ae->hm) != HM_OK) {
         return -2;
@@ -358,4 +380,54 @@ int ae_mean_over(const wing_config_t *cfg, double speed, double alpha_deg, long 
     out->tip_deflection_m = sum.tip_deflection_m / n;
     out->tip_twist_rad = sum.tip_twist_rad / n;
     return 0;
+}
+
+size_t ae_modes(const ae_t *ae)
+{
+    return ae->m;
+}
+
+double ae_dt(const ae_t *ae)
+{
+    return ae->dt;
+}
+
+double ae_torque(const ae_t *ae)
+{
+    return ae->torque_nm_m;
+}
+
+double ae_lift_coefficient(const ae_t *ae)
+{
+    return ae->uvlm->cl;
+}
+
+const ae_stats_t *ae_stats(const ae_t *ae)
+{
+    return &ae->stats;
+}
+
+size_t ae_substeps(const ae_t *ae)
+{
+    return ae->substeps;
+}
+
+double ae_hw(const ae_t *ae)
+{
+    return ae->hw;
+}
+
+const wing_config_t *ae_config(const ae_t *ae)
+{
+    return &ae->cfg;
+}
+
+const beam_t *ae_beam(const ae_t *ae)
+{
+    return ae->beam;
+}
+
+const uvlm_t *ae_uvlm(const ae_t *ae)
+{
+    return ae->uvlm;
 }

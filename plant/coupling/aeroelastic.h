@@ -51,32 +51,8 @@ typedef struct {
     unsigned long unconverged;     /* steps that ended on max_passes above tol */
 } ae_stats_t;
 
-typedef struct {
-    wing_config_t cfg;
-    beam_t *beam;
-    uvlm_t *uvlm;
-    hm_t *hm;
-    transfer_t *nodes;        /* surface nodes (geometry) */
-    transfer_t *cps;          /* control points: their velocities enter the no-penetration condition */
-    transfer_t *loads;        /* rings' bound-segment midpoints: where the panel forces act */
-    size_t m;                 /* modes */
-    hm_t *hm_saved;           /* the structure at the step's start, for each pass */
-    size_t substeps;          /* structural steps per aerodynamic step */
-    double hw;                /* their h times the highest kept modal frequency */
-    double *f_node[AE_NODES]; /* modal loads at t_k + dt (the end node, iterated), t_k, t_k - dt, t_k - 2 dt */
-    size_t nodes_known;       /* solved nodes at t_k and before, 1..3 */
-    double t_node;            /* t_k */
-    double *f_solved;         /* scratch: the latest load solution */
-    double *y_iter;           /* the modal state after the previous pass */
-    double *f_block;
-    ae_stats_t stats;
-    double vinf[3], dt;
-    double torque_nm_m;       /* the actuator's torque per unit span during the step */
-    double *x0, *y0, *z0;     /* surface nodes at rest */
-    double *ux, *uy, *uz;     /* scratch: node displacements */
-    double *q_force;          /* scratch: modal aerodynamic forces */
-    double *block;
-} ae_t;
+/* The system; its state is reached through the functions below. */
+typedef struct ae_s ae_t;
 
 /*
  * The system for cfg at the given speed [m/s] and root angle of attack
@@ -85,17 +61,14 @@ typedef struct {
 int ae_create(const wing_config_t *cfg, double speed, double alpha_deg, ae_t **out, char *err, size_t err_size);
 void ae_destroy(ae_t *ae);
 
-/* The actuator, Eq. (10): T = K1 tanh(K2 V^2) [N m/m, nose-up], for cfg's [actuator] K1, K2. */
-double ae_actuator_torque(const wing_config_t *cfg, double v);
-
 /*
- * One step of dt with the actuator's voltage v held over it (the seam to a
- * controller: V in, the modal state out, once a step); its torque, Eq. (10),
- * acts uniformly along the elastic axis (Eq. 14).  0; -1 when the influence
- * matrix is singular; -2 when the state is no longer finite (diverged); the
- * state is then that of the last good step.
+ * One step of dt with the actuator's torque [N m/m, nose-up] held over it
+ * (plant/sim/actuator.h makes it from the controller's voltage, Eq. 10),
+ * acting uniformly along the elastic axis (Eq. 14).  0; -1 when the
+ * influence matrix is singular; -2 when the state is no longer finite
+ * (diverged); the state is then that of the last good step.
  */
-int ae_step(ae_t *ae, double v);
+int ae_step(ae_t *ae, double torque_nm_m);
 
 /*
  * Add dq to modal coordinate `mode` (a kick: metres of tip deflection or
@@ -121,9 +94,20 @@ int ae_mean_over(const wing_config_t *cfg, double speed, double alpha_deg, long 
                  double *q_mean, char *err, size_t err_size);
 
 
-/* Modal coordinates q (m values) and their rates, after the last step. */
+/* Modal coordinates q (ae_modes values) and their rates, after the last step. */
 const double *ae_q(const ae_t *ae);
 const double *ae_qdot(const ae_t *ae);
 double ae_time(const ae_t *ae);
+
+size_t ae_modes(const ae_t *ae);
+double ae_dt(const ae_t *ae);                    /* s: the aerodynamic step */
+double ae_torque(const ae_t *ae);                /* N m/m: the actuator's torque over the last step */
+double ae_lift_coefficient(const ae_t *ae);      /* the wing's CL after the last step */
+const ae_stats_t *ae_stats(const ae_t *ae);
+size_t ae_substeps(const ae_t *ae);              /* structural sub-steps a step */
+double ae_hw(const ae_t *ae);                    /* their h times the highest kept modal frequency */
+const wing_config_t *ae_config(const ae_t *ae);
+const beam_t *ae_beam(const ae_t *ae);           /* the modes: frequencies, torque gains, shapes */
+const uvlm_t *ae_uvlm(const ae_t *ae);           /* the lattice and its wake (drawings, benches) */
 
 #endif

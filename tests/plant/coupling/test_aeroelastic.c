@@ -24,7 +24,7 @@ static void test_impulsive_start_bends_the_wing_up(void **state)
     for (int k = 0; k < 150; k++) {
         assert_int_equal(ae_step(a, 0.0), 0);
         assert_int_equal(ae_step(b, 0.0), 0);
-        for (size_t j = 0; j < a->m; j++) {
+        for (size_t j = 0; j < ae_modes(a); j++) {
             assert_true(isfinite(ae_q(a)[j]) && isfinite(ae_qdot(a)[j]));
             assert_true(ae_q(a)[j] == ae_q(b)[j]);
         }
@@ -37,7 +37,7 @@ static void test_impulsive_start_bends_the_wing_up(void **state)
                   ae_time(a), lo, hi);
     /* lift bends the wing up, by a fraction of the 5 m span */
     assert_true(lo > 0.05 && hi < 0.5);
-    assert_double_near(ae_time(a), 150 * a->dt, 1e-9);
+    assert_double_near(ae_time(a), 150 * ae_dt(a), 1e-9);
     ae_destroy(a);
     ae_destroy(b);
 }
@@ -65,11 +65,11 @@ static void test_the_far_wake_keeps_the_loads(void **state)
     for (int k = 0; k < 70; k++) {
         assert_int_equal(ae_step(far, 0.0), 0);
         assert_int_equal(ae_step(full, 0.0), 0);
-        moved = fmax(moved, fabs(far->uvlm->cl - full->uvlm->cl) / fabs(full->uvlm->cl));
+        moved = fmax(moved, fabs(ae_lift_coefficient(far) - ae_lift_coefficient(full)) / fabs(ae_lift_coefficient(full)));
     }
-    const double work = (double)far->uvlm->seg_evals / (double)full->uvlm->seg_evals;
+    const double work = (double)ae_uvlm(far)->seg_evals / (double)ae_uvlm(full)->seg_evals;
     print_message("far wake: CL moved by %.2e at most, %.0f %% of the direct evaluations\n", moved, 100.0 * work);
-    assert_true(full->uvlm->wake_truncated);
+    assert_true(ae_uvlm(full)->wake_truncated);
     assert_true(moved > 0.0 && moved <= 1e-6);
     assert_true(work < 0.7);
     ae_destroy(far);
@@ -92,8 +92,8 @@ static void test_a_shorter_step_keeps_the_wake_and_the_answer(void **state)
     ae_t *a, *b;
     assert_int_equal(ae_create(&cfg, 55.0, cfg.alpha_deg, &a, err, sizeof err), 0);
     assert_int_equal(ae_create(&fine, 55.0, cfg.alpha_deg, &b, err, sizeof err), 0);
-    assert_double_near(b->dt, 0.5 * a->dt, 1e-15);
-    assert_int_equal(b->uvlm->wake_rows_max, 2 * a->uvlm->wake_rows_max);
+    assert_double_near(ae_dt(b), 0.5 * ae_dt(a), 1e-15);
+    assert_int_equal(ae_uvlm(b)->wake_rows_max, 2 * ae_uvlm(a)->wake_rows_max);
     for (int k = 0; k < 60; k++) {
         assert_int_equal(ae_step(a, 0.0), 0);
         assert_int_equal(ae_step(b, 0.0), 0);
@@ -104,9 +104,9 @@ static void test_a_shorter_step_keeps_the_wake_and_the_answer(void **state)
     ae_tip(a, &wa, &ta);
     ae_tip(b, &wb, &tb);
     print_message("step_fraction 1 / 0.5 after %.3f s: tip %.5f / %.5f m, CL %.5f / %.5f\n", ae_time(a), wa, wb,
-                  a->uvlm->cl, b->uvlm->cl);
+                  ae_lift_coefficient(a), ae_lift_coefficient(b));
     assert_true(fabs(wb - wa) < 0.02 * fabs(wa));
-    assert_true(fabs(b->uvlm->cl - a->uvlm->cl) < 0.02 * fabs(a->uvlm->cl));
+    assert_true(fabs(ae_lift_coefficient(b) - ae_lift_coefficient(a)) < 0.02 * fabs(ae_lift_coefficient(a)));
     ae_destroy(a);
     ae_destroy(b);
 }
@@ -138,29 +138,29 @@ static void test_every_kept_mode_keeps_its_energy(void **state)
                 cfg.wake_chords = 1.0;
                 ae_t *ae;
                 assert_int_equal(ae_create(&cfg, speeds[c][v], 0.0, &ae, err, sizeof err), 0);
-                for (size_t j = 0; j < ae->m; j++) {
+                for (size_t j = 0; j < ae_modes(ae); j++) {
                     assert_int_equal(ae_disturb(ae, j, 1e-3), 0);
                 }
                 double e0[4], e1[4];
-                const double *w2 = ae->beam->omega2;
-                for (size_t j = 0; j < ae->m; j++) {
+                const double *w2 = ae_beam(ae)->omega2;
+                for (size_t j = 0; j < ae_modes(ae); j++) {
                     e0[j] = ae_qdot(ae)[j] * ae_qdot(ae)[j] + w2[j] * ae_q(ae)[j] * ae_q(ae)[j];
                 }
                 /* four cycles of the slowest mode */
-                const long steps = lround(4.0 * 2.0 * M_PI / sqrt(w2[0]) / ae->dt);
+                const long steps = lround(4.0 * 2.0 * M_PI / sqrt(w2[0]) / ae_dt(ae));
                 for (long k = 0; k < steps; k++) {
                     assert_int_equal(ae_step(ae, 0.0), 0);
                 }
                 double worst = 0.0;
-                for (size_t j = 0; j < ae->m; j++) {
+                for (size_t j = 0; j < ae_modes(ae); j++) {
                     e1[j] = ae_qdot(ae)[j] * ae_qdot(ae)[j] + w2[j] * ae_q(ae)[j] * ae_q(ae)[j];
                     const double cycles = ae_time(ae) * sqrt(w2[j]) / (2.0 * M_PI);
                     worst = fmax(worst, fabs(pow(e1[j] / e0[j], 0.5 / cycles) - 1.0));
                 }
                 print_message("aeroelastic: %s, %d modes at %.0f m/s: %zu sub-steps (h w %.3f); worst amplitude "
                               "change per cycle %.1e\n",
-                              configs[c], modes, speeds[c][v], ae->substeps, ae->hw, worst);
-                assert_true(ae->hw <= 0.2);
+                              configs[c], modes, speeds[c][v], ae_substeps(ae), ae_hw(ae), worst);
+                assert_true(ae_hw(ae) <= 0.2);
                 assert_true(worst <= 1e-4);
                 ae_destroy(ae);
             }
@@ -186,29 +186,26 @@ static void test_the_actuator_torque_reaches_the_modes(void **state)
     cfg.wake_chords = 1.0;
     cfg.K1 = 300.0;
     cfg.K2 = 0.5;
-    assert_double_near(ae_actuator_torque(&cfg, 0.0), 0.0, 0.0);
-    assert_double_near(ae_actuator_torque(&cfg, -1.3), ae_actuator_torque(&cfg, 1.3), 0.0);
-    assert_double_near(ae_actuator_torque(&cfg, 1.3), 300.0 * tanh(0.5 * 1.69), 1e-12);
     const double volts[] = {0.0, 1.3, -2.0};
     for (size_t i = 0; i < 3; i++) {
+        const double torque = 300.0 * tanh(0.5 * volts[i] * volts[i]); /* Eq. (10), as plant/sim/actuator.h */
         ae_t *ae;
         assert_int_equal(ae_create(&cfg, 65.0, 0.0, &ae, err, sizeof err), 0);
         double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
-        const long steps = lround(2.0 * 2.0 * M_PI / sqrt(ae->beam->omega2[0]) / ae->dt);
+        const long steps = lround(2.0 * 2.0 * M_PI / sqrt(ae_beam(ae)->omega2[0]) / ae_dt(ae));
         for (long k = 0; k < steps; k++) {
-            assert_int_equal(ae_step(ae, volts[i]), 0);
+            assert_int_equal(ae_step(ae, torque), 0);
             for (size_t j = 0; j < 3; j++) {
                 lo[j] = fmin(lo[j], ae_q(ae)[j]);
                 hi[j] = fmax(hi[j], ae_q(ae)[j]);
             }
         }
-        const double torque = 300.0 * tanh(0.5 * volts[i] * volts[i]);
         for (size_t j = 0; j < 3; j++) {
-            const double expected = ae->beam->torque_gain[j] * torque / ae->beam->omega2[j];
+            const double expected = ae_beam(ae)->torque_gain[j] * torque / ae_beam(ae)->omega2[j];
             print_message("aeroelastic: V %+.1f, T %.1f N m/m: mode %zu swings about %.4e, static answer %.4e\n",
                           volts[i], torque, j + 1, 0.5 * (lo[j] + hi[j]), expected);
-            assert_double_near(0.5 * (lo[j] + hi[j]), expected, 1e-3 * fabs(ae->beam->torque_gain[1] * 300.0 /
-                                                                             ae->beam->omega2[j]) + 1e-12);
+            assert_double_near(0.5 * (lo[j] + hi[j]), expected, 1e-3 * fabs(ae_beam(ae)->torque_gain[1] * 300.0 /
+                                                                             ae_beam(ae)->omega2[j]) + 1e-12);
         }
         ae_destroy(ae);
     }

@@ -1,0 +1,75 @@
+#include "record.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#define RECORD_MEAN_TIME_S 0.2
+
+static void write_row(FILE *f, long step, const ae_t *ae, double v, double wc)
+{
+    double tip_w, tip_alpha;
+    ae_tip(ae, &tip_w, &tip_alpha);
+    fprintf(f, "%ld,%.6f", step, ae_time(ae));
+    for (size_t j = 0; j < ae_modes(ae); j++) {
+        fprintf(f, ",%.9e", ae_q(ae)[j]);
+    }
+    fprintf(f, ",%.6g,%.6g,%.6f,%.6e,%.6e,%.6g\n", v, ae_torque(ae), ae_lift_coefficient(ae), tip_w,
+            tip_alpha * 180.0 / M_PI, wc);
+}
+
+static void note_crossings(sim_record_t *r, const ae_t *ae)
+{
+    const double dt = ae_dt(ae), a = fmin(1.0, dt / RECORD_MEAN_TIME_S), t = ae_time(ae);
+    for (size_t j = 0; j < ae_modes(ae); j++) {
+        const double y = ae_q(ae)[j];
+        if (!r->primed) {
+            r->mean[j] = y;
+            r->prev[j] = 0.0;
+            r->last_t[j] = -1.0;
+            continue;
+        }
+        r->mean[j] += a * (y - r->mean[j]);
+        const double x = y - r->mean[j];
+        if (r->prev[j] < 0.0 && x >= 0.0) {
+            const double tc = t - dt * x / (x - r->prev[j]);
+            if (r->last_t[j] >= 0.0) {
+                fprintf(r->freqs, "%.6f,%zu,%.5f\n", tc, j + 1, 1.0 / (tc - r->last_t[j]));
+            }
+            r->last_t[j] = tc;
+        }
+        r->prev[j] = x;
+    }
+    r->primed = 1;
+}
+
+int sim_record_init(sim_record_t *r, FILE *history, FILE *freqs, const ae_t *ae)
+{
+    const size_t m = ae_modes(ae);
+    double *block = calloc(3 * m, sizeof *block);
+    if (block == NULL) {
+        return -1;
+    }
+    *r = (sim_record_t){.history = history, .freqs = freqs, .mean = block, .prev = block + m,
+                        .last_t = block + 2 * m, .primed = 0};
+    fprintf(freqs, "t_s,mode,frequency_hz\n");
+    fprintf(history, "step,t_s");
+    for (size_t j = 0; j < m; j++) {
+        fprintf(history, ",y%zu", j + 1);
+    }
+    fprintf(history, ",V,torque,CL,tip_deflection_m,tip_twist_deg,wc_rad_s\n");
+    write_row(history, 0, ae, 0.0, 0.0);
+    return 0;
+}
+
+void sim_record_step(sim_record_t *r, long step, const ae_t *ae, double v, double wc)
+{
+    write_row(r->history, step, ae, v, wc);
+    fflush(r->history);
+    note_crossings(r, ae);
+}
+
+void sim_record_free(sim_record_t *r)
+{
+    free(r->mean);
+    r->mean = r->prev = r->last_t = NULL;
+}
