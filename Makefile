@@ -126,7 +126,7 @@ help:
 	@echo "make run        closed-loop flutter-suppression demo on vcan, with plots (FW=elf: the STM32F405 ELF on QEMU)"
 	@echo "make deps       install missing Debian packages"
 	@echo "make dbc        regenerate common/satflutter.dbc from the message table"
-	@echo "make check      cppcheck, MISRA (firmware), clang-tidy and the fuzzers (decoder, firmware frames, scenario reader)"
+	@echo "make check      cppcheck, MISRA (firmware), clang-tidy and the fuzzers (decoder, firmware frames, scenario and config readers)"
 	@echo "make firmware   build/arm/satctl.elf (STM32F405) with flash/RAM/stack budgets"
 	@echo "make pil        the firmware core on a Cortex-M4 under QEMU, against the host"
 	@echo "make bench      plant step speed, firmware instructions per step"
@@ -170,17 +170,26 @@ $(BUILD)/fuzz/fuzz_app: tests/fuzz/fuzz_app.c $(COMMON_CORE_SRC) $(FW_CORE_SRC) 
 	clang -std=c11 -g -O1 -Icommon -Ifirmware/core -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
 	    -o $@ $^
 
-$(BUILD)/fuzz/fuzz_scenario: tests/fuzz/fuzz_scenario.c hil/scenario.c $(COMMON_CORE_SRC) | $(DEPS_STAMP)
+$(BUILD)/fuzz/fuzz_scenario: tests/fuzz/fuzz_scenario.c hil/scenario.c common/sf_lines.c $(COMMON_CORE_SRC) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -Icommon -Ihil -fsanitize=fuzzer,address,undefined \
 	    -fno-sanitize-recover=all -o $@ $^ -lm
 
-check-fuzz: $(BUILD)/fuzz/fuzz_unpack $(BUILD)/fuzz/fuzz_app $(BUILD)/fuzz/fuzz_scenario
-	@mkdir -p $(BUILD)/fuzz/corpus $(BUILD)/fuzz/corpus-app $(BUILD)/fuzz/corpus-scenario
+$(BUILD)/fuzz/fuzz_ini: tests/fuzz/fuzz_ini.c plant/wing/wing_config.c plant/wing/airfoil.c common/sf_lines.c \
+                        | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	clang -std=c11 -D_GNU_SOURCE -g -O1 -Icommon -Iplant/wing -fsanitize=fuzzer,address,undefined \
+	    -fno-sanitize-recover=all -o $@ $^ -linih -lm
+
+check-fuzz: $(BUILD)/fuzz/fuzz_unpack $(BUILD)/fuzz/fuzz_app $(BUILD)/fuzz/fuzz_scenario $(BUILD)/fuzz/fuzz_ini
+	@mkdir -p $(BUILD)/fuzz/corpus $(BUILD)/fuzz/corpus-app $(BUILD)/fuzz/corpus-scenario $(BUILD)/fuzz/corpus-ini
 	@cp -n hil/scenarios/* tests/hil/scenarios/* $(BUILD)/fuzz/corpus-scenario/
+	@for f in plant/configs/*.ini; do sed 's|file:../data/|file:$(CURDIR)/plant/data/|' $$f > $(BUILD)/fuzz/corpus-ini/$$(basename $$f); done
+	@cp tests/fuzz/seeds/*.ini $(BUILD)/fuzz/corpus-ini/
 	$(BUILD)/fuzz/fuzz_unpack -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 $(BUILD)/fuzz/corpus
 	$(BUILD)/fuzz/fuzz_app -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 $(BUILD)/fuzz/corpus-app
 	$(BUILD)/fuzz/fuzz_scenario -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 $(BUILD)/fuzz/corpus-scenario
+	$(BUILD)/fuzz/fuzz_ini -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 $(BUILD)/fuzz/corpus-ini
 
 # ---- generic rules ------------------------------------------------------------
 $(BUILD)/%.o: %.c $(BUILD_FRAGMENTS) | $(DEPS_STAMP)

@@ -3,7 +3,7 @@
 # Portable part (the firmware links it too): integer only, no OS.
 COMMON_CORE_SRC := common/sf_crc8.c common/sf_proto.c common/sf_secoc.c
 # Host-only part: SocketCAN, candump logs, DBC writer.
-COMMON_HOST_SRC := common/sf_socketcan.c common/sf_canlog.c common/sf_dbc.c common/sf_keystore.c
+COMMON_HOST_SRC := common/sf_socketcan.c common/sf_canlog.c common/sf_dbc.c common/sf_keystore.c common/sf_lines.c
 COMMON_SRC      := $(COMMON_CORE_SRC) $(COMMON_HOST_SRC)
 
 COMMON_OBJ       := $(COMMON_SRC:%.c=$(BUILD)/%.o)

@@ -174,12 +174,19 @@
     S(T, stale, stale, 50, 7, 0, 1, 0, "", 0, 127, "CTRL_AUTH rejected for an old or out-of-window freshness") \
     S(T, limited, limited, 57, 7, 0, 1, 0, "", 0, 127, "CTRL_AUTH dropped unverified by the rate limit")
 
+/*
+ * The heartbeats carry each node's period, so that each side can check the
+ * other's: a firmware started at another sample period than the plant's
+ * step tracks the wrong frequency and ages its input on the wrong clock.
+ */
 #define SF_SIGNALS_PLANT_HB(S, T)                                                                  \
     S(T, state, state, 12, 4, 0, 1, 0, "", 0, 3, "0 INIT, 1 RUNNING, 2 STOPPING, 3 FAULT")                \
-    S(T, uptime_ms, uptime, 16, 32, 0, 1, -3, "s", 0, 2147483647, "Simulated time")
+    S(T, uptime_ms, uptime, 16, 32, 0, 1, -3, "s", 0, 2147483647, "Simulated time")                     \
+    S(T, step_us, step, 48, 16, 0, 1, -6, "s", 0, 65535, "The plant's time step")
 
 #define SF_SIGNALS_FW_HB(S, T)                                                                     \
     S(T, state, state, 12, 4, 0, 1, 0, "", 0, 3, "0 INIT, 1 RUNNING, 2 STOPPING, 3 FAULT")                \
-    S(T, uptime_ms, uptime, 16, 32, 0, 1, -3, "s", 0, 2147483647, "Time since firmware start")
+    S(T, uptime_ms, uptime, 16, 32, 0, 1, -3, "s", 0, 2147483647, "Time since firmware start")         \
+    S(T, period_us, period, 48, 16, 0, 1, -6, "s", 0, 65535, "The firmware's sample period")
 
 #endif

@@ -29,7 +29,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plant", "tools"))
-from evaluate import load_scenario, read_history  # noqa: E402
+from evaluate import load_scenario, read_history, run_status  # noqa: E402
 from windows import ac_rms, first_below, window_rms  # noqa: E402
 
 WINDOW = 500
@@ -132,7 +132,8 @@ def main():
                              "history.csv")
             if not os.path.exists(p):
                 p = os.path.join(out, "plant", f"{law}-{v}", "history.csv")
-            f = figures(read_history(p), on, kicks, steps) if os.path.exists(p) else None
+            complete = os.path.exists(p) and run_status(os.path.dirname(p)) == "complete"
+            f = figures(read_history(p), on, kicks, steps) if complete else None
             by_speed[(law, v)] = f
             label = law.upper() + f" (plant, {v / uf:.2f} U_F)"
             table.append(row(label, f"{v:g}", f))
@@ -142,7 +143,8 @@ def main():
     for tag, label in [(f"can-{law}-loss", f"{law.upper()} (firmware over CAN, {loss} loss)") for law in laws] + \
                       [("can-adaptive", "ADAPTIVE (firmware over CAN)")]:
         p = os.path.join(out, tag, "history.csv")
-        f = figures(read_history(p), on, kicks, steps) if os.path.exists(p) else None
+        complete = os.path.exists(p) and run_status(os.path.dirname(p)) == "complete"
+        f = figures(read_history(p), on, kicks, steps) if complete else None
         can[tag] = f
         table.append(row(label, f"{base:g}", f))
         if tag == "can-adaptive" and f is not None:

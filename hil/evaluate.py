@@ -65,6 +65,12 @@ def load_scenario(path):
     return json.loads(p.stdout)
 
 
+def run_status(out):
+    """How the plant's run in OUT ended: run.txt's status (complete, interrupted, ...), or "missing" when the
+    run was killed or never started (wingsim run writes run.txt last)."""
+    return key_values(os.path.join(out, "run.txt")).get("status", "missing")
+
+
 def events(sc):
     """The scenario's "at STEP ACTION..." lines as (step, [words])."""
     return [(a["step"], a["words"]) for a in sc["at"]]
@@ -410,6 +416,8 @@ def main():
     fields = [("scenario", name), ("steps", len(h["y2"]) - 1)]
     bars = []
     notes = []
+    status = run_status(out)
+    bars.append((f"the plant's run completed (run.txt: status={status})", status == "complete"))
 
     n_dec, y_err, telemetry, timeline = read_log(os.path.join(root, "common", "satflutter.dbc"), os.path.join(out, "can.log"), h)
     fields.append(("log_frames_checked", n_dec))

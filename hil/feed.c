@@ -24,6 +24,7 @@
 #include <string.h>
 
 #include "sf_canlog.h"
+#include "sf_lines.h"
 #include "sf_proto.h"
 #include "sf_socketcan.h"
 
@@ -135,8 +136,11 @@ int main(int argc, char **argv)
     frames_t recorded = {0}, answers = {0};
     long senses = 0;
     int rc = 0;
-    char line[FEED_LINE_MAX];
-    while (rc == 0 && fgets(line, sizeof line, log) != NULL) {
+    char line[FEED_LINE_MAX], why[512];
+    sf_lines_t lines;
+    sf_lines_init(&lines, log, log_path, 0);
+    int got = 1;
+    while (rc == 0 && (got = sf_lines_next(&lines, line, sizeof line, why, sizeof why)) == 1) {
         int64_t sec;
         int32_t usec;
         char name[SF_CANLOG_IFNAME_MAX];
@@ -157,8 +161,12 @@ int main(int argc, char **argv)
     }
     fclose(log);
     sf_sock_close(&sock);
-    if (rc != 0) {
-        fprintf(stderr, "hil-feed: the bus failed after %ld sensor frames\n", senses);
+    if (got < 0 || rc != 0) {
+        if (got < 0) {
+            fprintf(stderr, "hil-feed: %s\n", why);
+        } else {
+            fprintf(stderr, "hil-feed: the bus failed after %ld sensor frames\n", senses);
+        }
         free(recorded.frame);
         free(answers.frame);
         return 1;

@@ -32,6 +32,7 @@
 #include <time.h>
 
 #include "sf_canlog.h"
+#include "sf_lines.h"
 #include "sf_proto.h"
 #include "sf_socketcan.h"
 
@@ -147,8 +148,11 @@ static int replay(pacer_t *p, const char *path, rogue_counts_t *c)
         perror(path);
         return 1;
     }
-    char line[ROGUE_LINE_MAX];
-    for (long lines = 0; lines < 100000000L && fgets(line, sizeof line, log) != NULL; lines++) {
+    char line[ROGUE_LINE_MAX], why[512];
+    sf_lines_t lines;
+    sf_lines_init(&lines, log, path, 0);
+    int got;
+    while ((got = sf_lines_next(&lines, line, sizeof line, why, sizeof why)) == 1) {
         int64_t sec;
         int32_t usec;
         char name[SF_CANLOG_IFNAME_MAX];
@@ -162,6 +166,10 @@ static int replay(pacer_t *p, const char *path, rogue_counts_t *c)
         }
     }
     fclose(log);
+    if (got < 0) {
+        fprintf(stderr, "hil-rogue: %s\n", why);
+        return 1;
+    }
     return 0;
 }
 

@@ -13,6 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sf_lines.h"
+
 #define WORDS_MAX 16
 
 typedef struct {
@@ -420,15 +422,9 @@ static int directive(const reader_t *r, char **w, int n, int *first_line, scenar
     return 0;
 }
 
-/* One line (len bytes, no newline) split into blank-separated words, the comment dropped. */
+/* One line (len characters) split into blank-separated words, the comment dropped. */
 static int line(reader_t *r, char *text, size_t len, int *first_line, scenario_t *s)
 {
-    if (len > 0 && text[len - 1] == '\r') {
-        text[--len] = '\0';
-    }
-    if (len > SCENARIO_LINE_MAX) {
-        return fail(r, "longer than %d characters", SCENARIO_LINE_MAX);
-    }
     for (size_t i = 0; i < len; i++) {
         const unsigned char c = (unsigned char)text[i];
         if ((c < 0x20 && c != '\t') || c == 0x7F) {
@@ -451,33 +447,25 @@ static int line(reader_t *r, char *text, size_t len, int *first_line, scenario_t
     return (n == 0) ? 0 : directive(r, words, n, first_line, s);
 }
 
-int scenario_parse(const char *name, const char *text, size_t len, scenario_t *s, char *err, size_t err_size)
+/* The whole of f (named `name` in messages), then the checks that need every line. */
+static int parse_stream(const char *name, FILE *f, scenario_t *s, char *err, size_t err_size)
 {
     reader_t r = {.name = name, .line = 0, .err = err, .err_size = err_size};
     memset(s, 0, sizeof *s);
     s->loss_pct = -1.0;
-    if (len > SCENARIO_FILE_MAX) {
-        return fail(&r, "larger than %d bytes: not a scenario", SCENARIO_FILE_MAX);
-    }
+    sf_lines_t lines;
+    sf_lines_init(&lines, f, name, SCENARIO_FILE_MAX);
     int first_line[ONCE_COUNT] = {0};
-    char buf[SCENARIO_LINE_MAX + 2]; /* a line, its CR and the NUL: one longer is reported, not split */
-    size_t at = 0;
-    while (at < len) {
-        r.line++;
-        const char *nl = memchr(text + at, '\n', len - at);
-        const size_t n = (nl != NULL) ? (size_t)(nl - (text + at)) : len - at;
-        if (n >= sizeof buf) {
-            return fail(&r, "longer than %d characters", SCENARIO_LINE_MAX);
-        }
-        if (memchr(text + at, '\0', n) != NULL) {
-            return fail(&r, "a NUL byte: a scenario is text");
-        }
-        memcpy(buf, text + at, n);
-        buf[n] = '\0';
-        if (line(&r, buf, n, first_line, s) != 0) {
+    char buf[SCENARIO_LINE_MAX + 1];
+    int got;
+    while ((got = sf_lines_next(&lines, buf, sizeof buf, err, err_size)) == 1) {
+        r.line = (int)lines.line;
+        if (line(&r, buf, strlen(buf), first_line, s) != 0) {
             return -1;
         }
-        at += n + 1;
+    }
+    if (got < 0) {
+        return -1; /* err says where and why */
     }
     r.line = 0;
     for (size_t i = 0; s->steps > 0 && i < s->n_actions; i++) {
@@ -494,21 +482,30 @@ int scenario_parse(const char *name, const char *text, size_t len, scenario_t *s
     return 0;
 }
 
+int scenario_parse(const char *name, const char *text, size_t len, scenario_t *s, char *err, size_t err_size)
+{
+    /* fmemopen takes one byte at least: an empty text reads as one empty line */
+    static const char empty_line[] = "\n";
+    FILE *f = fmemopen((void *)(len > 0 ? text : empty_line), (len > 0) ? len : 1, "r");
+    if (f == NULL) {
+        snprintf(err, err_size, "%s: %s", name, strerror(errno));
+        return -1;
+    }
+    const int rc = parse_stream(name, f, s, err, err_size);
+    (void)fclose(f);
+    return rc;
+}
+
 int scenario_load(const char *path, scenario_t *s, char *err, size_t err_size)
 {
-    reader_t r = {.name = path, .line = 0, .err = err, .err_size = err_size};
     FILE *f = fopen(path, "rb");
     if (f == NULL) {
-        return fail(&r, "%s", strerror(errno));
+        snprintf(err, err_size, "%s: %s", path, strerror(errno));
+        return -1;
     }
-    static char text[SCENARIO_FILE_MAX + 1]; /* one byte past the bound says the file is larger */
-    const size_t len = fread(text, 1, sizeof text, f);
-    const int read_error = ferror(f);
+    const int rc = parse_stream(path, f, s, err, err_size);
     (void)fclose(f);
-    if (read_error) {
-        return fail(&r, "cannot be read (a directory?)");
-    }
-    return scenario_parse(path, text, len, s, err, err_size);
+    return rc;
 }
 
 const scenario_action_t *scenario_activation(const scenario_t *s)

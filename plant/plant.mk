@@ -24,7 +24,7 @@ PLANT_CLI_SRC := $(addprefix plant/commands/,cmd_modes.c cmd_steady.c cmd_run.c 
 # The protocol, the SocketCAN socket and the candump log: the plant's CAN node (can_node.c) and replay;
 # and the firmware's command receiver, through which replay takes the commands the firmware took.
 PLANT_COMMON_SRC  := common/sf_crc8.c common/sf_proto.c common/sf_socketcan.c common/sf_canlog.c \
-                     common/sf_secoc.c common/sf_keystore.c \
+                     common/sf_secoc.c common/sf_keystore.c common/sf_lines.c \
                      firmware/core/fw_aes.c firmware/core/fw_cmac.c firmware/core/fw_auth.c
 PLANT_LIB_OBJ     := $(PLANT_LIB_SRC:%.c=$(BUILD)/%.o) $(PLANT_COMMON_SRC:%.c=$(BUILD)/%.o)
 PLANT_LIB_SAN_OBJ := $(PLANT_LIB_SRC:%.c=$(BUILD)/san/%.o) $(PLANT_COMMON_SRC:%.c=$(BUILD)/san/%.o)

@@ -9,7 +9,7 @@ TEST_LIBS := -lcmocka -lm
 TEST_CPPFLAGS := -Itests -DSF_SOURCE_DIR=\"$(CURDIR)\" -DSF_BUILD_DIR=\"$(CURDIR)/$(BUILD)\"
 
 TEST_COMMON := tests/common/test_crc8 tests/common/test_proto tests/common/test_canlog tests/common/test_keystore \
-               tests/common/test_dbc
+               tests/common/test_dbc tests/common/test_lines
 # The harness's own C that runs on the host beside the bus (the scenario reader), linked as the common suites are.
 TEST_HARNESS := tests/hil/test_scenario
 TEST_PLANT  := tests/plant/wing/test_wing_config tests/plant/wing/test_airfoil tests/plant/structure/test_beam \

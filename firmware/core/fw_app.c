@@ -341,6 +341,7 @@ FW_NOINLINE static void send_telemetry(fw_app_t *self, fw_app_tx_t *tx)
     const sf_fw_hb_t heartbeat = {
         .state = SF_NODE_RUNNING,
         .uptime_ms = at_most(self->uptime_ms, (uint32_t)INT32_MAX),
+        .period_us = (int32_t)self->dt_us, /* the tracker's dt_us, a uint16_t */
     };
     send(self, SF_MSG_CTRL_STATUS, &status, tx);
     send(self, SF_MSG_CTRL_FAULTS, &faults, tx);

@@ -83,6 +83,59 @@ int cli_parse_exit(int parsed)
     return (parsed == CLI_ANSWERED) ? CLI_EXIT_OK : CLI_EXIT_USAGE;
 }
 
+/* The options that set a config key take that key's bounds (wing_config.c's table), whatever the command. */
+static const struct {
+    const char *option, *section, *key;
+} config_options[] = {
+    {"--speed", "flight", "speed"},      {"--alpha", "flight", "alpha_deg"}, {"--mu-c", "controller", "mu_c"},
+    {"--k3", "controller", "K3"},        {"--k3-max", "controller", "K3_max"},
+    {"--wc-fixed", "controller", "wc_fixed"},
+};
+
+/* An option's value, whole: a number with no trailing byte, in range and (for a config key's) inside its bounds. */
+static int set_value(const char *command, const cli_opt_t *opt, const char *text)
+{
+    if (text[0] == '\0') {
+        fprintf(stderr, "wingsim %s: %s '': an empty value\n", command, opt->name);
+        return -1;
+    }
+    char *end = NULL;
+    errno = 0;
+    if (opt->kind == CLI_STRING) {
+        *(const char **)opt->value = text;
+        return 0;
+    }
+    if (opt->kind == CLI_LONG) {
+        const long v = strtol(text, &end, 10);
+        if (end == text || *end != '\0' || errno == ERANGE) {
+            fprintf(stderr, "wingsim %s: %s '%s': want a whole number%s\n", command, opt->name, text,
+                    errno == ERANGE ? " that fits a long" : "");
+            return -1;
+        }
+        *(long *)opt->value = v;
+        return 0;
+    }
+    const double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+        fprintf(stderr, "wingsim %s: %s '%s' is not a finite number\n", command, opt->name, text);
+        return -1;
+    }
+    for (size_t k = 0; k < sizeof config_options / sizeof config_options[0]; k++) {
+        double lo, hi;
+        bool lo_open;
+        const char *unit;
+        if (strcmp(opt->name, config_options[k].option) == 0 &&
+            wing_config_key_range(config_options[k].section, config_options[k].key, &lo, &hi, &lo_open, &unit) == 0 &&
+            !((lo_open ? v > lo : v >= lo) && v <= hi)) {
+            fprintf(stderr, "wingsim %s: %s %s: outside %s%g, %g] %s ([%s] %s's range)\n", command, opt->name, text,
+                    lo_open ? "(" : "[", lo, hi, unit, config_options[k].section, config_options[k].key);
+            return -1;
+        }
+    }
+    *(double *)opt->value = v;
+    return 0;
+}
+
 int cli_parse(const char *command, const char *usage, int argc, char **argv, const cli_opt_t *opts, size_t n_opts,
               const char **config)
 {
@@ -105,16 +158,11 @@ int cli_parse(const char *command, const char *usage, int argc, char **argv, con
             fprintf(stderr, "wingsim %s: unexpected argument '%s'\n%s", command, argv[i], usage);
             return CLI_EXIT_USAGE;
         }
-        char *end = NULL;
-        switch (opt->kind) {
-        case CLI_FLAG: *(int *)opt->value = 1; break;
-        case CLI_DOUBLE: *(double *)opt->value = strtod(argv[++i], &end); break;
-        case CLI_LONG: *(long *)opt->value = strtol(argv[++i], &end, 10); break;
-        case CLI_STRING: *(const char **)opt->value = argv[++i]; break;
-        }
-        if (end != NULL && *end != '\0') {
-            fprintf(stderr, "wingsim %s: '%s' is not a number\n", command, argv[i]);
+        if (opt->kind != CLI_FLAG && set_value(command, opt, argv[++i]) != 0) {
             return CLI_EXIT_USAGE;
+        }
+        if (opt->kind == CLI_FLAG) {
+            *(int *)opt->value = 1;
         }
         if (opt->given != NULL) {
             *opt->given = 1;

@@ -15,6 +15,7 @@ enum {
     CLI_EXIT_OK = 0,
     CLI_EXIT_USAGE = 2,      /* bad usage or configuration */
     CLI_EXIT_NUMERIC = 3,    /* numerical failure */
+    CLI_EXIT_UNANSWERED = 4, /* a closed loop over CAN not closed as asked: no step answered, or another period */
     CLI_EXIT_INTERRUPTED = 130, /* SIGINT or SIGTERM: the step finished, what was computed written */
 };
 

@@ -46,6 +46,7 @@
 #include "fw_auth.h"
 #include "refctl.h"
 #include "sf_canlog.h"
+#include "sf_lines.h"
 #include "sf_keystore.h"
 #include "sf_proto.h"
 
@@ -259,11 +260,14 @@ int cmd_replay(int argc, char **argv)
         fw_auth_reserve_written(&r.auth, FW_AUTH_RESERVE);
         memset(key, 0, sizeof key);
     }
-    char line[256];
+    char line[256], why[512];
     long lineno = 0, unreadable = 0;
     sf_seq_t sense_seq = sf_seq_any(); /* a repeated sensor frame is dropped, as the firmware drops it */
-    while (fgets(line, sizeof line, log) != NULL) {
-        lineno++;
+    sf_lines_t lines;
+    sf_lines_init(&lines, log, log_path, 0);
+    int got;
+    while ((got = sf_lines_next(&lines, line, sizeof line, why, sizeof why)) == 1) {
+        lineno = lines.line;
         int64_t sec;
         int32_t usec;
         char iface[SF_CANLOG_IFNAME_MAX];
@@ -293,6 +297,10 @@ int cmd_replay(int argc, char **argv)
     fclose(log);
     if (out != NULL) {
         fclose(out);
+    }
+    if (got < 0) {
+        fprintf(stderr, "wingsim replay: %s\n", why); /* a candump log is text, a line of a frame */
+        return CLI_EXIT_USAGE;
     }
     if (r.compared == 0) {
         fprintf(stderr, "wingsim replay: %s: no CTRL_CMD answers a WING_SENSE (%ld lines, %ld unreadable)\n",

@@ -20,7 +20,10 @@
  * diverges or is interrupted keeps everything it computed, and
  * DIR/frequencies.csv (t_s,mode,frequency_hz): each mode's frequency from
  * the time between its successive upward crossings of its moving mean, as
- * the paper measures it (Fig. 5b).
+ * the paper measures it (Fig. 5b), flushed with each crossing.  DIR/run.txt
+ * comes last (status=complete|interrupted|diverged|unanswered|failed,
+ * steps=DONE, of=ASKED, exit=STATUS) and is removed when a run starts: a
+ * directory without it holds a run that was killed or is still going.
  *
  * --can IFACE puts the controller on the bus instead (can_node.h): each
  * step's sample goes out as WING_SENSE and the V of CTRL_CMD comes back,
@@ -35,8 +38,12 @@
  * a ParaView series (vtk.h: DIR/lattice.pvd, rewritten after each frame),
  * the last step's too, and DIR/wake.png.  Exit 0; 2 bad
  * usage or configuration; 3 when the state stops being finite (the step and
- * the quantity named); 130 on SIGINT or SIGTERM (the step finishes first).
+ * the quantity named); 4 when --can's controller answered no step (the run
+ * flew open loop: its history is kept, but it is not the closed loop that
+ * was asked for) or its heartbeat names another sample period than the
+ * plant's step; 130 on SIGINT or SIGTERM (the step finishes first).
  */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -95,11 +102,13 @@ static void report_can(const can_node_t *node, const char *dir, double simulated
     snprintf(text, sizeof text,
              "clock=%s\nsensed=%lu\nanswered=%lu\nmissing=%lu\nlate=%lu\nduplicates=%lu\nbad=%lu\n"
              "saturated=%lu\nfailsafe_steps=%lu\nsend_errors=%lu\ndeadline_misses=%lu\noverruns=%lu\nmax_late_us=%.0f\nwall_s=%.3f\n"
-             "realtime_factor=%.3f\nrtt_median_us=%.0f\nrtt_p99_us=%.0f\nrtt_max_us=%.0f\nheld=%lu\nhold_timeouts=%lu\n",
+             "realtime_factor=%.3f\nrtt_median_us=%.0f\nrtt_p99_us=%.0f\nrtt_max_us=%.0f\nheld=%lu\nhold_timeouts=%lu\n"
+             "fw_period_us=%ld\nperiod_mismatches=%lu\n",
              node->cfg.clock == CAN_NODE_REALTIME ? "realtime" : "lockstep", s->sensed, s->answered, s->missing,
              s->late, s->duplicates, s->bad, s->saturated, s->failsafe, s->send_errors, s->deadline_misses, s->overruns,
              1e6 * s->max_late_s, s->wall_s,
-             factor, rtt_median, rtt_p99, can_node_rtt_percentile(node, 100.0), s->held, s->hold_timeouts);
+             factor, rtt_median, rtt_p99, can_node_rtt_percentile(node, 100.0), s->held, s->hold_timeouts,
+             s->fw_period_us, s->period_mismatches);
     FILE *f = cli_create_in(dir, "plant_can.txt");
     if (f != NULL) {
         fputs(text, f);
@@ -131,10 +140,39 @@ typedef struct {
     int rc;                  /* CLI_EXIT_*: why the observer stopped the run */
 } run_output_t;
 
+/* DIR/run.txt, the run's last word: gone while a run writes DIR, so a killed run leaves none. */
+static int remove_marker(const char *out_dir)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/run.txt", out_dir);
+    if (remove(path) != 0 && errno != ENOENT) {
+        perror(path);
+        return -1;
+    }
+    return 0;
+}
+
+/* DIR/run.txt, written after everything else: how the run ended (status=complete|interrupted|...), its steps. */
+static void write_marker(const char *out_dir, int rc, long done, long steps)
+{
+    const char *status = (rc == CLI_EXIT_OK && done == steps) ? "complete"
+                         : (rc == CLI_EXIT_INTERRUPTED)         ? "interrupted"
+                         : (rc == CLI_EXIT_NUMERIC)             ? "diverged"
+                         : (rc == CLI_EXIT_UNANSWERED)          ? "unanswered"
+                                                                : "failed";
+    FILE *f = cli_create_in(out_dir, "run.txt");
+    if (f != NULL) {
+        fprintf(f, "status=%s\nsteps=%ld\nof=%ld\nexit=%d\n", status, done, steps, rc);
+        if (fclose(f) != 0) {
+            perror("run.txt");
+        }
+    }
+}
+
 /* DIR/history.csv, DIR/frequencies.csv and the VTK series; 0, or -1 with the reason on stderr. */
 static int open_output(run_output_t *o, const char *out_dir, const char *vtk_dir, const ae_t *ae)
 {
-    const int have_out = cli_make_dir(out_dir) == 0;
+    const int have_out = cli_make_dir(out_dir) == 0 && remove_marker(out_dir) == 0;
     o->have_vtk = have_out && vtk_dir != NULL && vtk_series_open(&o->vtk, vtk_dir) == 0;
     o->history = (have_out && (vtk_dir == NULL || o->have_vtk)) ? cli_create_in(out_dir, "history.csv") : NULL;
     o->freqs = (o->history != NULL) ? cli_create_in(out_dir, "frequencies.csv") : NULL;
@@ -383,8 +421,21 @@ int cmd_run(int argc, char **argv)
             rc == CLI_EXIT_INTERRUPTED ? " (interrupted)" : "", out_dir);
     if (can_iface != NULL) {
         report_can(&node, out_dir, (double)done * ae_dt(ae));
+        if (done > 0 && node.stats.answered == 0 && rc == CLI_EXIT_OK) {
+            fprintf(stderr, "wingsim run: no controller on %s answered any of the %ld steps: the loop was never "
+                            "closed (is the firmware node running, on this interface, at this step?)\n",
+                    can_iface, done);
+            rc = CLI_EXIT_UNANSWERED;
+        }
+        if (node.stats.period_mismatches > 0 && rc == CLI_EXIT_OK) {
+            fprintf(stderr, "wingsim run: the firmware on %s samples every %ld us, the plant steps %.0f us: start it "
+                            "with --dt-us %.0f (wingsim step gives it)\n",
+                    can_iface, node.stats.fw_period_us, ae_dt(ae) * 1e6, ae_dt(ae) * 1e6);
+            rc = CLI_EXIT_UNANSWERED;
+        }
         can_node_close(&node);
     }
+    write_marker(out_dir, rc, done, steps);
     if (want_plot && plot(out_dir, ae_modes(ae)) != 0) {
         fprintf(stderr, "wingsim run: gnuplot failed: no PNGs (the CSV files are written)\n");
     }

@@ -68,9 +68,10 @@ int can_node_open(can_node_t *node, const can_node_cfg_t *cfg, char *err, size_t
         return -1;
     }
     node->is_open = true;
-    const uint32_t ids[] = {SF_ID_CTRL_CMD, SF_ID_CTRL_MODE, SF_ID_CTRL_AUTH};
+    node->stats.fw_period_us = -1;
+    const uint32_t ids[] = {SF_ID_CTRL_CMD, SF_ID_CTRL_MODE, SF_ID_CTRL_AUTH, SF_ID_FW_HB};
     /* every advance of the firmware's counter is taken (a restarted firmware starts anywhere); a repeat is a duplicate */
-    if (sf_sock_set_filter(&node->sock, ids, 3) != SF_SOCK_OK || sf_seq_init(&node->cmd_seq, 15u) != SF_OK) {
+    if (sf_sock_set_filter(&node->sock, ids, 4) != SF_SOCK_OK || sf_seq_init(&node->cmd_seq, 15u) != SF_OK) {
         snprintf(err, err_size, "cannot set the receive filter on %s", cfg->iface);
         can_node_close(node);
         return -1;
@@ -80,7 +81,8 @@ int can_node_open(can_node_t *node, const can_node_cfg_t *cfg, char *err, size_t
 
 static void heartbeat(can_node_t *node, double t_s, int state)
 {
-    const sf_plant_hb_t hb = {.state = state, .uptime_ms = (int32_t)fmin(t_s * 1000.0, 2147483647.0)};
+    const sf_plant_hb_t hb = {.state = state, .uptime_ms = (int32_t)fmin(t_s * 1000.0, 2147483647.0),
+                              .step_us = (int32_t)lround(fmin(node->cfg.dt_s * 1e6, 65535.0))};
     sf_frame_t frame;
     if (sf_plant_hb_pack(&hb, node->alive_hb++, &frame) >= SF_OK) {
         send_or_count(node, &frame);
@@ -168,13 +170,23 @@ static bool is_hold(const can_node_t *node, long step)
     return false;
 }
 
-/* An operator's frame: its command is complete once its CTRL_AUTH is on the bus (the firmware acts then). */
-static bool operator_frame(can_node_t *node, const sf_frame_t *in)
+/*
+ * A frame that is not a command for a step: an operator's (its command is complete once its CTRL_AUTH is on
+ * the bus: the firmware acts then) or the firmware's heartbeat, whose period is checked against the step.
+ */
+static bool side_frame(can_node_t *node, const sf_frame_t *in)
 {
     if (in->id == (uint32_t)SF_ID_CTRL_AUTH) {
         node->mode_seen = true; /* for a hold; the firmware judges the command */
     }
-    return in->id == (uint32_t)SF_ID_CTRL_AUTH || in->id == (uint32_t)SF_ID_CTRL_MODE;
+    sf_seq_t any = sf_seq_any();
+    sf_fw_hb_t hb;
+    if (in->id == (uint32_t)SF_ID_FW_HB && sf_fw_hb_unpack(in, &any, &hb) == SF_OK) {
+        node->stats.fw_period_us = hb.period_us;
+        node->stats.period_mismatches += (hb.period_us != llround(node->cfg.dt_s * 1e6));
+    }
+    return in->id == (uint32_t)SF_ID_CTRL_AUTH || in->id == (uint32_t)SF_ID_CTRL_MODE ||
+           in->id == (uint32_t)SF_ID_FW_HB;
 }
 
 /* A hold step: the operator's command before the next step, within timeout_ms; commands meanwhile are late. */
@@ -185,7 +197,7 @@ static void wait_for_operator(can_node_t *node)
     for (int64_t now = mono_us(); !node->mode_seen && now < give_up; now = mono_us()) {
         sf_frame_t in;
         const sf_sock_status_t st = sf_sock_recv(&node->sock, &in, (int)((give_up - now + 999) / 1000), NULL, NULL);
-        if (st == SF_SOCK_OK && operator_frame(node, &in)) {
+        if (st == SF_SOCK_OK && side_frame(node, &in)) {
             continue;
         } else if (st == SF_SOCK_OK) {
             node->stats.late++; /* a second command for a step already answered */
@@ -242,7 +254,7 @@ double can_node_exchange(can_node_t *node, long step, double t_s, double y2, dou
         int32_t usec = 0;
         const int timeout_ms = (int)((give_up - now + 999) / 1000);
         const sf_sock_status_t st = sf_sock_recv(&node->sock, &in, timeout_ms, &sec, &usec);
-        if (st == SF_SOCK_OK && operator_frame(node, &in)) {
+        if (st == SF_SOCK_OK && side_frame(node, &in)) {
             continue;
         } else if (st == SF_SOCK_OK) {
             answered = take_command(node, &in, step, sent_wall, sec * 1000000 + usec);

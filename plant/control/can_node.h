@@ -33,6 +33,10 @@
  * that stepped faster than the operator reacted put a TRACKING activation 3
  * steps late, on another orbit than the reference's.
  *
+ * Periods: PLANT_HB carries the plant's step; each FW_HB's sample period is
+ * compared with it, and every one that differs is counted (a firmware
+ * started at another period tracks the wrong frequency).
+ *
  * Round trip: kernel receive time of CTRL_CMD k minus the time WING_SENSE k
  * was handed to the kernel, microseconds, kept for every answered step.
  */
@@ -76,6 +80,8 @@ typedef struct {
     double wall_s;             /* from the first exchange to the last */
     unsigned long held;        /* hold steps whose command came */
     unsigned long hold_timeouts; /* hold steps that went on without one */
+    long fw_period_us;         /* the firmware's sample period, from its last FW_HB; -1 before one */
+    unsigned long period_mismatches; /* FW_HB frames whose period is not the plant's step */
 } can_node_stats_t;
 
 typedef struct {

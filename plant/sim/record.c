@@ -1,6 +1,7 @@
 #include "record.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 
 #define RECORD_MEAN_TIME_S 0.2
@@ -17,8 +18,10 @@ static void write_row(FILE *f, long step, const ae_t *ae, double v, double wc)
             tip_alpha * 180.0 / M_PI, wc);
 }
 
-static void note_crossings(sim_record_t *r, const ae_t *ae)
+/* true when a frequency was written */
+static bool note_crossings(sim_record_t *r, const ae_t *ae)
 {
+    bool wrote = false;
     const double dt = ae_dt(ae), a = fmin(1.0, dt / RECORD_MEAN_TIME_S), t = ae_time(ae);
     for (size_t j = 0; j < ae_modes(ae); j++) {
         const double y = ae_q(ae)[j];
@@ -34,12 +37,14 @@ static void note_crossings(sim_record_t *r, const ae_t *ae)
             const double tc = t - dt * x / (x - r->prev[j]);
             if (r->last_t[j] >= 0.0) {
                 fprintf(r->freqs, "%.6f,%zu,%.5f\n", tc, j + 1, 1.0 / (tc - r->last_t[j]));
+                wrote = true;
             }
             r->last_t[j] = tc;
         }
         r->prev[j] = x;
     }
     r->primed = 1;
+    return wrote;
 }
 
 int sim_record_init(sim_record_t *r, FILE *history, FILE *freqs, const ae_t *ae)
@@ -65,7 +70,9 @@ void sim_record_step(sim_record_t *r, long step, const ae_t *ae, double v, doubl
 {
     write_row(r->history, step, ae, v, wc);
     fflush(r->history);
-    note_crossings(r, ae);
+    if (note_crossings(r, ae)) {
+        fflush(r->freqs); /* a killed run keeps its frequencies as far as it got */
+    }
 }
 
 void sim_record_free(sim_record_t *r)

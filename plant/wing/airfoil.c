@@ -6,6 +6,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sf_lines.h"
+
+/* a coordinate file is a few kilobytes */
+#define AIRFOIL_MAX_BYTES (1024ULL * 1024ULL)
+/* the thickest sections are a fifth of their chord; anything past its chord is a typing error */
+#define AIRFOIL_MAX_Z 1.0
+/* upper and lower surfaces must both reach most of the chord */
+#define AIRFOIL_MIN_EXTENT 0.5
+
 void airfoil_flat(airfoil_t *af)
 {
     af->naca4 = 0;
@@ -50,8 +59,11 @@ int airfoil_load_selig(airfoil_t *af, const char *path, char *err, size_t err_si
     char line[256];
     int lineno = 0;
     int status = 0;
-    while (status == 0 && fgets(line, sizeof line, in) != NULL) {
-        lineno++;
+    sf_lines_t lines;
+    sf_lines_init(&lines, in, path, AIRFOIL_MAX_BYTES);
+    int got = 0;
+    while (status == 0 && (got = sf_lines_next(&lines, line, sizeof line, err, err_size)) == 1) {
+        lineno = (int)lines.line;
         if (lineno == 1) {
             continue; /* the airfoil's name */
         }
@@ -75,6 +87,10 @@ int airfoil_load_selig(airfoil_t *af, const char *path, char *err, size_t err_si
         } else if (x < -1e-6 || x > 1.0 + 1e-6) {
             snprintf(err, err_size, "%s:%d: x/c = %g outside [0, 1]", path, lineno, x);
             status = -1;
+        } else if (fabs(z) > AIRFOIL_MAX_Z) {
+            snprintf(err, err_size, "%s:%d: z/c = %g outside [-%g, %g]: a section, not a tower", path, lineno, z,
+                     AIRFOIL_MAX_Z, AIRFOIL_MAX_Z);
+            status = -1;
         } else if (n >= sizeof xs / sizeof xs[0]) {
             snprintf(err, err_size, "%s:%d: more than %d points", path, lineno, 2 * AIRFOIL_MAX_POINTS);
             status = -1;
@@ -85,8 +101,8 @@ int airfoil_load_selig(airfoil_t *af, const char *path, char *err, size_t err_si
         }
     }
     fclose(in);
-    if (status != 0) {
-        return -1;
+    if (status != 0 || got < 0) {
+        return -1; /* err says where */
     }
     /* Split at the leading edge (smallest x). */
     size_t le = 0;
@@ -113,6 +129,11 @@ int airfoil_load_selig(airfoil_t *af, const char *path, char *err, size_t err_si
     const size_t m = AIRFOIL_MAX_POINTS;
     const double x0 = xs[le];
     const double x1 = fmin(xs[0], xs[n - 1]);
+    if (x1 - x0 < AIRFOIL_MIN_EXTENT) {
+        snprintf(err, err_size, "%s: both surfaces span x/c only from %g to %g: a section runs from its leading "
+                 "edge (0) to its trailing edge (1)", path, x0, x1);
+        return -1;
+    }
     for (size_t k = 0; k < m; k++) {
         /* cosine spacing: dense at both ends, where the surfaces curve most */
         const double t = 0.5 * (1.0 - cos(M_PI * (double)k / (double)(m - 1)));

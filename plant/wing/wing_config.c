@@ -18,6 +18,11 @@
 #include <string.h>
 #include <strings.h>
 
+#include "sf_lines.h"
+
+/* A wing's description is a page of text: a megabyte is something else (a device, a mistyped path). */
+#define WING_CONFIG_MAX_BYTES (1024ULL * 1024ULL)
+
 #include "airfoil.h"
 
 int wing_config_airfoil(const wing_config_t *cfg, airfoil_t *af, char *err, size_t err_size)
@@ -47,58 +52,67 @@ typedef struct {
     bool required;
     double fallback;      /* default when not required (numbers) */
     const char *unit;
+    const char *why;      /* why the range is what it is, where that is not plain (NULL otherwise) */
 } cfg_key_t;
+
+/* The physical floors, each with its reason. */
+#define WHY_SPAN "a wing: below 5 cm there is nothing for the beam's elements and the lattice to describe"
+#define WHY_CHORD "below 5 mm the lattice's panels and vortex cores shrink to round-off (and the step with them)"
+#define WHY_WAKE "the free wake holds at least the first chord of the starting vortex's travel, which sets the lift"
+#define WHY_MASS "a structure, not a film: a lighter section makes the modal mass, and the modes, meaningless"
+#define WHY_STIFF "a structure: a softer beam has no modes in the flight's band, only numbers near zero"
+#define WHY_SPEED "below 0.1 m/s the air does nothing the lattice could resolve, and a panel's transit lasts seconds"
 
 #define F(field) offsetof(wing_config_t, field)
 static const cfg_key_t keys[] = {
-    {"planform", "semi_span", KEY_DOUBLE, F(semi_span_m), 0, 1000, true, true, 0, "m"},
-    {"planform", "root_chord", KEY_DOUBLE, F(root_chord_m), 0, 100, true, true, 0, "m"},
-    {"planform", "tip_chord", KEY_DOUBLE, F(tip_chord_m), 0, 100, true, true, 0, "m"},
-    {"planform", "sweep_deg", KEY_DOUBLE, F(sweep_deg), -60, 60, false, false, 0, "deg"},
-    {"planform", "twist_deg", KEY_DOUBLE, F(twist_deg), -30, 30, false, false, 0, "deg"},
-    {"planform", "airfoil", KEY_AIRFOIL, F(airfoil), 0, 0, false, false, 0, ""},
-    {"structure", "elements", KEY_INT, F(elements), 2, 1000, false, false, 15, ""},
-    {"structure", "modes", KEY_INT, F(modes), 1, 3000, false, false, 3, ""},
-    {"structure", "elastic_axis", KEY_DOUBLE, F(elastic_axis), 0, 1, false, true, 0, "chord fraction"},
-    {"structure", "EI", KEY_SPAN, F(EI), 0, 1e13, true, true, 0, "N m^2"},
-    {"structure", "GJ", KEY_SPAN, F(GJ), 0, 1e13, true, true, 0, "N m^2"},
-    {"structure", "mass", KEY_SPAN, F(mass), 0, 1e6, true, true, 0, "kg/m"},
-    {"structure", "Ip", KEY_SPAN, F(Ip), 0, 1e6, true, true, 0, "kg m"},
-    {"structure", "rx", KEY_SPAN, F(rx), -100, 100, false, true, 0, "m"},
-    {"aero", "chordwise_panels", KEY_INT, F(chordwise_panels), 1, 100, false, false, 5, ""},
-    {"aero", "spanwise_panels", KEY_INT, F(spanwise_panels), 1, 1000, false, false, 25, ""},
-    {"aero", "wake_chords", KEY_DOUBLE, F(wake_chords), 0, 1000, true, false, 10, "chords"},
-    {"aero", "rho", KEY_DOUBLE, F(rho), 0, 10, true, false, 1.225, "kg/m^3"},
-    {"aero", "symmetric", KEY_BOOL, F(symmetric), 0, 1, false, false, 1, ""},
-    {"aero", "spacing", KEY_SPACING, F(cosine_spacing), 0, 1, false, false, 0, ""},
-    {"aero", "far_wake", KEY_DOUBLE, F(far_wake_theta), 0, 0.5, false, false, 0, "(theta)"},
-    {"aero", "wake_ab2", KEY_BOOL, F(wake_ab2), 0, 1, false, false, 0, ""},
-    {"aero", "shed_offset", KEY_DOUBLE, F(shed_offset), 0, 1, false, false, 0, "steps of travel"},
-    {"flight", "speed", KEY_DOUBLE, F(speed), 0, 1000, false, false, 0, "m/s"},
-    {"flight", "alpha_deg", KEY_DOUBLE, F(alpha_deg), -45, 45, false, false, 0, "deg"},
-    {"coupling", "max_hw", KEY_DOUBLE, F(max_hw), 0, 0.4, true, false, 0.2, "rad"},
-    {"coupling", "step_fraction", KEY_DOUBLE, F(step_fraction), 0.1, 2, false, false, 1, "panel transits"},
-    {"coupling", "tol", KEY_DOUBLE, F(coupling_tol), 0, 1e-2, false, false, 1e-6, ""},
-    {"coupling", "max_passes", KEY_INT, F(coupling_max_passes), 1, 50, false, false, 12, ""},
-    {"actuator", "K1", KEY_DOUBLE, F(K1), -1e7, 1e7, false, false, 0, "N m/m"},
-    {"actuator", "K2", KEY_DOUBLE, F(K2), 0, 1e7, false, false, 0, "1/V^2"},
-    {"controller", "mu_c", KEY_DOUBLE, F(ctl_mu_c), 0, 100, false, false, 1.0, "1/s"},
-    {"controller", "K3", KEY_DOUBLE, F(ctl_k3), -1e4, 1e4, false, false, 0.5, "1/rad"},
-    {"controller", "wc_fixed", KEY_DOUBLE, F(ctl_wc_fixed), 0, 1e4, false, false, 0, "rad/s (0: pi f_default)"},
-    {"controller", "V_max", KEY_DOUBLE, F(ctl_v_max), 0, 1e6, true, false, 1.41421356, "V"},
-    {"controller", "V0", KEY_DOUBLE, F(ctl_v0), 0, 1e6, true, false, 0.1, "V"},
-    {"controller", "wc_rate", KEY_DOUBLE, F(ctl_wc_rate), 0, 1e6, true, false, 50, "rad/s^2"},
-    {"controller", "f_min", KEY_DOUBLE, F(ctl_f_min), 0, 1e3, true, false, 2, "Hz"},
-    {"controller", "f_max", KEY_DOUBLE, F(ctl_f_max), 0, 1e3, true, false, 30, "Hz"},
-    {"controller", "f_default", KEY_DOUBLE, F(ctl_f_default), 0, 1e3, true, false, 4.9, "Hz"},
-    {"controller", "hyst_min", KEY_DOUBLE, F(ctl_hyst_min), 0, 1, true, false, 1e-4, "rad"},
-    {"controller", "hyst_shift", KEY_INT, F(ctl_hyst_shift), 1, 6, false, false, 2, ""},
-    {"controller", "K3_max", KEY_DOUBLE, F(ctl_k3_max), 0, 1e4, false, false, 8.0, "1/rad"},
-    {"controller", "envelope_hold", KEY_DOUBLE, F(ctl_env_hold), 0, 100, true, false, 0.2, "s"},
-    {"controller", "K3_release", KEY_DOUBLE, F(ctl_k3_release), 0, 0.99, false, false, 0.2, ""},
-    {"controller", "V_limit", KEY_DOUBLE, F(ctl_v_limit), 0, 1e6, true, false, 1.13137085, "V"},
-    {"controller", "mu_limit", KEY_DOUBLE, F(ctl_mu_limit), 0, 1e3, false, false, 20.0, "1/s"},
-    {"controller", "amp_damping", KEY_DOUBLE, F(ctl_amp_damping), 0, 1e3, false, false, 60.0, "rad/s"},
+    {"planform", "semi_span", KEY_DOUBLE, F(semi_span_m), 0.05, 1000, false, true, 0, "m", WHY_SPAN},
+    {"planform", "root_chord", KEY_DOUBLE, F(root_chord_m), 0.005, 100, false, true, 0, "m", WHY_CHORD},
+    {"planform", "tip_chord", KEY_DOUBLE, F(tip_chord_m), 0.005, 100, false, true, 0, "m", WHY_CHORD},
+    {"planform", "sweep_deg", KEY_DOUBLE, F(sweep_deg), -60, 60, false, false, 0, "deg", NULL},
+    {"planform", "twist_deg", KEY_DOUBLE, F(twist_deg), -30, 30, false, false, 0, "deg", NULL},
+    {"planform", "airfoil", KEY_AIRFOIL, F(airfoil), 0, 0, false, false, 0, "", NULL},
+    {"structure", "elements", KEY_INT, F(elements), 2, 1000, false, false, 15, "", NULL},
+    {"structure", "modes", KEY_INT, F(modes), 1, 3000, false, false, 3, "", NULL},
+    {"structure", "elastic_axis", KEY_DOUBLE, F(elastic_axis), 0, 1, false, true, 0, "chord fraction", NULL},
+    {"structure", "EI", KEY_SPAN, F(EI), 1, 1e13, false, true, 0, "N m^2", WHY_STIFF},
+    {"structure", "GJ", KEY_SPAN, F(GJ), 1, 1e13, false, true, 0, "N m^2", WHY_STIFF},
+    {"structure", "mass", KEY_SPAN, F(mass), 1e-3, 1e6, false, true, 0, "kg/m", WHY_MASS},
+    {"structure", "Ip", KEY_SPAN, F(Ip), 1e-6, 1e6, false, true, 0, "kg m", WHY_MASS},
+    {"structure", "rx", KEY_SPAN, F(rx), -100, 100, false, true, 0, "m", NULL},
+    {"aero", "chordwise_panels", KEY_INT, F(chordwise_panels), 1, 100, false, false, 5, "", NULL},
+    {"aero", "spanwise_panels", KEY_INT, F(spanwise_panels), 1, 1000, false, false, 25, "", NULL},
+    {"aero", "wake_chords", KEY_DOUBLE, F(wake_chords), 1, 1000, false, false, 10, "chords", WHY_WAKE},
+    {"aero", "rho", KEY_DOUBLE, F(rho), 0, 10, true, false, 1.225, "kg/m^3", NULL},
+    {"aero", "symmetric", KEY_BOOL, F(symmetric), 0, 1, false, false, 1, "", NULL},
+    {"aero", "spacing", KEY_SPACING, F(cosine_spacing), 0, 1, false, false, 0, "", NULL},
+    {"aero", "far_wake", KEY_DOUBLE, F(far_wake_theta), 0, 0.5, false, false, 0, "(theta)", NULL},
+    {"aero", "wake_ab2", KEY_BOOL, F(wake_ab2), 0, 1, false, false, 0, "", NULL},
+    {"aero", "shed_offset", KEY_DOUBLE, F(shed_offset), 0, 1, false, false, 0, "steps of travel", NULL},
+    {"flight", "speed", KEY_DOUBLE, F(speed), 0.1, 1000, false, false, 0, "m/s", WHY_SPEED},
+    {"flight", "alpha_deg", KEY_DOUBLE, F(alpha_deg), -45, 45, false, false, 0, "deg", NULL},
+    {"coupling", "max_hw", KEY_DOUBLE, F(max_hw), 0, 0.4, true, false, 0.2, "rad", NULL},
+    {"coupling", "step_fraction", KEY_DOUBLE, F(step_fraction), 0.1, 2, false, false, 1, "panel transits", NULL},
+    {"coupling", "tol", KEY_DOUBLE, F(coupling_tol), 0, 1e-2, false, false, 1e-6, "", NULL},
+    {"coupling", "max_passes", KEY_INT, F(coupling_max_passes), 1, 50, false, false, 12, "", NULL},
+    {"actuator", "K1", KEY_DOUBLE, F(K1), -1e7, 1e7, false, false, 0, "N m/m", NULL},
+    {"actuator", "K2", KEY_DOUBLE, F(K2), 0, 1e7, false, false, 0, "1/V^2", NULL},
+    {"controller", "mu_c", KEY_DOUBLE, F(ctl_mu_c), 0, 100, false, false, 1.0, "1/s", NULL},
+    {"controller", "K3", KEY_DOUBLE, F(ctl_k3), -1e4, 1e4, false, false, 0.5, "1/rad", NULL},
+    {"controller", "wc_fixed", KEY_DOUBLE, F(ctl_wc_fixed), 0, 1e4, false, false, 0, "rad/s (0: pi f_default)", NULL},
+    {"controller", "V_max", KEY_DOUBLE, F(ctl_v_max), 0, 1e6, true, false, 1.41421356, "V", NULL},
+    {"controller", "V0", KEY_DOUBLE, F(ctl_v0), 0, 1e6, true, false, 0.1, "V", NULL},
+    {"controller", "wc_rate", KEY_DOUBLE, F(ctl_wc_rate), 0, 1e6, true, false, 50, "rad/s^2", NULL},
+    {"controller", "f_min", KEY_DOUBLE, F(ctl_f_min), 0, 1e3, true, false, 2, "Hz", NULL},
+    {"controller", "f_max", KEY_DOUBLE, F(ctl_f_max), 0, 1e3, true, false, 30, "Hz", NULL},
+    {"controller", "f_default", KEY_DOUBLE, F(ctl_f_default), 0, 1e3, true, false, 4.9, "Hz", NULL},
+    {"controller", "hyst_min", KEY_DOUBLE, F(ctl_hyst_min), 0, 1, true, false, 1e-4, "rad", NULL},
+    {"controller", "hyst_shift", KEY_INT, F(ctl_hyst_shift), 1, 6, false, false, 2, "", NULL},
+    {"controller", "K3_max", KEY_DOUBLE, F(ctl_k3_max), 0, 1e4, false, false, 8.0, "1/rad", NULL},
+    {"controller", "envelope_hold", KEY_DOUBLE, F(ctl_env_hold), 0, 100, true, false, 0.2, "s", NULL},
+    {"controller", "K3_release", KEY_DOUBLE, F(ctl_k3_release), 0, 0.99, false, false, 0.2, "", NULL},
+    {"controller", "V_limit", KEY_DOUBLE, F(ctl_v_limit), 0, 1e6, true, false, 1.13137085, "V", NULL},
+    {"controller", "mu_limit", KEY_DOUBLE, F(ctl_mu_limit), 0, 1e3, false, false, 20.0, "1/s", NULL},
+    {"controller", "amp_damping", KEY_DOUBLE, F(ctl_amp_damping), 0, 1e3, false, false, 60.0, "rad/s", NULL},
 };
 #undef F
 #define N_KEYS (sizeof keys / sizeof keys[0])
@@ -110,6 +124,7 @@ static const char *const sections[] = {"planform", "structure", "aero", "flight"
 typedef struct {
     wing_config_t *cfg;
     FILE *file;
+    sf_lines_t lines;
     int line;                  /* line the reader returned last */
     int header_line;           /* line of the last [section] header read */
     int key_line[N_KEYS];      /* 0: not given */
@@ -138,18 +153,31 @@ static void fail(parse_t *p, int line, const char *what, const char *fmt, ...)
     va_end(ap);
 }
 
+/*
+ * libinih's line source: one whole line of the file or the end.  A line that does not fit libinih's buffer
+ * (num - 1 characters), a NUL byte or a file past WING_CONFIG_MAX_BYTES fails the load at that line instead
+ * of reaching libinih split or cut.  Leading blanks are dropped: an indented line is the line itself, not
+ * the continuation of the value before it.
+ */
 static char *reader(char *str, int num, void *stream)
 {
     parse_t *p = stream;
-    char *r = fgets(str, num, p->file);
-    if (r != NULL) {
-        p->line++;
-        const char *c = r + strspn(r, " \t");
-        if (*c == '[') {
-            p->header_line = p->line;
+    char why[WING_PATH_MAX + 128];
+    const int got = p->failed ? 0 : sf_lines_next(&p->lines, str, (size_t)num, why, sizeof why);
+    if (got <= 0) {
+        if (got < 0) {
+            p->failed = true;
+            snprintf(p->err, p->err_size, "%s", why);
         }
+        return NULL;
     }
-    return r;
+    p->line = (int)p->lines.line;
+    const size_t blanks = strspn(str, " \t");
+    memmove(str, str + blanks, strlen(str + blanks) + 1);
+    if (str[0] == '[') {
+        p->header_line = p->line;
+    }
+    return str;
 }
 
 /* One number, the whole string; NaN, inf and trailing junk refused. */
@@ -181,7 +209,8 @@ static bool in_range(const cfg_key_t *k, double v)
 
 static void range_error(parse_t *p, const cfg_key_t *k, double v)
 {
-    fail(p, p->line, k->name, "%g is outside %s%g, %g] %s", v, k->lo_open ? "(" : "[", k->lo, k->hi, k->unit);
+    fail(p, p->line, k->name, "%g is outside %s%g, %g] %s%s%s", v, k->lo_open ? "(" : "[", k->lo, k->hi, k->unit,
+         k->why != NULL ? ": " : "", k->why != NULL ? k->why : "");
 }
 
 static void set_airfoil(parse_t *p, const char *value)
@@ -392,6 +421,7 @@ int wing_config_load(const char *path, wing_config_t *cfg, char *err, size_t err
         snprintf(err, err_size, "%s:0: cannot open: %s", path, strerror(errno));
         return -1;
     }
+    sf_lines_init(&p.lines, p.file, cfg->path, WING_CONFIG_MAX_BYTES);
     set_defaults(cfg);
     const int rc = ini_parse_stream(reader, &p, handler, &p);
     fclose(p.file);
@@ -414,6 +444,23 @@ int wing_config_load(const char *path, wing_config_t *cfg, char *err, size_t err
         check_consistency(&p);
     }
     return p.failed ? -1 : 0;
+}
+
+int wing_config_key_range(const char *section, const char *name, double *lo, double *hi, bool *lo_open,
+                          const char **unit)
+{
+    for (size_t i = 0; i < N_KEYS; i++) {
+        const cfg_key_t *k = &keys[i];
+        if ((k->type == KEY_DOUBLE || k->type == KEY_INT || k->type == KEY_SPAN) && strcmp(k->section, section) == 0 &&
+            strcmp(k->name, name) == 0) {
+            *lo = k->lo;
+            *hi = k->hi;
+            *lo_open = k->lo_open;
+            *unit = k->unit;
+            return 0;
+        }
+    }
+    return -1;
 }
 
 double wing_config_panel_chord(const wing_config_t *cfg)

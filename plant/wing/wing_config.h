@@ -107,6 +107,10 @@ typedef struct {
 
 wing_section_t wing_config_section(const wing_config_t *cfg, double eta);
 
+/* The range of the number key `name` in [section]: 0, or -1 for no such number key. */
+int wing_config_key_range(const char *section, const char *name, double *lo, double *hi, bool *lo_open,
+                          const char **unit);
+
 /* One chordwise panel of the root chord [m]: the wake panel, so the time step is this over the speed. */
 double wing_config_panel_chord(const wing_config_t *cfg);
 

@@ -514,6 +514,7 @@ static void test_telemetry_every_period(void **state)
     assert_int_equal(faults.rejected_cmds, 1);
     assert_int_between(hb.uptime_ms, 900, 1000);
     assert_int_equal(hb.state, SF_NODE_RUNNING);
+    assert_int_equal(hb.period_us, app_cfg().ctl.tracker.dt_us); /* the plant checks it against its step */
 }
 
 /* FW_PERF carries the port's measurements of one telemetry period, then starts a new window. */

@@ -172,7 +172,7 @@ static void test_nul_bytes_and_large_files_are_refused(void **state)
     (void)state;
     static const char with_nul[] = "speed 65\nst\0eps 10\n";
     assert_int_equal(scenario_parse("t.scn", with_nul, sizeof with_nul - 1, &g_s, g_err, sizeof g_err), -1);
-    assert_string_equal(g_err, "t.scn:2: a NUL byte: a scenario is text");
+    assert_string_equal(g_err, "t.scn:2: a NUL byte: not a text file");
     static char big[SCENARIO_FILE_MAX + 1];
     memset(big, '\n', sizeof big);
     assert_int_equal(scenario_parse("t.scn", big, sizeof big, &g_s, g_err, sizeof g_err), -1);
@@ -196,9 +196,9 @@ static void test_files_that_cannot_be_read_say_why(void **state)
     assert_int_equal(scenario_load("/no/such/scenario", &g_s, g_err, sizeof g_err), -1);
     assert_string_equal(g_err, "/no/such/scenario: No such file or directory");
     assert_int_equal(scenario_load("/dev/zero", &g_s, g_err, sizeof g_err), -1);
-    assert_non_null(strstr(g_err, "/dev/zero: larger than"));
+    assert_string_equal(g_err, "/dev/zero:1: a NUL byte: not a text file");
     assert_int_equal(scenario_load(SF_SOURCE_DIR "/hil", &g_s, g_err, sizeof g_err), -1);
-    assert_non_null(strstr(g_err, "/hil: cannot be read"));
+    assert_non_null(strstr(g_err, "/hil:1: cannot be read: Is a directory"));
 }
 
 /* Every scenario the tree ships reads, and names a config, a speed and its steps. */

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 
 #include "spectrum.h"
 
@@ -78,11 +79,42 @@ static void test_wingsim_fft_on_a_history(void **state)
                                 "--to 4000 >/dev/null 2>&1"), 0);
 }
 
+/* A history with a bad row is refused at that row, never read as zeros or with the previous row's bytes. */
+static void test_wingsim_fft_refuses_bad_rows(void **state)
+{
+    (void)state;
+    const char *dir = SF_BUILD_DIR "/test-out/spectrum";
+    static const struct {
+        const char *edit, *says;
+    } bad[] = {
+        {"1501s/^\\([0-9]*\\),[^,]*,/\\1,abc,/", "bad.csv:1501: column 2 'abc' is not a number"},
+        {"1501s/,[^,]*$//", "bad.csv:1501: fewer columns where the header has 5"},
+        {"1501s/$/,7/", "bad.csv:1501: more columns where the header has 5"},
+        {"1501s/,[^,]*,/,,/", "bad.csv:1501: column 2 '' is not a number"},
+        {"1501d", "bad.csv:1501: step 1500 where step 1499 was due: rows are missing"},
+        {"1501s/^[0-9]*,/1499.5,/", "bad.csv:1501: the step '1499.5' is not a whole number"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char cmd[1024], out[1024];
+        snprintf(cmd, sizeof cmd, "sed '%s' %s/history.csv > %s/bad.csv && " SF_BUILD_DIR "/wingsim fft %s/bad.csv "
+                 "--from 1000 --to 3000 2>&1 >/dev/null", bad[i].edit, dir, dir, dir);
+        FILE *p = popen(cmd, "r");
+        assert_non_null(p);
+        const size_t n = fread(out, 1, sizeof out - 1, p);
+        out[n] = '\0';
+        const int status = pclose(p);
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 2 || strstr(out, bad[i].says) == NULL) {
+            fail_msg("%s: '%s', want exit 2 and '%s'", bad[i].edit, out, bad[i].says);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_a_sinusoid_reads_its_amplitude),
         cmocka_unit_test(test_wingsim_fft_on_a_history),
+        cmocka_unit_test(test_wingsim_fft_refuses_bad_rows),
     };
     return cmocka_run_group_tests_name("plant/analysis/spectrum", tests, NULL, NULL);
 }

@@ -15,8 +15,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
 #include <sys/stat.h>
+#include <sys/wait.h>
 
 #include "cli.h"
 #include "fw_cmac.h"
@@ -175,11 +175,27 @@ static void test_the_key_decides_which_commands_are_taken(void **state)
     assert_true(forged_blind < 1e-4);
 }
 
+/* A log that is not text ends the replay at once with its reason (it read /dev/zero forever once). */
+static void test_a_log_that_is_not_text_is_refused(void **state)
+{
+    (void)state;
+    FILE *p = popen("timeout 20 " SF_BUILD_DIR "/wingsim replay " CONFIG " --log /dev/zero --speed 65 2>&1", "r");
+    assert_non_null(p);
+    char out[1024];
+    const size_t n = fread(out, 1, sizeof out - 1, p);
+    out[n] = '\0';
+    const int status = pclose(p);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 2);
+    assert_non_null(strstr(out, "/dev/zero:1: a NUL byte: not a text file"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_the_law_itself_agrees_and_a_delay_or_a_scale_does_not),
         cmocka_unit_test(test_the_key_decides_which_commands_are_taken),
+        cmocka_unit_test(test_a_log_that_is_not_text_is_refused),
     };
     return cmocka_run_group_tests_name("plant/replay", tests, NULL, NULL);
 }

@@ -44,6 +44,17 @@ static int csv_rows(const char *path, const char *header)
     return rows;
 }
 
+/* The whole of a small file, into buf. */
+static const char *file_text(const char *path, char *buf, size_t size)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    const size_t n = fread(buf, 1, size - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+    return buf;
+}
+
 /* Count the lines of FILE that hold `what`. */
 static int lines_with(const char *path, const char *what)
 {
@@ -92,7 +103,7 @@ static void test_bad_input_exits_2(void **state)
     char out[4096];
     assert_int_equal(system("mkdir -p " OUT " && printf '[planform]\\nsemi_span = -1\\n' > " OUT "/neg.ini"), 0);
     assert_int_equal(run(WINGSIM " modes " OUT "/neg.ini", out, sizeof out), 2);
-    assert_non_null(strstr(out, OUT "/neg.ini:2: semi_span: -1 is outside (0, 1000] m"));
+    assert_non_null(strstr(out, OUT "/neg.ini:2: semi_span: -1 is outside [0.05, 1000] m: a wing"));
     assert_int_equal(run(WINGSIM " modes", out, sizeof out), 2);
     assert_non_null(strstr(out, "usage: wingsim modes CONFIG"));
     assert_int_equal(run(WINGSIM " modes " SF_SOURCE_DIR "/plant/configs/goland.ini --bogus", out, sizeof out), 2);
@@ -142,7 +153,7 @@ static void test_steady_bad_input(void **state)
     assert_int_equal(run(cmd, out, sizeof out), 2);
     snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed 10x --rigid", cfg);
     assert_int_equal(run(cmd, out, sizeof out), 2);
-    assert_non_null(strstr(out, "is not a number"));
+    assert_non_null(strstr(out, "is not a finite number"));
     snprintf(cmd, sizeof cmd, WINGSIM " steady %s --speed 100 --rigid --vtk-every 0", cfg);
     assert_int_equal(run(cmd, out, sizeof out), 2);
 }
@@ -158,6 +169,7 @@ static void test_run_writes_its_history(void **state)
     assert_int_equal(
         csv_rows(OUT "/run/history.csv", "step,t_s,y1,y2,y3,V,torque,CL,tip_deflection_m,tip_twist_deg,wc_rad_s\n"), 21);
     assert_non_null(strstr(out, "step,t_s,y1,y2,y3\n20,"));
+    assert_string_equal(file_text(OUT "/run/run.txt", out, sizeof out), "status=complete\nsteps=20\nof=20\nexit=0\n");
 }
 
 /* run --vtk: a frame every K steps and the last one, each a wing and a wake file in the series, and the wake's PNG. */
@@ -290,6 +302,17 @@ static void test_run_interrupted_keeps_its_history(void **state)
         csv_rows(OUT "/int/history.csv", "step,t_s,y1,y2,y3,V,torque,CL,tip_deflection_m,tip_twist_deg,wc_rad_s\n");
     print_message("wingsim run: interrupted after %d rows\n", rows);
     assert_true(rows > 10);
+    char marker[256];
+    snprintf(marker, sizeof marker, "status=interrupted\nsteps=%d\nof=100000\nexit=130\n", rows - 1);
+    assert_string_equal(file_text(OUT "/int/run.txt", out, sizeof out), marker);
+    /* killed: the marker of the run before it is gone, so nothing says this one ended */
+    snprintf(cmd, sizeof cmd,
+             "timeout -s KILL 2 " WINGSIM " run %s/plant/configs/hale.ini --speed 55 --steps 100000 --out " OUT "/int",
+             SF_SOURCE_DIR);
+    assert_int_equal(run(cmd, out, sizeof out), 137);
+    assert_int_not_equal(system("test -e " OUT "/int/run.txt"), 0);
+    assert_true(csv_rows(OUT "/int/history.csv",
+                         "step,t_s,y1,y2,y3,V,torque,CL,tip_deflection_m,tip_twist_deg,wc_rad_s\n") > 1);
 }
 
 /* wingsim flutter as a user runs it, on a coarse Goland (two runs: the bracket is the tolerance). */
@@ -446,6 +469,64 @@ static void test_run_and_flutter_bad_input(void **state)
     assert_int_equal(run(cmd, out, sizeof out), 2);
 }
 
+/* Values that are not what they look like are refused by name, never bent into something else. */
+static void test_bad_values_are_refused_by_name(void **state)
+{
+    (void)state;
+    char out[4096];
+    static const struct {
+        const char *args, *says;
+    } bad[] = {
+        {"--alpha ''", "--alpha '': an empty value"},
+        {"--mu-c ''", "--mu-c '': an empty value"},
+        {"--controller-on ''", "--controller-on '': an empty value"},
+        {"--wc-fixed ''", "--wc-fixed '': an empty value"},
+        {"--steps 99999999999999999999", "--steps '99999999999999999999': want a whole number that fits a long"},
+        {"--steps 5x", "--steps '5x': want a whole number"},
+        {"--mu-c inf", "--mu-c 'inf' is not a finite number"},
+        {"--mu-c 1e300", "--mu-c 1e300: outside [0, 100] 1/s ([controller] mu_c's range)"},
+        {"--k3 -2e4", "--k3 -2e4: outside [-10000, 10000] 1/rad ([controller] K3's range)"},
+        {"--alpha 60", "--alpha 60: outside [-45, 45] deg ([flight] alpha_deg's range)"},
+        {"--out ''", "--out '': an empty value"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char cmd[1024];
+        snprintf(cmd, sizeof cmd, WINGSIM " run " SF_SOURCE_DIR "/plant/configs/hale.ini --speed 65 --steps 5 --out " OUT
+                 "/bad-values %s", bad[i].args);
+        const int rc = run(cmd, out, sizeof out);
+        if (rc != 2 || strstr(out, bad[i].says) == NULL) {
+            fail_msg("run ... %s: exit %d, '%s'; want 2 and '%s'", bad[i].args, rc, out, bad[i].says);
+        }
+    }
+}
+
+/* A config that is not a page of text, or whose lines libinih would split, fails at its line. */
+static void test_configs_are_read_whole(void **state)
+{
+    (void)state;
+    char out[4096];
+    const char *base = "sed -e 's|file:../data/fx60126.dat|file:" SF_SOURCE_DIR "/plant/data/fx60126.dat|' "
+                       SF_SOURCE_DIR "/plant/configs/hale.ini";
+    char cmd[2048];
+    /* a comment over libinih's 200-byte line whose tail reads as a setting */
+    snprintf(cmd, sizeof cmd, "%s | awk '/^\\[aero\\]/ { print; printf \"; \"; for (i = 0; i < 220; i++) "
+             "printf \"x\"; print \" spacing = cosine\"; next } { print }' > " OUT "/long.ini", base);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(run(WINGSIM " modes " OUT "/long.ini", out, sizeof out), 2);
+    assert_non_null(strstr(out, OUT "/long.ini:41: longer than 199 characters"));
+    /* an indented section header is a header, not the continuation of the value before it */
+    snprintf(cmd, sizeof cmd, "%s | sed 's|^\\[aero\\]|   [aero]|' > " OUT "/indented.ini", base);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(run(WINGSIM " modes " OUT "/indented.ini", out, sizeof out), 0);
+    /* an airfoil that never ends, a directory for a config */
+    snprintf(cmd, sizeof cmd, "%s | sed 's|^airfoil = .*|airfoil = file:/dev/zero|' > " OUT "/zero.ini", base);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(run("timeout 20 " WINGSIM " modes " OUT "/zero.ini", out, sizeof out), 2);
+    assert_non_null(strstr(out, "bad airfoil file: /dev/zero:1: a NUL byte: not a text file"));
+    assert_int_equal(run(WINGSIM " modes " OUT, out, sizeof out), 2);
+    assert_non_null(strstr(out, OUT ":1: cannot be read: Is a directory"));
+}
+
 /* stdout alone (what --help and --version must write there). */
 static int run_stdout(const char *cmd, char *out, size_t size)
 {
@@ -513,6 +594,8 @@ int main(void)
         cmocka_unit_test(test_lift_rigid_and_flexible),
         cmocka_unit_test(test_steady_flexible),
         cmocka_unit_test(test_run_and_flutter_bad_input),
+        cmocka_unit_test(test_bad_values_are_refused_by_name),
+        cmocka_unit_test(test_configs_are_read_whole),
     };
     return cmocka_run_group_tests_name("plant/wingsim", tests, NULL, NULL);
 }

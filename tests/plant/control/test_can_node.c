@@ -10,6 +10,8 @@
 #include <math.h>
 #include <signal.h>
 #include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -19,7 +21,7 @@
 
 #define IFACE "vcan0"
 
-typedef enum { ANSWER, LATE_FIRST, CORRUPT_FIRST, TWICE, SILENT, ANSWER_THEN_MODE } script_t;
+typedef enum { ANSWER, LATE_FIRST, CORRUPT_FIRST, TWICE, SILENT, ANSWER_THEN_MODE, HB_1000US, HB_4000US } script_t;
 
 static void send_cmd(sf_sock_t *bus, int32_t step, double v, uint8_t alive, bool corrupt)
 {
@@ -69,6 +71,17 @@ static void fake_firmware(const script_t *script, const double *values, int n)
             send_cmd(&bus, sense.step, values[k], alive++, false);
             break;
         case SILENT: break;
+        case HB_1000US:
+        case HB_4000US: { /* the firmware's heartbeat with its sample period, then the step's command */
+            const sf_fw_hb_t hb = {.state = SF_NODE_RUNNING, .uptime_ms = 100,
+                                   .period_us = (script[k] == HB_1000US) ? 1000 : 4000};
+            sf_frame_t h;
+            if (sf_pack(SF_MSG_FW_HB, &hb, (uint8_t)k, &h) != SF_OK || sf_sock_send(&bus, &h) != SF_SOCK_OK) {
+                _exit(5);
+            }
+            send_cmd(&bus, sense.step, values[k], alive++, false);
+            break;
+        }
         case ANSWER_THEN_MODE: { /* the operator's CTRL_MODE and its CTRL_AUTH after the step's command, as sfop */
             send_cmd(&bus, sense.step, values[k], alive++, false);
             const sf_ctrl_mode_t mode = {.mode = SF_MODE_TRACKING, .wc_fixed_mrad_s = 0, .mu_c_milli_s = 1000,
@@ -266,6 +279,53 @@ static void test_realtime_far_behind_starts_again(void **state)
     can_node_close(&node);
 }
 
+/* The firmware's heartbeat names its sample period: the node keeps it and counts each that is not its step. */
+static void test_the_firmwares_period_is_checked(void **state)
+{
+    (void)state;
+    const script_t script[] = {HB_4000US, ANSWER, HB_1000US, HB_4000US};
+    const double values[] = {0.1, 0.2, 0.3, 0.4};
+    const pid_t pid = start_firmware(script, values, 4);
+    can_node_t node;
+    open_node(&node, CAN_NODE_LOCKSTEP, CAN_NODE_MISS_HOLD, 0.004);
+    assert_int_equal(node.stats.fw_period_us, -1);
+    long seen[4];
+    for (int k = 0; k < 4; k++) {
+        assert_double_near(can_node_exchange(&node, k + 1, 0.004 * (k + 1), 0.01, 0.1), values[k], 1e-9);
+        seen[k] = node.stats.fw_period_us;
+    }
+    int status = 0;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    print_message("can_node: firmware periods %ld %ld %ld %ld us against a 4000 us step: %lu mismatched\n", seen[0],
+                  seen[1], seen[2], seen[3], node.stats.period_mismatches);
+    assert_int_equal(seen[0], 4000);
+    assert_int_equal(seen[2], 1000);
+    assert_int_equal(node.stats.period_mismatches, 1);
+    assert_int_equal(node.stats.answered, 4); /* a heartbeat is not a command, nor a late one */
+    assert_int_equal(node.stats.late, 0);
+    can_node_close(&node);
+}
+
+/* wingsim run --can with no controller on the bus flies open loop: it says so and exits 4, not 0. */
+static void test_a_run_nobody_answers_fails(void **state)
+{
+    (void)state;
+    const char *dir = SF_BUILD_DIR "/test-out/can-node";
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd,
+             "mkdir -p %s && sed -e 's|file:../data/fx60126.dat|flat|' -e 's|^chordwise_panels = .*|chordwise_panels = 3|' "
+             "-e 's|^spanwise_panels = .*|spanwise_panels = 4|' -e 's|^wake_chords = .*|wake_chords = 1|' "
+             SF_SOURCE_DIR "/plant/configs/hale.ini > %s/tiny.ini && " SF_BUILD_DIR "/wingsim run %s/tiny.ini --speed 65 "
+             "--steps 5 --out %s --can " IFACE " --cmd-timeout-ms 5 > %s/run.out 2>&1",
+             dir, dir, dir, dir, dir);
+    const int status = system(cmd);
+    snprintf(cmd, sizeof cmd, "grep -q 'no controller on " IFACE " answered any of the 5 steps' %s/run.out", dir);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 4);
+    assert_int_equal(system(cmd), 0);
+}
+
 int main(void)
 {
     signal(SIGPIPE, SIG_IGN);
@@ -275,6 +335,8 @@ int main(void)
         cmocka_unit_test(test_a_missing_command_zeroes_v_when_asked),
         cmocka_unit_test(test_realtime_keeps_the_wall_clock_and_catches_up),
         cmocka_unit_test(test_realtime_far_behind_starts_again),
+        cmocka_unit_test(test_the_firmwares_period_is_checked),
+        cmocka_unit_test(test_a_run_nobody_answers_fails),
     };
     return cmocka_run_group_tests_name("plant/control/can_node", tests, NULL, NULL);
 }
