@@ -253,7 +253,8 @@ static int parse_netem(const reader_t *r, char **words, int n)
         /* delay TIME [JITTER]: netem's units */
         for (int i = 2; i < n; i++) {
             const size_t len = strlen(words[i]);
-            const bool unit = len > 2 && (strcmp(words[i] + len - 2, "ms") == 0 || strcmp(words[i] + len - 2, "us") == 0);
+            const char *suffix = (len > 2) ? words[i] + len - 2 : "";
+            const bool unit = len > 2 && (strcmp(suffix, "ms") == 0 || strcmp(suffix, "us") == 0);
             char digits[32];
             if (!unit || len - 2 >= sizeof digits || i > 3) {
                 return fail(r, "netem delay: want TIMEms or TIMEus [JITTER] ('netem 0x100 delay 2ms')");

@@ -192,7 +192,8 @@ static void print_json(const scenario_t *s)
            s->judged_by_reference ? "true" : "false");
     fputs(", \"disturb\": [", stdout);
     for (size_t i = 0; i < s->n_kicks; i++) {
-        printf("%s[%ld, %ld, %s]", i ? ", " : "", s->kicks[i].step, s->kicks[i].mode, num(s->kicks[i].amp, n, sizeof n));
+        printf("%s[%ld, %ld, %s]", i ? ", " : "", s->kicks[i].step, s->kicks[i].mode,
+               num(s->kicks[i].amp, n, sizeof n));
     }
     fputs("], \"at\": [", stdout);
     for (size_t i = 0; i < s->n_actions; i++) {

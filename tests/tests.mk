@@ -17,7 +17,7 @@ TEST_PLANT  := tests/plant/wing/test_wing_config tests/plant/wing/test_airfoil t
                tests/plant/coupling/test_transfer tests/plant/coupling/test_aeroelastic \
                tests/plant/analysis/test_flutter tests/plant/analysis/test_spectrum tests/plant/control/test_refctl \
                tests/plant/commands/test_replay tests/plant/commands/test_wingsim tests/hil/test_uml_numbers \
-               tests/firmware/test_fw_config tests/plant/sim/test_sim
+               tests/firmware/test_fw_config tests/firmware/test_fw_ref tests/plant/sim/test_sim
 # The suites of the controller core alone (the firmware core and the protocol it ships): make coverage
 # and make mutants build and run exactly these against FW_CORE_SRC and COMMON_CORE_SRC.
 TEST_CORE   := tests/firmware/test_fw_osc tests/firmware/test_fw_env tests/firmware/test_fw_zc tests/firmware/test_fw_ctl \
@@ -71,6 +71,11 @@ $(BUILD)/tests/firmware/test_satctl.o $(BUILD)/ubsan/tests/firmware/test_satctl.
 $(BUILD)/tests/hil/test_scenario: $(BUILD)/hil/scenario.o
 $(BUILD)/san/tests/hil/test_scenario: $(BUILD)/san/hil/scenario.o
 $(BUILD)/tests/hil/test_scenario.o $(BUILD)/san/tests/hil/test_scenario.o: CPPFLAGS += -Ihil
+
+# The firmware's double reference against the plant's (they must fly the same law).
+$(BUILD)/tests/firmware/test_fw_ref: $(BUILD)/tests/firmware/fw_ref.o
+$(BUILD)/san/tests/firmware/test_fw_ref: $(BUILD)/san/tests/firmware/fw_ref.o
+$(BUILD)/tests/firmware/test_fw_ref.o $(BUILD)/san/tests/firmware/test_fw_ref.o: CPPFLAGS += $(PLANT_INC)
 
 # The firmware's reference configuration against hale.ini: the plant's config reader and the firmware's port.
 $(BUILD)/tests/firmware/test_fw_config: $(BUILD)/firmware/port/fw_config.o

@@ -237,63 +237,67 @@ static int controller_mode(const char *name)
                                               : -1;
 }
 
-int cmd_run(int argc, char **argv)
-{
-    const char *config = NULL, *out_dir = NULL, *controller = "none";
+/* The command line, checked: every option's value, and the combinations --can and the law allow. */
+typedef struct {
+    const char *config, *out_dir, *controller, *can_iface, *on_miss, *scheme, *vtk_dir;
     const char *disturb_text[SIM_MAX_KICKS];
-    size_t n_disturb = 0;
-    double speed = -1.0, alpha = 0.0;
-    long steps = -1, controller_on = 0;
-    int have_alpha = 0, want_plot = 0;
-    const char *can_iface = NULL, *on_miss = "hold", *scheme = "continuous", *vtk_dir = NULL;
-    long vtk_every = 10;
-    int lockstep = 0, realtime = 0, have_deadline = 0;
-    long cmd_timeout_ms = 100, deadline_us = 0;
-    double gain_mu_c = 0.0, gain_k3 = 0.0, gain_wc = 0.0, gain_k3_max = 0.0;
-    int have_mu_c = 0, have_k3 = 0, have_wc = 0, have_k3_max = 0;
+    size_t n_disturb;
+    double speed, alpha;
+    long steps, controller_on, vtk_every, cmd_timeout_ms, deadline_us;
+    int mode;                       /* REFCTL_* of --controller */
+    int have_alpha, want_plot, lockstep, realtime, have_deadline;
+    double gain_mu_c, gain_k3, gain_wc, gain_k3_max;
+    int have_mu_c, have_k3, have_wc, have_k3_max;
+    long hold_at[RUN_MAX_HOLDS];
+    size_t n_hold;
+} run_args_t;
+
+static int parse_args(int argc, char **argv, run_args_t *a)
+{
+    *a = (run_args_t){.controller = "none", .on_miss = "hold", .scheme = "continuous", .speed = -1.0, .steps = -1,
+                      .vtk_every = 10, .cmd_timeout_ms = 100};
     const cli_opt_t opts[] = {
-        {"--speed", CLI_DOUBLE, &speed, NULL},
-        {"--alpha", CLI_DOUBLE, &alpha, &have_alpha},
-        {"--steps", CLI_LONG, &steps, NULL},
-        {"--out", CLI_STRING, &out_dir, NULL},
-        {"--controller", CLI_STRING, &controller, NULL},
-        {"--controller-on", CLI_LONG, &controller_on, NULL},
-        {"--plot", CLI_FLAG, &want_plot, NULL},
-        {"--vtk", CLI_STRING, &vtk_dir, NULL},
-        {"--vtk-every", CLI_LONG, &vtk_every, NULL},
-        {"--mu-c", CLI_DOUBLE, &gain_mu_c, &have_mu_c},
-        {"--k3", CLI_DOUBLE, &gain_k3, &have_k3},
-        {"--wc-fixed", CLI_DOUBLE, &gain_wc, &have_wc},
-        {"--k3-max", CLI_DOUBLE, &gain_k3_max, &have_k3_max},
-        {"--scheme", CLI_STRING, &scheme, NULL},
-        {"--can", CLI_STRING, &can_iface, NULL},
-        {"--lockstep", CLI_FLAG, &lockstep, NULL},
-        {"--realtime", CLI_FLAG, &realtime, NULL},
-        {"--cmd-timeout-ms", CLI_LONG, &cmd_timeout_ms, NULL},
-        {"--deadline-us", CLI_LONG, &deadline_us, &have_deadline},
-        {"--on-miss", CLI_STRING, &on_miss, NULL},
+        {"--speed", CLI_DOUBLE, &a->speed, NULL},
+        {"--alpha", CLI_DOUBLE, &a->alpha, &a->have_alpha},
+        {"--steps", CLI_LONG, &a->steps, NULL},
+        {"--out", CLI_STRING, &a->out_dir, NULL},
+        {"--controller", CLI_STRING, &a->controller, NULL},
+        {"--controller-on", CLI_LONG, &a->controller_on, NULL},
+        {"--plot", CLI_FLAG, &a->want_plot, NULL},
+        {"--vtk", CLI_STRING, &a->vtk_dir, NULL},
+        {"--vtk-every", CLI_LONG, &a->vtk_every, NULL},
+        {"--mu-c", CLI_DOUBLE, &a->gain_mu_c, &a->have_mu_c},
+        {"--k3", CLI_DOUBLE, &a->gain_k3, &a->have_k3},
+        {"--wc-fixed", CLI_DOUBLE, &a->gain_wc, &a->have_wc},
+        {"--k3-max", CLI_DOUBLE, &a->gain_k3_max, &a->have_k3_max},
+        {"--scheme", CLI_STRING, &a->scheme, NULL},
+        {"--can", CLI_STRING, &a->can_iface, NULL},
+        {"--lockstep", CLI_FLAG, &a->lockstep, NULL},
+        {"--realtime", CLI_FLAG, &a->realtime, NULL},
+        {"--cmd-timeout-ms", CLI_LONG, &a->cmd_timeout_ms, NULL},
+        {"--deadline-us", CLI_LONG, &a->deadline_us, &a->have_deadline},
+        {"--on-miss", CLI_STRING, &a->on_miss, NULL},
     };
     /* --disturb and --hold-at repeat: taken out before the common parser sees the rest */
     char *rest[256];
     int n_rest = 0;
-    long hold_at[RUN_MAX_HOLDS];
-    size_t n_hold = 0;
     for (int i = 0; i < argc; i++) {
         if (strcmp(argv[i], "--hold-at") == 0 && i + 1 < argc) {
             char *end;
+            errno = 0;
             const long at = strtol(argv[++i], &end, 10);
-            if (n_hold == RUN_MAX_HOLDS || *end != '\0' || at < 1) {
+            if (a->n_hold == RUN_MAX_HOLDS || end == argv[i] || *end != '\0' || errno != 0 || at < 1) {
                 fprintf(stderr, "wingsim run: --hold-at '%s': want a step >= 1, at most %d of them\n", argv[i],
                         RUN_MAX_HOLDS);
                 return CLI_EXIT_USAGE;
             }
-            hold_at[n_hold++] = at;
+            a->hold_at[a->n_hold++] = at;
         } else if (strcmp(argv[i], "--disturb") == 0 && i + 1 < argc) {
-            if (n_disturb == SIM_MAX_KICKS) {
+            if (a->n_disturb == SIM_MAX_KICKS) {
                 fprintf(stderr, "wingsim run: at most %d --disturb\n", SIM_MAX_KICKS);
                 return CLI_EXIT_USAGE;
             }
-            disturb_text[n_disturb++] = argv[++i];
+            a->disturb_text[a->n_disturb++] = argv[++i];
         } else if (n_rest < 256) {
             rest[n_rest++] = argv[i];
         } else {
@@ -301,51 +305,88 @@ int cmd_run(int argc, char **argv)
             return CLI_EXIT_USAGE;
         }
     }
-    const int parsed = cli_parse("run", cmd_run_usage, n_rest, rest, opts, sizeof opts / sizeof opts[0], &config);
+    const int parsed = cli_parse("run", cmd_run_usage, n_rest, rest, opts, sizeof opts / sizeof opts[0], &a->config);
     if (parsed != CLI_EXIT_OK) {
-        return cli_parse_exit(parsed);
+        return parsed;
     }
-    const int mode = controller_mode(controller);
-    if (config == NULL || out_dir == NULL || !(speed > 0.0 && speed <= 1000.0) || steps < 1 ||
-        !(alpha >= -45.0 && alpha <= 45.0) || mode < 0 || controller_on < 0 || vtk_every < 1) {
+    a->mode = controller_mode(a->controller);
+    if (a->config == NULL || a->out_dir == NULL || !(a->speed > 0.0 && a->speed <= 1000.0) || a->steps < 1 ||
+        a->mode < 0 || a->controller_on < 0 || a->vtk_every < 1) {
         fprintf(stderr, "wingsim run: need CONFIG, 0 < --speed <= 1000 m/s, --steps >= 1, --out DIR, "
-                        "--controller none|fixed|tracking|adaptive, --controller-on >= 0, --vtk-every >= 1\n%s", cmd_run_usage);
+                        "--controller none|fixed|tracking|adaptive, --controller-on >= 0, --vtk-every >= 1\n%s",
+                cmd_run_usage);
         return CLI_EXIT_USAGE;
     }
-    if (can_iface != NULL && (mode != (int)REFCTL_OFF || (lockstep && realtime) ||
-                              (strcmp(on_miss, "hold") != 0 && strcmp(on_miss, "zero") != 0) ||
-                              cmd_timeout_ms < 1 || cmd_timeout_ms > 10000 || (have_deadline && deadline_us < 100))) {
+    if (a->can_iface != NULL &&
+        (a->mode != (int)REFCTL_OFF || (a->lockstep && a->realtime) ||
+         (strcmp(a->on_miss, "hold") != 0 && strcmp(a->on_miss, "zero") != 0) || a->cmd_timeout_ms < 1 ||
+         a->cmd_timeout_ms > 10000 || (a->have_deadline && a->deadline_us < 100))) {
         fprintf(stderr, "wingsim run: --can takes V from the bus (no --controller), --lockstep or --realtime, "
                         "--cmd-timeout-ms 1..10000, --deadline-us >= 100, --on-miss hold|zero\n%s", cmd_run_usage);
         return CLI_EXIT_USAGE;
     }
-    if (strcmp(scheme, "continuous") != 0 && strcmp(scheme, "firmware") != 0) {
+    if (strcmp(a->scheme, "continuous") != 0 && strcmp(a->scheme, "firmware") != 0) {
         fprintf(stderr, "wingsim run: --scheme continuous|firmware\n%s", cmd_run_usage);
         return CLI_EXIT_USAGE;
     }
-    if ((can_iface == NULL && (lockstep || realtime || have_deadline || n_hold > 0)) || (realtime && n_hold > 0)) {
+    if ((a->can_iface == NULL && (a->lockstep || a->realtime || a->have_deadline || a->n_hold > 0)) ||
+        (a->realtime && a->n_hold > 0)) {
         fprintf(stderr, "wingsim run: --lockstep, --realtime and --deadline-us need --can IFACE; --hold-at is "
                         "lockstep's\n%s", cmd_run_usage);
         return CLI_EXIT_USAGE;
     }
+    return CLI_EXIT_OK;
+}
+
+/* The law's gains against the wing: an actuator that gives torque, and K3 of the sign that takes energy out. */
+static int check_law(const run_args_t *a, const wing_config_t *cfg, const ae_t *ae)
+{
+    if (a->mode == (int)REFCTL_OFF) {
+        return 0;
+    }
+    const double alpha2 = ae_beam(ae)->torque_gain[(ae_modes(ae) > 1) ? 1 : 0];
+    if (cfg->K1 == 0.0 || cfg->K2 == 0.0) {
+        fprintf(stderr, "wingsim run: %s: --controller %s, but [actuator] K1 and K2 give no torque\n", a->config,
+                a->controller);
+        return -1;
+    }
+    if (cfg->ctl_k3 * alpha2 * cfg->K1 * cfg->K2 <= 0.0) {
+        fprintf(stderr,
+                "wingsim run: %s: [controller] K3 = %g has not the sign of alpha_2 K1 K2 = %.4g: energy would flow "
+                "into the flutter, not out of it\n",
+                a->config, cfg->ctl_k3, alpha2 * cfg->K1 * cfg->K2);
+        return -1;
+    }
+    return 0;
+}
+
+int cmd_run(int argc, char **argv)
+{
+    run_args_t args;
+    const int parsed = parse_args(argc, argv, &args);
+    if (parsed != CLI_EXIT_OK) {
+        return cli_parse_exit(parsed);
+    }
+    const run_args_t *a = &args;
     wing_config_t cfg;
-    int rc = cli_load_flight(config, &cfg, have_alpha, &alpha);
+    double alpha = a->alpha;
+    int rc = cli_load_flight(a->config, &cfg, a->have_alpha, &alpha);
     if (rc != CLI_EXIT_OK) {
         return rc;
     }
-    cfg.ctl_mu_c = have_mu_c ? gain_mu_c : cfg.ctl_mu_c;
-    cfg.ctl_k3 = have_k3 ? gain_k3 : cfg.ctl_k3;
-    cfg.ctl_wc_fixed = have_wc ? gain_wc : cfg.ctl_wc_fixed;
-    cfg.ctl_k3_max = have_k3_max ? gain_k3_max : cfg.ctl_k3_max;
+    cfg.ctl_mu_c = a->have_mu_c ? a->gain_mu_c : cfg.ctl_mu_c;
+    cfg.ctl_k3 = a->have_k3 ? a->gain_k3 : cfg.ctl_k3;
+    cfg.ctl_wc_fixed = a->have_wc ? a->gain_wc : cfg.ctl_wc_fixed;
+    cfg.ctl_k3_max = a->have_k3_max ? a->gain_k3_max : cfg.ctl_k3_max;
     ae_t *ae;
     char err[1024];
-    if (ae_create(&cfg, speed, alpha, &ae, err, sizeof err) != 0) {
+    if (ae_create(&cfg, a->speed, alpha, &ae, err, sizeof err) != 0) {
         fprintf(stderr, "wingsim run: %s\n", err);
         return CLI_EXIT_USAGE;
     }
     sim_disturbance_t disturbance = {.n = 0};
-    for (size_t i = 0; i < n_disturb; i++) {
-        if (sim_disturbance_add(&disturbance, disturb_text[i], ae_modes(ae), err, sizeof err) != 0) {
+    for (size_t i = 0; i < a->n_disturb; i++) {
+        if (sim_disturbance_add(&disturbance, a->disturb_text[i], ae_modes(ae), err, sizeof err) != 0) {
             fprintf(stderr, "wingsim run: --disturb %s\n", err);
             ae_destroy(ae);
             return CLI_EXIT_USAGE;
@@ -353,36 +394,26 @@ int cmd_run(int argc, char **argv)
     }
     refctl_t law;
     refctl_cfg_t law_cfg = cli_controller_cfg(&cfg, ae_dt(ae));
-    law_cfg.firmware_scheme = strcmp(scheme, "firmware") == 0;
+    law_cfg.firmware_scheme = strcmp(a->scheme, "firmware") == 0;
     if (refctl_init(&law, &law_cfg, err, sizeof err) != 0) {
-        fprintf(stderr, "wingsim run: %s: [controller] %s\n", config, err);
+        fprintf(stderr, "wingsim run: %s: [controller] %s\n", a->config, err);
         ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
-    const double alpha2 = ae_beam(ae)->torque_gain[(ae_modes(ae) > 1) ? 1 : 0];
-    if (mode != (int)REFCTL_OFF && (cfg.K1 == 0.0 || cfg.K2 == 0.0)) {
-        fprintf(stderr, "wingsim run: %s: --controller %s, but [actuator] K1 and K2 give no torque\n", config,
-                controller);
-        ae_destroy(ae);
-        return CLI_EXIT_USAGE;
-    }
-    if (mode != (int)REFCTL_OFF && cfg.ctl_k3 * alpha2 * cfg.K1 * cfg.K2 <= 0.0) {
-        fprintf(stderr,
-                "wingsim run: %s: [controller] K3 = %g has not the sign of alpha_2 K1 K2 = %.4g: energy would flow "
-                "into the flutter, not out of it\n",
-                config, cfg.ctl_k3, alpha2 * cfg.K1 * cfg.K2);
+    if (check_law(a, &cfg, ae) != 0) {
         ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
     can_node_t node;
-    if (can_iface != NULL) {
+    if (a->can_iface != NULL) {
         const can_node_cfg_t node_cfg = {
-            .iface = can_iface, .clock = realtime ? CAN_NODE_REALTIME : CAN_NODE_LOCKSTEP,
-            .on_miss = (strcmp(on_miss, "zero") == 0) ? CAN_NODE_MISS_ZERO : CAN_NODE_MISS_HOLD,
-            .dt_s = ae_dt(ae), .timeout_ms = (int)cmd_timeout_ms,
+            .iface = a->can_iface, .clock = a->realtime ? CAN_NODE_REALTIME : CAN_NODE_LOCKSTEP,
+            .on_miss = (strcmp(a->on_miss, "zero") == 0) ? CAN_NODE_MISS_ZERO : CAN_NODE_MISS_HOLD,
+            .dt_s = ae_dt(ae), .timeout_ms = (int)a->cmd_timeout_ms,
             /* by default half the period for the controller, half for the plant's own step */
-            .deadline_us = have_deadline ? (int)deadline_us : (int)fmax(100.0, 0.5e6 * ae_dt(ae)), .steps = steps,
-            .hold_steps = hold_at, .n_hold = n_hold,
+            .deadline_us = a->have_deadline ? (int)a->deadline_us : (int)fmax(100.0, 0.5e6 * ae_dt(ae)),
+            .steps = a->steps,
+            .hold_steps = a->hold_at, .n_hold = a->n_hold,
         };
         if (can_node_open(&node, &node_cfg, err, sizeof err) != 0) {
             fprintf(stderr, "wingsim run: %s\n", err);
@@ -390,23 +421,23 @@ int cmd_run(int argc, char **argv)
             return CLI_EXIT_USAGE;
         }
     }
-    run_output_t output = {.vtk_every = vtk_every, .steps = steps, .rc = CLI_EXIT_OK};
-    if (open_output(&output, out_dir, vtk_dir, ae) != 0) {
-        if (can_iface != NULL) {
+    run_output_t output = {.vtk_every = a->vtk_every, .steps = a->steps, .rc = CLI_EXIT_OK};
+    if (open_output(&output, a->out_dir, a->vtk_dir, ae) != 0) {
+        if (a->can_iface != NULL) {
             can_node_close(&node);
         }
         ae_destroy(ae);
         return CLI_EXIT_USAGE;
     }
-    sim_refctl_t reference = {.law = &law, .mode = (refctl_mode_t)mode, .on = controller_on};
-    const sim_controller_t controller_stage = (can_iface != NULL)          ? sim_controller_can(&node)
-                                              : (mode != (int)REFCTL_OFF) ? sim_controller_refctl(&reference)
+    sim_refctl_t reference = {.law = &law, .mode = (refctl_mode_t)a->mode, .on = a->controller_on};
+    const sim_controller_t controller_stage = (a->can_iface != NULL)          ? sim_controller_can(&node)
+                                              : (a->mode != (int)REFCTL_OFF) ? sim_controller_refctl(&reference)
                                                                           : sim_controller_none();
     sim_t sim;
     sim_init(&sim, ae, &disturbance, controller_stage);
     cli_catch_interrupts();
     long done = 0;
-    const sim_status_t st = sim_run(&sim, steps, (sim_observer_t){.self = &output, .step = observe}, &done);
+    const sim_status_t st = sim_run(&sim, a->steps, (sim_observer_t){.self = &output, .step = observe}, &done);
     rc = output.rc;
     if (st == SIM_SINGULAR || st == SIM_DIVERGED || st == SIM_BAD_KICK) {
         fprintf(stderr, "wingsim run: step %ld (t = %.4f s): %s\n", done + 1, ae_time(ae),
@@ -415,28 +446,28 @@ int cmd_run(int argc, char **argv)
                                      : "the modal state or the wake is no longer finite");
         rc = CLI_EXIT_NUMERIC;
     }
-    cli_progress("run", "steps", steps, steps); /* an interrupted or failed run erases its bar too */
-    close_output(&output, vtk_dir, done, ae);
-    fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s/history.csv\n", done, ae_dt(ae), speed,
-            rc == CLI_EXIT_INTERRUPTED ? " (interrupted)" : "", out_dir);
-    if (can_iface != NULL) {
-        report_can(&node, out_dir, (double)done * ae_dt(ae));
+    cli_progress("run", "steps", a->steps, a->steps); /* an interrupted or failed run erases its bar too */
+    close_output(&output, a->vtk_dir, done, ae);
+    fprintf(stderr, "wingsim run: %ld steps of %.6f s at %.4g m/s%s: %s/history.csv\n", done, ae_dt(ae), a->speed,
+            rc == CLI_EXIT_INTERRUPTED ? " (interrupted)" : "", a->out_dir);
+    if (a->can_iface != NULL) {
+        report_can(&node, a->out_dir, (double)done * ae_dt(ae));
         if (done > 0 && node.stats.answered == 0 && rc == CLI_EXIT_OK) {
             fprintf(stderr, "wingsim run: no controller on %s answered any of the %ld steps: the loop was never "
                             "closed (is the firmware node running, on this interface, at this step?)\n",
-                    can_iface, done);
+                    a->can_iface, done);
             rc = CLI_EXIT_UNANSWERED;
         }
         if (node.stats.period_mismatches > 0 && rc == CLI_EXIT_OK) {
             fprintf(stderr, "wingsim run: the firmware on %s samples every %ld us, the plant steps %.0f us: start it "
                             "with --dt-us %.0f (wingsim step gives it)\n",
-                    can_iface, node.stats.fw_period_us, ae_dt(ae) * 1e6, ae_dt(ae) * 1e6);
+                    a->can_iface, node.stats.fw_period_us, ae_dt(ae) * 1e6, ae_dt(ae) * 1e6);
             rc = CLI_EXIT_UNANSWERED;
         }
         can_node_close(&node);
     }
-    write_marker(out_dir, rc, done, steps);
-    if (want_plot && plot(out_dir, ae_modes(ae)) != 0) {
+    write_marker(a->out_dir, rc, done, a->steps);
+    if (a->want_plot && plot(a->out_dir, ae_modes(ae)) != 0) {
         fprintf(stderr, "wingsim run: gnuplot failed: no PNGs (the CSV files are written)\n");
     }
     const ae_stats_t *stats = ae_stats(ae);

@@ -27,7 +27,8 @@ sim_status_t sim_run(sim_t *sim, long steps, sim_observer_t observer, long *done
         sim_sample_t sample;
         sim_sensor_read(&sim->sensor, sim->ae, &sample);
         sim->v = sim->controller.command(sim->controller.self, k, ae_time(sim->ae), &sample);
-        const int stop = observer.step(observer.self, k, sim->ae, sim->v, sim->controller.frequency(sim->controller.self));
+        const double wc = sim->controller.frequency(sim->controller.self);
+        const int stop = observer.step(observer.self, k, sim->ae, sim->v, wc);
         *done = k;
         if (stop != 0) {
             return SIM_STOPPED;

@@ -1,7 +1,9 @@
 /*
  * fw_ref - a double-precision reference of the firmware's tracker and
  * control law (firmware/core/fw_zc, fw_ctl): the same algorithm, written
- * for clarity, without fixed point.  The golden tests hold the firmware to it.
+ * for clarity, without fixed point.  The golden tests hold the firmware to it;
+ * test_fw_ref holds it to the plant's reference (plant/control/refctl.c), so
+ * the two double references cannot drift apart.
  */
 #ifndef FW_REF_H
 #define FW_REF_H

@@ -161,7 +161,8 @@ static void test_every_bad_line_is_an_error_at_its_line(void **state)
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         char where[32];
         snprintf(where, sizeof where, "t.scn:%d: ", bad[i].line);
-        if (parse(bad[i].text) != -1 || strncmp(g_err, where, strlen(where)) != 0 || strstr(g_err, bad[i].says) == NULL) {
+        if (parse(bad[i].text) != -1 || strncmp(g_err, where, strlen(where)) != 0 ||
+            strstr(g_err, bad[i].says) == NULL) {
             fail_msg("case %zu (%.40s): got '%s', want '%s%s'", i, bad[i].text, g_err, where, bad[i].says);
         }
     }
