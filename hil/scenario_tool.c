@@ -92,8 +92,8 @@ static void law_words(const scenario_law_t *law, bool as_options, char *out, siz
                  {SCENARIO_GAIN_K3, " --k3 ", " K3=", law->k3}};
     size_t n = (size_t)snprintf(out, size, "%s%s", as_options ? "--controller " : "", scenario_mode_name(law->mode));
     for (size_t k = 0; k < sizeof gains / sizeof gains[0] && n < size; k++) {
-        char v[32];
         if ((law->given & gains[k].bit) != 0u) {
+            char v[32];
             n += (size_t)snprintf(out + n, size - n, "%s%s", as_options ? gains[k].option : gains[k].key,
                                   num(gains[k].value, v, sizeof v));
         }
