@@ -29,7 +29,8 @@ static int fail(const reader_t *r, const char *fmt, ...)
     char why[SCENARIO_LINE_MAX + 160];
     va_list ap;
     va_start(ap, fmt);
-    (void)vsnprintf(why, sizeof why, fmt, ap);
+    /* clang 14's analyzer loses va_start when it inlines a variadic call (as in wing_config.c) */
+    (void)vsnprintf(why, sizeof why, fmt, ap); // NOLINT(clang-analyzer-valist.Uninitialized)
     va_end(ap);
     if (r->line > 0) {
         (void)snprintf(r->err, r->err_size, "%s:%d: %s", r->name, r->line, why);
@@ -355,10 +356,9 @@ static int directive(const reader_t *r, char **w, int n, int *first_line, scenar
     }
     switch (once) {
     case ONCE_CONFIG:
-        if (strlen(w[1]) >= sizeof s->config) {
+        if (snprintf(s->config, sizeof s->config, "%s", w[1]) >= (int)sizeof s->config) {
             return fail(r, "config: a path longer than %zu bytes", sizeof s->config - 1);
         }
-        strcpy(s->config, w[1]);
         return 0;
     case ONCE_SPEED: return number(r, "speed", w[1], 0.0, true, SCENARIO_MAX_SPEED, &s->speed);
     case ONCE_STEPS: return whole(r, "steps", w[1], 1, SCENARIO_MAX_STEPS, &s->steps);
@@ -436,7 +436,12 @@ static int line(reader_t *r, char *text, size_t len, int *first_line, scenario_t
     if (hash != NULL) {
         *hash = '\0';
     }
+    /* the words past the last are empty, not unset: the directives' table bounds what each one reads */
+    static char none[] = "";
     char *words[WORDS_MAX];
+    for (size_t i = 0; i < WORDS_MAX; i++) {
+        words[i] = none;
+    }
     int n = 0;
     char *save = NULL;
     for (char *w = strtok_r(text, " \t", &save); w != NULL; w = strtok_r(NULL, " \t", &save)) {

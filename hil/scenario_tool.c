@@ -200,7 +200,7 @@ static void print_json(const scenario_t *s)
         const scenario_action_t *a = &s->actions[i];
         printf("%s{\"step\": %ld, \"line\": %d, \"words\": [", i ? ", " : "", a->step, a->line);
         char text[sizeof a->text];
-        strcpy(text, a->text);
+        snprintf(text, sizeof text, "%s", a->text);
         char *save = NULL;
         int k = 0;
         for (char *w = strtok_r(text, " ", &save); w != NULL; w = strtok_r(NULL, " ", &save), k++) {

@@ -316,7 +316,7 @@ static int send_actions(int argc, char **argv, const char **iface, const char **
     const char *mode = NULL;
     size_t n_mode = 0, n_adapt = strlen(adapt_line);
     int adapt_given = 0;
-    for (int i = 0; i < argc; i++) {
+    for (int i = 0; i < argc && argv[i] != NULL; i++) {
         const char *value = (i + 1 < argc) ? argv[i + 1] : NULL;
         size_t k = 0;
         while (k < sizeof options / sizeof options[0] && strcmp(argv[i], options[k].option) != 0) {
