@@ -147,9 +147,9 @@ static void test_missing_key(void **state)
 static void test_out_of_range_and_inconsistent(void **state)
 {
     (void)state;
-    expect_error(variant("range_chord.ini", 4, "tip_chord = 0"), "4: tip_chord: 0 is outside (0, 100] m");
+    expect_error(variant("range_chord.ini", 4, "tip_chord = 0"), "4: tip_chord: 0 is outside [0.005, 100] m: below 5 mm");
     expect_error(variant("range_elements.ini", 7, "elements = 1"), "7: elements: 1 is outside [2, 1000]");
-    expect_error(variant("range_span.ini", 11, "GJ = 1.5e5 -2"), "11: GJ: -2 is outside (0, 1e+13] N m^2");
+    expect_error(variant("range_span.ini", 11, "GJ = 1.5e5 -2"), "11: GJ: -2 is outside [1, 1e+13] N m^2: a structure");
     expect_error(variant("modes_dofs.ini", 8, "modes = 46"), "8: modes: 46 modes but the beam has only 45 DOFs");
     expect_error(variant("inertia.ini", 14, "rx = -1.5"), "13: Ip: 15 at the root is not above mass*rx^2 = 22.5");
 }
