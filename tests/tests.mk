@@ -101,7 +101,7 @@ $(TEST_PLANT:%=$(BUILD)/san/%): $(BUILD)/san/%: $(BUILD)/san/%.o $(PLANT_REF_SAN
 	$(CC) $(CFLAGS) $(ASAN) -o $@ $^ $(PLANT_LIBS) $(TEST_LIBS)
 
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CPPFLAGS += $(TEST_CPPFLAGS)
-$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant/bench
+$(BUILD)/tests/plant/%.o $(BUILD)/san/tests/plant/%.o: CPPFLAGS += -Iplant/bench -Itests/plant
 # Test code may use the whole C library and doubles freely.
 $(BUILD)/tests/%.o $(BUILD)/san/tests/%.o $(BUILD)/ubsan/tests/%.o: CFLAGS += -D_GNU_SOURCE
 $(BUILD)/tests/firmware/%.o $(BUILD)/san/tests/firmware/%.o: CPPFLAGS += -Ifirmware/core

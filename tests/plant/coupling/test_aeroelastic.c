@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "aeroelastic.h"
+#include "airless_wing.h"
 #include "wing_config.h"
 
 static void test_impulsive_start_bends_the_wing_up(void **state)
@@ -177,15 +178,8 @@ static void test_every_kept_mode_keeps_its_energy(void **state)
 static void test_the_actuator_torque_reaches_the_modes(void **state)
 {
     (void)state;
-    wing_config_t cfg;
+    const wing_config_t cfg = airless_wing();
     char err[1024];
-    assert_int_equal(wing_config_load(SF_SOURCE_DIR "/plant/configs/hale.ini", &cfg, err, sizeof err), 0);
-    cfg.rho = 1e-9;
-    cfg.chordwise_panels = 2;
-    cfg.spanwise_panels = 6;
-    cfg.wake_chords = 1.0;
-    cfg.K1 = 300.0;
-    cfg.K2 = 0.5;
     const double volts[] = {0.0, 1.3, -2.0};
     for (size_t i = 0; i < 3; i++) {
         const double torque = 300.0 * tanh(0.5 * volts[i] * volts[i]); /* Eq. (10), as plant/sim/actuator.h */

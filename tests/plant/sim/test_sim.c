@@ -11,30 +11,15 @@
 #include <math.h>
 #include <string.h>
 
+#include "airless_wing.h"
 #include "cli.h"
 #include "controllers.h"
 #include "sim.h"
 
-static wing_config_t small_wing(void)
-{
-    wing_config_t cfg;
-    char err[1024];
-    if (wing_config_load(SF_SOURCE_DIR "/plant/configs/hale.ini", &cfg, err, sizeof err) != 0) {
-        fail_msg("%s", err);
-    }
-    cfg.rho = 1e-9;
-    cfg.chordwise_panels = 2;
-    cfg.spanwise_panels = 6;
-    cfg.wake_chords = 1.0;
-    cfg.K1 = 300.0;
-    cfg.K2 = 0.5;
-    return cfg;
-}
-
 static void test_the_actuator_is_eq_10(void **state)
 {
     (void)state;
-    const wing_config_t cfg = small_wing();
+    const wing_config_t cfg = airless_wing();
     sim_actuator_t a;
     sim_actuator_init(&a, &cfg);
     assert_double_near(sim_actuator_torque(&a, 0.0), 0.0, 0.0);
@@ -108,7 +93,7 @@ static int watch(void *self, long step, const ae_t *ae, double v, double wc)
 /* The small wing at 65 m/s, at rest. */
 static ae_t *small_ae(void)
 {
-    const wing_config_t cfg = small_wing();
+    const wing_config_t cfg = airless_wing();
     char err[1024];
     ae_t *ae;
     if (ae_create(&cfg, 65.0, 0.0, &ae, err, sizeof err) != 0) {
