@@ -447,6 +447,15 @@ static int cmd_send(int argc, char **argv)
         }
         printf("sent %s %s%s\n", a->verb == SCENARIO_MODE ? "CTRL_MODE" : "CTRL_ADAPT", a->text,
                auth != NULL ? ", signed" : ", unauthenticated");
+        /* the next only once AUTH_STATUS has passed this one (1 s at most): a firmware that reads both from
+         * its queue in one turn checks one MAC and drops the other as rate-limited */
+        for (const double end = now_s() + 1.0; auth != NULL && i + 1 < s.n_actions && auth->seen < last_used &&
+                                               now_s() < end;) {
+            sf_frame_t seen;
+            if (sf_sock_recv(&sock, &seen, 100, NULL, NULL) == SF_SOCK_OK) {
+                op_auth_seen(auth, &seen);
+            }
+        }
     }
     /* telemetry comes every 100 ms: a CTRL_STATUS in the mode asked for, and (with a key) AUTH_STATUS past the
      * commands' freshness with a CTRL_FAULTS after it, say what was taken; two seconds of others that it was not

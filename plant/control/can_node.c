@@ -11,6 +11,9 @@
 #define CAN_NODE_HB_PERIOD_S 0.1
 #define CAN_NODE_STEP_MODULO 4096L
 #define CAN_NODE_MAX_BEHIND 10 /* periods behind the wall clock before the schedule starts again */
+/* A hold waits for the operator this long, whatever the command timeout: an operator on a loaded machine
+ * took more than 100 ms to react once (make test beside two compilers: TRACKING landed 24 steps late) */
+#define CAN_NODE_HOLD_WAIT_MS 2000
 
 static int64_t mono_us(void)
 {
@@ -189,10 +192,12 @@ static bool side_frame(can_node_t *node, const sf_frame_t *in)
            in->id == (uint32_t)SF_ID_FW_HB;
 }
 
-/* A hold step: the operator's command before the next step, within timeout_ms; commands meanwhile are late. */
+/* A hold step: the operator's command before the next step, within the hold's wait (or the command timeout,
+ * when that is longer); commands meanwhile are late. */
 static void wait_for_operator(can_node_t *node)
 {
-    const int64_t give_up = mono_us() + (int64_t)node->cfg.timeout_ms * 1000;
+    const int wait_ms = (node->cfg.timeout_ms > CAN_NODE_HOLD_WAIT_MS) ? node->cfg.timeout_ms : CAN_NODE_HOLD_WAIT_MS;
+    const int64_t give_up = mono_us() + (int64_t)wait_ms * 1000;
     /* bounded: every pass either takes a frame or ends at the deadline */
     for (int64_t now = mono_us(); !node->mode_seen && now < give_up; now = mono_us()) {
         sf_frame_t in;

@@ -25,7 +25,7 @@
  * simulated time.
  *
  * Operator holds (LOCKSTEP): at each of hold_steps, once the step's
- * command is in, the plant also waits (within timeout_ms) for a CTRL_AUTH
+ * command is in, the plant also waits (2 s at most, or timeout_ms when longer) for a CTRL_AUTH
  * on the bus (the end of the operator's command: the firmware acts on it),
  * the operator's answer to that step's WING_SENSE, before it
  * computes the next step.  The firmware then takes the mode change before

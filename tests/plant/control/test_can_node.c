@@ -48,7 +48,7 @@ static void fake_firmware(const script_t *script, const double *values, int n)
     uint8_t alive = 0;
     for (int k = 0; k < n;) {
         sf_frame_t f;
-        if (sf_sock_recv(&bus, &f, 2000, NULL, NULL) != SF_SOCK_OK) {
+        if (sf_sock_recv(&bus, &f, 5000, NULL, NULL) != SF_SOCK_OK) { /* longer than a hold's 2 s */
             _exit(4);
         }
         sf_seq_t seq;
@@ -162,7 +162,8 @@ static void test_each_step_takes_its_own_command_and_counts_the_rest(void **stat
     can_node_close(&node);
 }
 
-/* Lockstep holds: step 2 waits for the operator's CTRL_MODE and gets it; step 4 has none and goes on after the wait. */
+/* Lockstep holds: step 2 waits for the operator's CTRL_MODE and gets it; step 4 has none and goes on after the
+ * hold's wait (2 s: an operator on a loaded machine is slower than the firmware's command timeout). */
 static void test_a_hold_waits_for_the_operator(void **state)
 {
     (void)state;
@@ -191,7 +192,7 @@ static void test_a_hold_waits_for_the_operator(void **state)
     assert_int_equal(node.stats.answered, 5);
     assert_int_equal(node.stats.bad + node.stats.late + node.stats.duplicates, 0);
     assert_true(waited[1] < 0.045);                       /* the mode came: no timeout */
-    assert_true(waited[3] >= 0.045 && waited[3] < 0.5); /* none: the 50 ms, then on */
+    assert_true(waited[3] >= 1.95 && waited[3] < 2.5); /* none: the hold's 2 s (not the 50 ms timeout), then on */
     can_node_close(&node);
 }
 
