@@ -14,6 +14,25 @@ static int mean_shift_of(double period)
     return log2 < 1 ? 1 : log2 > 9 ? 9 : log2;
 }
 
+fw_ref_cfg_t fw_ref_cfg_of(const fw_ctl_cfg_t *cfg)
+{
+    const double dt = cfg->tracker.dt_us * 1e-6;
+    const fw_ref_cfg_t rcfg = {
+        .dt_s = dt, .f_min_hz = cfg->tracker.f_min_mhz / 1000.0, .f_max_hz = cfg->tracker.f_max_mhz / 1000.0,
+        .f_default_hz = cfg->tracker.f_default_mhz / 1000.0,
+        .hyst_min = cfg->tracker.hyst_min_urad, .hyst_shift = cfg->tracker.hyst_shift,
+        .v_max = cfg->v_max_uv, .v0 = cfg->v0_uv, .wc_rate = cfg->wc_rate_mrad_s2 * 1e-3,
+        .k3 = cfg->gains_default.k3_centi_rad * 1e-2 * 1e-6, /* per urad */
+        .mu_c = cfg->gains_default.mu_c_milli_s * 1e-3,
+        .bucket = (int)lround(cfg->adapt_default.env_hold_ms * 1e-3 / (2.0 * dt)),
+        .k3_max = cfg->adapt_default.k3_max_centi_rad * 1e-2 * 1e-6,
+        .release = cfg->adapt_default.k3_release_pct * 1e-2,
+        .v_limit = cfg->adapt_default.v_limit_pct * 1e-2, .mu_limit = cfg->adapt_default.mu_limit_s,
+        .amp_damping = cfg->adapt_default.amp_damping_rad_s * 1e6, /* per 1/urad of K3 */
+    };
+    return rcfg;
+}
+
 void fw_ref_init(fw_ref_t *r, const fw_ref_cfg_t *cfg)
 {
     memset(r, 0, sizeof *r);

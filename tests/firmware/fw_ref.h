@@ -10,6 +10,8 @@
 
 #include <stdbool.h>
 
+#include "fw_ctl.h"
+
 typedef struct {
     double dt_s;                 /* nominal sample period */
     double f_min_hz, f_max_hz, f_default_hz;
@@ -52,6 +54,10 @@ typedef struct {
     double env_filling, env_last, a_ref, ratio, k3, k3_next;
     int env_left;
 } fw_ref_t;
+
+/* The reference configured as the firmware is by cfg (y in urad, V in units of v_max), ADAPTIVE's schedule
+ * included. */
+fw_ref_cfg_t fw_ref_cfg_of(const fw_ctl_cfg_t *cfg);
 
 void fw_ref_init(fw_ref_t *r, const fw_ref_cfg_t *cfg);
 

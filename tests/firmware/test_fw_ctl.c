@@ -44,25 +44,6 @@ static void lco_sample(lco_t *s, double t, double dt, int32_t *y_urad, int32_t *
     *ydot_urad_s = 50 * (int32_t)lround(amp * 2.0 * M_PI * f * cos(s->phase) / 50.0);
 }
 
-/* The double reference configured as the firmware is (fw_test_cfg.h), ADAPTIVE's schedule included. */
-static fw_ref_cfg_t ref_cfg_of(const fw_ctl_cfg_t *cfg)
-{
-    const double dt = cfg->tracker.dt_us * 1e-6;
-    const fw_ref_cfg_t rcfg = {
-        .dt_s = dt, .f_min_hz = 2.0, .f_max_hz = 30.0, .f_default_hz = 10.0,
-        .hyst_min = 100.0, .hyst_shift = 2,
-        .v_max = cfg->v_max_uv, .v0 = cfg->v0_uv, .wc_rate = cfg->wc_rate_mrad_s2 * 1e-3,
-        .k3 = cfg->gains_default.k3_centi_rad * 1e-2 * 1e-6, /* per urad */
-        .mu_c = cfg->gains_default.mu_c_milli_s * 1e-3,
-        .bucket = (int)lround(cfg->adapt_default.env_hold_ms * 1e-3 / (2.0 * dt)),
-        .k3_max = cfg->adapt_default.k3_max_centi_rad * 1e-2 * 1e-6,
-        .release = cfg->adapt_default.k3_release_pct * 1e-2,
-        .v_limit = cfg->adapt_default.v_limit_pct * 1e-2, .mu_limit = cfg->adapt_default.mu_limit_s,
-        .amp_damping = cfg->adapt_default.amp_damping_rad_s * 1e6, /* per 1/urad of K3 */
-    };
-    return rcfg;
-}
-
 /* A golden run's two controllers at fs_hz, both in TRACKING: the firmware's and its double reference. */
 typedef struct {
     fw_ctl_cfg_t cfg;
@@ -77,7 +58,7 @@ static void golden_rig(golden_rig_t *g, double fs_hz)
     g->cfg = fw_test_ctl_cfg(fs_hz);
     g->dt = g->cfg.tracker.dt_us * 1e-6;
     assert_int_equal(fw_ctl_init(&g->ctl, &g->cfg), FW_CTL_OK);
-    g->rcfg = ref_cfg_of(&g->cfg);
+    g->rcfg = fw_ref_cfg_of(&g->cfg);
     fw_ref_init(&g->ref, &g->rcfg);
     assert_int_equal(fw_ctl_set_mode(&g->ctl, FW_CTL_TRACKING, 0), FW_CTL_OK);
 }

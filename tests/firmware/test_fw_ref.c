@@ -35,20 +35,13 @@ static gap_t fly_both(bool adaptive)
 {
     const fw_ctl_cfg_t cfg = fw_test_ctl_cfg(FS_HZ);
     const double dt = cfg.tracker.dt_us * 1e-6, v_max = cfg.v_max_uv * 1e-6;
-    const fw_ref_cfg_t rcfg = {
-        .dt_s = dt, .f_min_hz = 2.0, .f_max_hz = 30.0, .f_default_hz = 10.0, .hyst_min = 100.0, .hyst_shift = 2,
-        .v_max = cfg.v_max_uv, .v0 = cfg.v0_uv, .wc_rate = cfg.wc_rate_mrad_s2 * 1e-3,
-        .k3 = cfg.gains_default.k3_centi_rad * 1e-8, .mu_c = cfg.gains_default.mu_c_milli_s * 1e-3,
-        .bucket = (int)lround(cfg.adapt_default.env_hold_ms * 1e-3 / (2.0 * dt)),
-        .k3_max = cfg.adapt_default.k3_max_centi_rad * 1e-8, .release = cfg.adapt_default.k3_release_pct * 1e-2,
-        .v_limit = cfg.adapt_default.v_limit_pct * 1e-2, .mu_limit = cfg.adapt_default.mu_limit_s,
-        .amp_damping = cfg.adapt_default.amp_damping_rad_s * 1e6,
-    };
-    const refctl_cfg_t pcfg = {
+    const fw_ref_cfg_t rcfg = fw_ref_cfg_of(&cfg);
+    const refctl_cfg_t pcfg = { /* the same in SI units: y in rad, V in volts */
         .dt_s = dt, .mu_c = rcfg.mu_c, .k3 = cfg.gains_default.k3_centi_rad * 1e-2,
         .wc_fixed = cfg.gains_default.wc_fixed_mrad_s * 1e-3, .v_max = v_max, .v0 = cfg.v0_uv * 1e-6,
-        .wc_rate = rcfg.wc_rate, .f_min_hz = 2.0, .f_max_hz = 30.0, .f_default_hz = 10.0, .hyst_min = 1e-4,
-        .hyst_shift = 2, .firmware_scheme = true, .k3_max = cfg.adapt_default.k3_max_centi_rad * 1e-2,
+        .wc_rate = rcfg.wc_rate, .f_min_hz = rcfg.f_min_hz, .f_max_hz = rcfg.f_max_hz,
+        .f_default_hz = rcfg.f_default_hz, .hyst_min = rcfg.hyst_min * 1e-6, .hyst_shift = rcfg.hyst_shift,
+        .firmware_scheme = true, .k3_max = cfg.adapt_default.k3_max_centi_rad * 1e-2,
         .env_hold_s = cfg.adapt_default.env_hold_ms * 1e-3, .k3_release = rcfg.release,
         .v_limit = rcfg.v_limit * v_max, .mu_limit = rcfg.mu_limit,
         .amp_damping = (double)cfg.adapt_default.amp_damping_rad_s,
