@@ -121,14 +121,11 @@ static int set_value(const char *command, const cli_opt_t *opt, const char *text
         return -1;
     }
     for (size_t k = 0; k < sizeof config_options / sizeof config_options[0]; k++) {
-        double lo, hi;
-        bool lo_open;
-        const char *unit;
+        char why[256];
         if (strcmp(opt->name, config_options[k].option) == 0 &&
-            wing_config_key_range(config_options[k].section, config_options[k].key, &lo, &hi, &lo_open, &unit) == 0 &&
-            !((lo_open ? v > lo : v >= lo) && v <= hi)) {
-            fprintf(stderr, "wingsim %s: %s %s: outside %s%g, %g] %s ([%s] %s's range)\n", command, opt->name, text,
-                    lo_open ? "(" : "[", lo, hi, unit, config_options[k].section, config_options[k].key);
+            wing_config_key_check(config_options[k].section, config_options[k].key, v, why, sizeof why) != 0) {
+            fprintf(stderr, "wingsim %s: %s %s: %s ([%s] %s's range)\n", command, opt->name, text, why,
+                    config_options[k].section, config_options[k].key);
             return -1;
         }
     }

@@ -18,12 +18,11 @@
 #include <string.h>
 #include <strings.h>
 
+#include "airfoil.h"
 #include "sf_lines.h"
 
 /* A wing's description is a page of text: a megabyte is something else (a device, a mistyped path). */
 #define WING_CONFIG_MAX_BYTES (1024ULL * 1024ULL)
-
-#include "airfoil.h"
 
 int wing_config_airfoil(const wing_config_t *cfg, airfoil_t *af, char *err, size_t err_size)
 {
@@ -207,10 +206,18 @@ static bool in_range(const cfg_key_t *k, double v)
     return (k->lo_open ? v > k->lo : v >= k->lo) && v <= k->hi;
 }
 
+/* "outside [lo, hi] unit: why": the key's range as every message about it says it. */
+static void range_text(const cfg_key_t *k, char *out, size_t size)
+{
+    snprintf(out, size, "outside %s%g, %g] %s%s%s", k->lo_open ? "(" : "[", k->lo, k->hi, k->unit,
+             k->why != NULL ? ": " : "", k->why != NULL ? k->why : "");
+}
+
 static void range_error(parse_t *p, const cfg_key_t *k, double v)
 {
-    fail(p, p->line, k->name, "%g is outside %s%g, %g] %s%s%s", v, k->lo_open ? "(" : "[", k->lo, k->hi, k->unit,
-         k->why != NULL ? ": " : "", k->why != NULL ? k->why : "");
+    char range[256];
+    range_text(k, range, sizeof range);
+    fail(p, p->line, k->name, "%g is %s", v, range);
 }
 
 static void set_airfoil(parse_t *p, const char *value)
@@ -446,21 +453,17 @@ int wing_config_load(const char *path, wing_config_t *cfg, char *err, size_t err
     return p.failed ? -1 : 0;
 }
 
-int wing_config_key_range(const char *section, const char *name, double *lo, double *hi, bool *lo_open,
-                          const char **unit)
+int wing_config_key_check(const char *section, const char *name, double v, char *why, size_t why_size)
 {
     for (size_t i = 0; i < N_KEYS; i++) {
         const cfg_key_t *k = &keys[i];
         if ((k->type == KEY_DOUBLE || k->type == KEY_INT || k->type == KEY_SPAN) && strcmp(k->section, section) == 0 &&
-            strcmp(k->name, name) == 0) {
-            *lo = k->lo;
-            *hi = k->hi;
-            *lo_open = k->lo_open;
-            *unit = k->unit;
-            return 0;
+            strcmp(k->name, name) == 0 && !in_range(k, v)) {
+            range_text(k, why, why_size);
+            return -1;
         }
     }
-    return -1;
+    return 0;
 }
 
 double wing_config_panel_chord(const wing_config_t *cfg)

@@ -107,9 +107,11 @@ typedef struct {
 
 wing_section_t wing_config_section(const wing_config_t *cfg, double eta);
 
-/* The range of the number key `name` in [section]: 0, or -1 for no such number key. */
-int wing_config_key_range(const char *section, const char *name, double *lo, double *hi, bool *lo_open,
-                          const char **unit);
+/*
+ * v against the range of the number key `name` in [section], as a config line is checked: 0 inside it (or
+ * no such number key), -1 outside with "outside [lo, hi] unit: reason" in why.
+ */
+int wing_config_key_check(const char *section, const char *name, double v, char *why, size_t why_size);
 
 /* One chordwise panel of the root chord [m]: the wake panel, so the time step is this over the speed. */
 double wing_config_panel_chord(const wing_config_t *cfg);
