@@ -354,11 +354,9 @@ static int send_actions(int argc, char **argv, const char **iface, const char **
         return -1;
     }
     char text[2 * SCENARIO_LINE_MAX + 64];
-    char mode_words[SCENARIO_LINE_MAX + 1];
-    snprintf(mode_words, sizeof mode_words, "%s", mode_line);
     const int n = snprintf(text, sizeof text, "%s%s%s%s%s\n", (adapt_given || adapt_only) ? adapt_line : "",
                            (adapt_given || adapt_only) ? "\n" : "", adapt_only ? "" : "at 1 mode ",
-                           adapt_only ? "" : mode, mode_words);
+                           adapt_only ? "" : mode, mode_line);
     char err[512];
     if (n < 0 || (size_t)n >= sizeof text ||
         scenario_parse("sfop send", text, (size_t)n, s, err, sizeof err) != 0) {
@@ -368,31 +366,30 @@ static int send_actions(int argc, char **argv, const char **iface, const char **
     return 0;
 }
 
-/* The firmware's telemetry after a send: what it says about the commands sent. */
+/* The firmware's telemetry after a send: what it says about the commands sent (the freshness it took is
+ * op_auth's, from the same frames). */
 typedef struct {
     int statuses;          /* CTRL_STATUS frames */
     int32_t mode_now;      /* their last mode, -1 before one */
-    uint32_t freshness;    /* AUTH_STATUS's latest */
-    bool fresh_seen;
+    bool auth_heard;       /* an AUTH_STATUS came */
     int32_t rejected;      /* CTRL_FAULTS' rejected_cmds, -1 before one */
     bool rejected_after;   /* a CTRL_FAULTS came after AUTH_STATUS passed the commands' freshness */
 } telemetry_t;
 
-static void take_telemetry(const sf_frame_t *frame, uint32_t last_used, telemetry_t *t)
+/* One frame of telemetry; `passed`: the firmware's freshness is past the commands' (op_auth's seen). */
+static void take_telemetry(const sf_frame_t *frame, bool passed, telemetry_t *t)
 {
     sf_seq_t any = sf_seq_any();
     sf_ctrl_status_t status;
     sf_ctrl_faults_t faults;
-    sf_auth_status_t auth;
     if (frame->id == SF_ID_CTRL_STATUS && sf_ctrl_status_unpack(frame, &any, &status) == SF_OK) {
         t->statuses++;
         t->mode_now = status.mode;
     } else if (frame->id == SF_ID_CTRL_FAULTS && sf_ctrl_faults_unpack(frame, &any, &faults) == SF_OK) {
-        t->rejected_after = t->fresh_seen && t->freshness >= last_used;
+        t->rejected_after = passed;
         t->rejected = faults.rejected_cmds;
-    } else if (frame->id == SF_ID_AUTH_STATUS && sf_auth_status_unpack(frame, &any, &auth) == SF_OK) {
-        t->freshness = (uint32_t)auth.freshness;
-        t->fresh_seen = true;
+    } else if (frame->id == SF_ID_AUTH_STATUS) {
+        t->auth_heard = true;
     }
 }
 
@@ -425,13 +422,13 @@ static int cmd_send(int argc, char **argv)
     /* the firmware's freshness (AUTH_STATUS, every 100 ms: after a restart of either side the command must be
      * past it) and its count of refused commands, before anything is sent */
     telemetry_t before = {.mode_now = -1, .rejected = -1};
-    for (const double end = now_s() + 0.5; now_s() < end && !(before.fresh_seen && before.rejected >= 0);) {
+    for (const double end = now_s() + 0.5; now_s() < end && !(before.auth_heard && before.rejected >= 0);) {
         sf_frame_t frame;
         if (sf_sock_recv(&sock, &frame, 100, NULL, NULL) == SF_SOCK_OK) {
             if (auth != NULL) {
                 op_auth_seen(auth, &frame);
             }
-            take_telemetry(&frame, 0u, &before);
+            take_telemetry(&frame, false, &before);
         }
     }
     uint32_t last_used = 0u;
@@ -469,17 +466,20 @@ static int cmd_send(int argc, char **argv)
             char line[512];
             decode(&frame, line, sizeof line);
             printf("%s\n", line);
-            take_telemetry(&frame, last_used, &after);
+            if (auth != NULL) {
+                op_auth_seen(auth, &frame);
+            }
+            take_telemetry(&frame, auth != NULL && auth->seen >= last_used, &after);
         }
         const bool mode_known = mode_action == NULL || (after.statuses >= 2 || after.mode_now == asked);
         const bool auth_known = auth == NULL || after.rejected_after;
         done = mode_known && auth_known;
     }
     sf_sock_close(&sock);
+    const bool authenticated = auth != NULL && auth->seen >= last_used;
     if (auth != NULL) {
         op_auth_close(auth);
     }
-    const bool authenticated = auth != NULL && after.fresh_seen && after.freshness >= last_used;
     const bool refused = before.rejected >= 0 && after.rejected_after &&
                          ((after.rejected - before.rejected) & 0xFF) != 0;
     if (mode_action != NULL && after.statuses == 0) {
