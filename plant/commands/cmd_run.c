@@ -132,8 +132,7 @@ static void report_can(const can_node_t *node, const char *dir, double simulated
 
 /* What a run writes as it goes: the record (record.h), the VTK series, the progress bar. */
 typedef struct {
-    sim_record_t record;
-    FILE *history, *freqs;
+    sim_record_t record;     /* its history and frequency files are the run's */
     vtk_series_t vtk;
     int have_vtk;
     long vtk_every, steps;
@@ -174,17 +173,17 @@ static int open_output(run_output_t *o, const char *out_dir, const char *vtk_dir
 {
     const int have_out = cli_make_dir(out_dir) == 0 && remove_marker(out_dir) == 0;
     o->have_vtk = have_out && vtk_dir != NULL && vtk_series_open(&o->vtk, vtk_dir) == 0;
-    o->history = (have_out && (vtk_dir == NULL || o->have_vtk)) ? cli_create_in(out_dir, "history.csv") : NULL;
-    o->freqs = (o->history != NULL) ? cli_create_in(out_dir, "frequencies.csv") : NULL;
-    if (o->freqs != NULL && sim_record_init(&o->record, o->history, o->freqs, ae) == 0) {
+    FILE *history = (have_out && (vtk_dir == NULL || o->have_vtk)) ? cli_create_in(out_dir, "history.csv") : NULL;
+    FILE *freqs = (history != NULL) ? cli_create_in(out_dir, "frequencies.csv") : NULL;
+    if (freqs != NULL && sim_record_init(&o->record, history, freqs, ae) == 0) {
         return 0;
     }
-    if (o->freqs != NULL) { /* the files' reasons are on stderr already, but not memory's */
+    if (freqs != NULL) { /* the files' reasons are on stderr already, but not memory's */
         fprintf(stderr, "wingsim run: out of memory\n");
-        fclose(o->freqs);
+        fclose(freqs);
     }
-    if (o->history != NULL) {
-        fclose(o->history);
+    if (history != NULL) {
+        fclose(history);
     }
     if (o->have_vtk) {
         vtk_series_close(&o->vtk);
@@ -211,8 +210,8 @@ static int observe(void *self, long step, const ae_t *ae, double v, double wc)
 
 static void close_output(run_output_t *o, const char *vtk_dir, long done, const ae_t *ae)
 {
-    fclose(o->history);
-    fclose(o->freqs);
+    fclose(o->record.history);
+    fclose(o->record.freqs);
     sim_record_free(&o->record);
     if (!o->have_vtk) {
         return;
