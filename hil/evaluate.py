@@ -391,7 +391,6 @@ def main():
         sys.exit("usage: evaluate.py SCENARIO OUT")
     scenario, out = sys.argv[1], sys.argv[2]
     name = os.path.basename(scenario)
-    root = ROOT
     sc = load_scenario(scenario)
     history = os.path.join(out, "history.csv")
     h = read_history(history) if os.path.isfile(history) else None
@@ -419,7 +418,7 @@ def main():
     status = run_status(out)
     bars.append((f"the plant's run completed (run.txt: status={status})", status == "complete"))
 
-    n_dec, y_err, telemetry, timeline = read_log(os.path.join(root, "common", "satflutter.dbc"), os.path.join(out, "can.log"), h)
+    n_dec, y_err, telemetry, timeline = read_log(os.path.join(ROOT, "common", "satflutter.dbc"), os.path.join(out, "can.log"), h)
     fields.append(("log_frames_checked", n_dec))
     fields.append(("log_y2_max_error", f"{y_err:.1e}"))
     injected = any(w[0] == "netem" for _, w in ev)  # the frames it drops are in no log
@@ -462,7 +461,7 @@ def main():
                 worst = s["lco_rms"] / max(wins) if wins else math.nan
                 fields.append(("worst_window_after_kicks", f"{worst:.2f}"))
                 bars.append((f"ADAPTIVE: every window from step {after} <= 1/20 of the LCO", worst >= 20.0))
-        peaks = spectra(root, out, on, len(h["y2"]))
+        peaks = spectra(ROOT, out, on, len(h["y2"]))
         if peaks is not None:
             fields += [("fft2_before", f"{peaks[0][0]:.4f}@{peaks[0][1]:.3f}Hz"),
                        ("fft2_after", f"{peaks[1][0]:.4f}@{peaks[1][1]:.3f}Hz")]
