@@ -598,8 +598,8 @@ static int solve_and_load(uvlm_t *u, const double vinf[3], double dt)
 }
 
 /* uvlm_solve, or with far_again the velocity of the wake's rows behind its first at the control points kept
- * from the last uvlm_solve (uvlm_solve_again). */
-static int solve_surface(uvlm_t *u, const double vinf[3], double dt, bool far_again)
+ * from the last uvlm_solve, and with matrix_again its factored influence matrix too (uvlm_solve_again). */
+static int solve_surface(uvlm_t *u, const double vinf[3], double dt, bool far_again, bool matrix_again)
 {
     const size_t n = u->n;
     const size_t nodes = (u->nc + 1) * (u->ns + 1);
@@ -613,9 +613,11 @@ static int solve_surface(uvlm_t *u, const double vinf[3], double dt, bool far_ag
         attach_wake_to_trailing_edge(u); /* the trailing edge may have moved since it shed */
     }
     const double core2 = pow(UVLM_CORE_BOUND * u->panel_chord, 2);
-    build_influence(u, core2);
-    if (la_lu_factor(u->lu, u->A) != LA_OK) {
-        return -1;
+    if (!matrix_again) {
+        build_influence(u, core2);
+        if (la_lu_factor(u->lu, u->A) != LA_OK) {
+            return -1;
+        }
     }
     /* wake-induced velocity at the control points: the edges off the first node row (they do not move
      * within a step), then the first row's, which follow the trailing edge */
@@ -648,12 +650,13 @@ static int solve_surface(uvlm_t *u, const double vinf[3], double dt, bool far_ag
 
 int uvlm_solve(uvlm_t *u, const double vinf[3], double dt)
 {
-    return solve_surface(u, vinf, dt, false);
+    return solve_surface(u, vinf, dt, false, false);
 }
 
-int uvlm_solve_again(uvlm_t *u, const double vinf[3], double dt)
+int uvlm_solve_again(uvlm_t *u, const double vinf[3], double dt, uvlm_keep_t keep)
 {
-    return solve_surface(u, vinf, dt, u->far_solved_at == u->steps);
+    const bool this_step = (u->far_solved_at == u->steps);
+    return solve_surface(u, vinf, dt, this_step, this_step && keep == UVLM_KEEP_MATRIX);
 }
 
 int uvlm_resolve(uvlm_t *u, const double vinf[3], double dt, const double *dgamma)

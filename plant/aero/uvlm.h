@@ -194,11 +194,16 @@ int uvlm_advance(uvlm_t *u, const double vinf[3], double dt);
  * correction only; the first row,
  * which follows the trailing edge, and everything on the wing are solved
  * anew.  It saves the whole wake's sum at every pass but the first (the
- * coupled step on the paper's wing: plant/README.md).  A uvlm_solve since
- * the last advance is its condition; without one it is uvlm_solve.
- * Returns as uvlm_solve.
+ * coupled step on the paper's wing: plant/README.md).  With keep
+ * UVLM_KEEP_MATRIX the factored influence matrix of the last solve is used
+ * as well (the right-hand side is still the moved surface's): for a pass
+ * whose surface has moved by the coupling's last correction only, which
+ * changes the matrix's coefficients by that correction over a panel.  A
+ * uvlm_solve since the last advance is its condition; without one it is
+ * uvlm_solve.  Returns as uvlm_solve.
  */
-int uvlm_solve_again(uvlm_t *u, const double vinf[3], double dt);
+typedef enum { UVLM_KEEP_WAKE, UVLM_KEEP_MATRIX } uvlm_keep_t;
+int uvlm_solve_again(uvlm_t *u, const double vinf[3], double dt, uvlm_keep_t keep);
 
 /*
  * The linearisation's re-solve: uvlm_solve's circulations and loads again on the last uvlm_solve's

@@ -33,9 +33,13 @@ struct ae_s {
     double *block;
 };
 
-/* Put the grid where the modal state (q, qdot) says, solve the loads with the wake frozen, and
- * bring them back to modal forces (Eqs. 19, 20). */
-static int solve_loads(ae_t *ae, const double *q, const double *qdot, double *force, bool again)
+/*
+ * Put the grid where the modal state (q, qdot) says, solve the loads with the wake frozen, and
+ * bring them back to modal forces (Eqs. 19, 20).  pass counts the step's coupling passes from 0:
+ * after the first the wake behind its first row is kept, after the second the influence matrix as
+ * well (uvlm_solve_again; by then the surface moves by the iteration's last correction only).
+ */
+static int solve_loads(ae_t *ae, const double *q, const double *qdot, double *force, int pass)
 {
     uvlm_t *u = ae->uvlm;
     const size_t nodes = (u->nc + 1) * (u->ns + 1);
@@ -46,7 +50,8 @@ static int solve_loads(ae_t *ae, const double *q, const double *qdot, double *fo
         u->sz[k] = ae->z0[k] + ae->uz[k];
     }
     transfer_displacements(ae->cps, qdot, u->mvx, u->mvy, u->mvz);
-    const int rc = again ? uvlm_solve_again(u, ae->vinf, ae->dt) : uvlm_solve(u, ae->vinf, ae->dt);
+    const int rc = (pass == 0) ? uvlm_solve(u, ae->vinf, ae->dt)
+                               : uvlm_solve_again(u, ae->vinf, ae->dt, (pass == 1) ? UVLM_KEEP_WAKE : UVLM_KEEP_MATRIX);
     if (rc != 0) {
         return rc; /* -1 singular, -2 not finite */
     }
@@ -56,7 +61,7 @@ static int solve_loads(ae_t *ae, const double *q, const double *qdot, double *fo
 
 int ae_solve_loads(ae_t *ae, const double *q, const double *qdot, double *force)
 {
-    return solve_loads(ae, q, qdot, force, false);
+    return solve_loads(ae, q, qdot, force, 0);
 }
 
 void ae_load_weights(double tau, double w[AE_NODES])
@@ -275,7 +280,7 @@ int ae_step(ae_t *ae, double torque_nm_m)
         int rc = advance_structure(ae);
         const double *y = hm_state(ae->hm);
         if (rc == 0) {
-            rc = solve_loads(ae, y, y + m, ae->f_solved, pass > 0); /* the wake behind its first row kept after pass 1 */
+            rc = solve_loads(ae, y, y + m, ae->f_solved, pass);
         }
         if (rc != 0) {
             hm_copy(ae->hm, ae->hm_saved); /* the state of the last good step */

@@ -126,6 +126,78 @@ static void test_simd_kernel_matches_portable(void **state)
     vortex_segs_free(&s);
 }
 
+/*
+ * The influence matrix's normal velocities, with the mirror image, as each kernel forms them: the AVX-512
+ * kernel (estimates refined to the rounding) and the AVX2 one agree with the portable one to 1e-13 of
+ * each coefficient's scale, on 203 points (a partial last vector: its loads and stores are masked, and
+ * nothing is written past the last row).
+ */
+static void test_every_kernel_forms_the_same_influence(void **state)
+{
+    (void)state;
+    enum { NSEG = 60, NP = 203 };
+    vortex_segs_t s;
+    assert_int_equal(vortex_segs_init(&s, NSEG), 0);
+    unsigned seed = 777u;
+    double px[NP], py[NP], pz[NP], nx[NP], ny[NP], nz[NP];
+    for (int k = 0; k < NSEG; k++) {
+        double a[3], b[3];
+        for (int d = 0; d < 3; d++) {
+            seed = seed * 1103515245u + 12345u;
+            a[d] = (double)(seed >> 16) / 65536.0 * 2.0 + (d == 1 ? 0.1 : -1.0);
+            seed = seed * 1103515245u + 12345u;
+            b[d] = a[d] + (double)(seed >> 16) / 65536.0 * 0.5 - 0.25;
+        }
+        vortex_segs_add(&s, a, b, 1.0);
+    }
+    for (int i = 0; i < NP; i++) {
+        seed = seed * 1103515245u + 12345u;
+        px[i] = (double)(seed >> 16) / 65536.0 * 2.0 - 1.0;
+        seed = seed * 1103515245u + 12345u;
+        py[i] = (double)(seed >> 16) / 65536.0 * 2.0 + 0.05;
+        seed = seed * 1103515245u + 12345u;
+        pz[i] = (double)(seed >> 16) / 65536.0 * 2.0 - 1.0;
+        const double len = sqrt(px[i] * px[i] + py[i] * py[i] + pz[i] * pz[i]) + 1.0;
+        nx[i] = px[i] / len, ny[i] = py[i] / len, nz[i] = sqrt(1.0 - nx[i] * nx[i] - ny[i] * ny[i]);
+    }
+    px[0] = s.ax[5], py[0] = s.ay[5], pz[0] = s.az[5]; /* an end point: 0 from that segment */
+    const size_t cells = (size_t)NSEG * NP;
+    double *out = calloc(4 * (cells + 4), sizeof *out);
+    assert_non_null(out);
+    const char *chosen = vortex_kernel_name(), *names[] = {"portable", "avx2", "avx512"};
+    bool ran[3] = {false, false, false};
+    for (size_t k = 0; k < 3; k++) {
+        double *mine = out + k * (cells + 4);
+        mine[cells] = 42.0; /* past the last row */
+        if (vortex_use_kernel(names[k]) != 0) {
+            print_message("no %s here: its influence is not checked\n", names[k]);
+            continue;
+        }
+        vortex_normal_influence(&s, NP, px, py, pz, nx, ny, nz, 1e-6, true, mine);
+        assert_true(mine[cells] == 42.0);
+        ran[k] = true;
+    }
+    assert_int_equal(vortex_use_kernel(chosen), 0);
+    for (size_t k = 1; k < 3; k++) {
+        const double *mine = out + k * (cells + 4);
+        double worst = 0.0;
+        for (size_t c = 0; c < cells && ran[k]; c++) {
+            worst = fmax(worst, fabs(mine[c] - out[c]) / (1.0 + fabs(out[c])));
+        }
+        print_message("%s vs portable influence: worst %.2e\n", names[k], worst);
+        assert_true(worst <= 1e-13);
+    }
+    /* the mirror is in: without it the coefficients differ by more than that */
+    double *lone = out + 3 * (cells + 4), far = 0.0;
+    vortex_normal_influence(&s, NP, px, py, pz, nx, ny, nz, 1e-6, false, lone);
+    for (size_t c = 0; c < cells; c++) {
+        far = fmax(far, fabs(lone[c] - out[c]));
+    }
+    assert_true(far > 1e-3);
+    free(out);
+    vortex_segs_free(&s);
+}
+
 static void test_symmetry_equals_explicit_full_wing(void **state)
 {
     (void)state;
@@ -332,14 +404,14 @@ static void test_solve_again_keeps_only_the_wake_behind_its_first_row(void **sta
     memcpy(z0, u->sz, nodes * sizeof *z0);
     assert_int_equal(uvlm_solve(u, vinf, dt), 0);
     memcpy(g0, u->gamma, n * sizeof *g0);
-    assert_int_equal(uvlm_solve_again(u, vinf, dt), 0);
+    assert_int_equal(uvlm_solve_again(u, vinf, dt, UVLM_KEEP_WAKE), 0);
     for (size_t p = 0; p < n; p++) {
         assert_double_near(u->gamma[p], g0[p], 1e-13 * fabs(g0[p]) + 1e-15);
     }
     for (size_t k = 0; k < nodes; k++) { /* nose-up 1e-3 rad about the quarter chord */
         u->sz[k] = z0[k] - 1e-3 * (x0[k] - 0.025);
     }
-    assert_int_equal(uvlm_solve_again(u, vinf, dt), 0);
+    assert_int_equal(uvlm_solve_again(u, vinf, dt, UVLM_KEEP_WAKE), 0);
     memcpy(again, u->gamma, n * sizeof *again);
     assert_int_equal(uvlm_solve(u, vinf, dt), 0);
     memcpy(exact, u->gamma, n * sizeof *exact);
@@ -352,11 +424,74 @@ static void test_solve_again_keeps_only_the_wake_behind_its_first_row(void **sta
     assert_true(moved > 0.0);
     assert_true(missed < 1e-3 * moved);
     assert_int_equal(uvlm_advance(u, vinf, dt), 0);
-    assert_int_equal(uvlm_solve_again(u, vinf, dt), 0); /* a new step: the whole wake is summed */
+    assert_int_equal(uvlm_solve_again(u, vinf, dt, UVLM_KEEP_WAKE), 0); /* a new step: the whole wake is summed */
     memcpy(again, u->gamma, n * sizeof *again);
     assert_int_equal(uvlm_solve(u, vinf, dt), 0);
     for (size_t p = 0; p < n; p++) {
         assert_double_near(again[p], u->gamma[p], 1e-13 * fabs(u->gamma[p]) + 1e-15);
+    }
+    free(g0);
+    free(x0);
+    uvlm_destroy(u);
+}
+
+/*
+ * uvlm_solve_again with UVLM_KEEP_MATRIX solves on the last solve's factored matrix: on a surface twisted
+ * by 1e-6 rad (a converged pass's correction is ~1e-6 of the state) it takes all but 1e-3 of the
+ * circulations' change, and the matrix is kept (it differs from UVLM_KEEP_WAKE's, which builds the
+ * matrix on the twisted surface, by 5e-8 of the change here); after an advance it builds anew.
+ */
+static void test_solve_again_on_the_kept_matrix(void **state)
+{
+    (void)state;
+    const wing_config_t cfg = flat_wing(8.0, 3, 8, true);
+    airfoil_t af;
+    airfoil_flat(&af);
+    uvlm_t *u;
+    char err[256];
+    assert_int_equal(uvlm_create(&cfg, &af, 40, &u, err, sizeof err), 0);
+    const double vinf[3] = {10.0 * cos(0.05), 0.0, 10.0 * sin(0.05)}, dt = 0.1 / 3.0;
+    const size_t n = u->n, nodes = (u->nc + 1) * (u->ns + 1);
+    double *g0 = malloc(4 * n * sizeof *g0), *x0 = malloc(2 * nodes * sizeof *x0);
+    assert_non_null(g0);
+    assert_non_null(x0);
+    double *exact = g0 + n, *kept = exact + n, *rebuilt = kept + n, *z0 = x0 + nodes;
+    for (int k = 0; k < 20; k++) {
+        assert_int_equal(uvlm_step(u, vinf, dt), 0);
+    }
+    memcpy(x0, u->sx, nodes * sizeof *x0);
+    memcpy(z0, u->sz, nodes * sizeof *z0);
+    assert_int_equal(uvlm_solve(u, vinf, dt), 0);
+    memcpy(g0, u->gamma, n * sizeof *g0);
+    for (size_t k = 0; k < nodes; k++) {
+        u->sz[k] = z0[k] - 1e-6 * (x0[k] - 0.025);
+    }
+    assert_int_equal(uvlm_solve_again(u, vinf, dt, UVLM_KEEP_MATRIX), 0);
+    memcpy(kept, u->gamma, n * sizeof *kept);
+    assert_int_equal(uvlm_solve_again(u, vinf, dt, UVLM_KEEP_WAKE), 0);
+    memcpy(rebuilt, u->gamma, n * sizeof *rebuilt);
+    assert_int_equal(uvlm_solve(u, vinf, dt), 0);
+    memcpy(exact, u->gamma, n * sizeof *exact);
+    double moved = 0.0, missed = 0.0, matrix = 0.0;
+    for (size_t p = 0; p < n; p++) {
+        moved = fmax(moved, fabs(exact[p] - g0[p]));
+        missed = fmax(missed, fabs(kept[p] - exact[p]));
+        matrix = fmax(matrix, fabs(kept[p] - rebuilt[p]));
+    }
+    print_message("twisted 1e-6 rad: the circulations move by %.3e, the kept matrix misses %.3e of it (%.3e its "
+                  "own)\n", moved, missed, matrix);
+    assert_true(moved > 0.0);
+    assert_true(missed < 1e-3 * moved);
+    assert_true(matrix > 1e-9 * moved && matrix < 1e-4 * moved); /* above roundoff, far below the change */
+    assert_int_equal(uvlm_advance(u, vinf, dt), 0);
+    for (size_t k = 0; k < nodes; k++) { /* a new step, on a surface the last matrix was not built on */
+        u->sz[k] = z0[k] + 1e-3 * (x0[k] - 0.025);
+    }
+    assert_int_equal(uvlm_solve_again(u, vinf, dt, UVLM_KEEP_MATRIX), 0);
+    memcpy(kept, u->gamma, n * sizeof *kept);
+    assert_int_equal(uvlm_solve(u, vinf, dt), 0);
+    for (size_t p = 0; p < n; p++) {
+        assert_double_near(kept[p], u->gamma[p], 1e-13 * fabs(u->gamma[p]) + 1e-15);
     }
     free(g0);
     free(x0);
@@ -647,6 +782,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_biot_savart_infinite_line_limit),
         cmocka_unit_test(test_simd_kernel_matches_portable),
+        cmocka_unit_test(test_every_kernel_forms_the_same_influence),
         cmocka_unit_test(test_symmetry_equals_explicit_full_wing),
         cmocka_unit_test(test_rectangular_cl_alpha),
         cmocka_unit_test(test_cosine_spacing),
@@ -655,6 +791,7 @@ int main(void)
         cmocka_unit_test(test_free_wake_rolls_up_and_stays_finite),
         cmocka_unit_test(test_solve_leaves_the_wake_and_history_alone),
         cmocka_unit_test(test_solve_again_keeps_only_the_wake_behind_its_first_row),
+        cmocka_unit_test(test_solve_again_on_the_kept_matrix),
         cmocka_unit_test(test_diverging_input_is_reported_not_propagated),
         cmocka_unit_test(test_wagner_indicial_lift_at_midspan),
         cmocka_unit_test(test_shed_line_makes_the_step_second_order),

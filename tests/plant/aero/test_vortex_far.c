@@ -8,6 +8,7 @@
 
 #include <math.h>
 #include <omp.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -182,6 +183,60 @@ static void test_the_answer_does_not_depend_on_the_threads(void **state)
     vortex_segs_free(&s);
 }
 
+/*
+ * The expansions as each kernel forms them (the portable and AVX2 bodies' divides and square root, the
+ * AVX-512 body's refined estimates) agree to the rounding: a cluster seen only from afar (every point
+ * takes the expansions, no segment is summed directly), 37 points, so that the last vector is a partial one.
+ */
+static void test_every_kernel_forms_the_same_expansions(void **state)
+{
+    (void)state;
+    enum { NP = 37 };
+    vortex_segs_t s;
+    assert_int_equal(vortex_segs_init(&s, 3 * SEGS), 0);
+    random_cluster(&s, 7u, false);
+    unsigned st = 99u;
+    double px[NP], py[NP], pz[NP];
+    for (size_t i = 0; i < NP; i++) {
+        px[i] = 4.0 + 0.3 * uniform(&st);
+        py[i] = -3.0 + 0.3 * uniform(&st);
+        pz[i] = 2.0 + 0.3 * uniform(&st);
+    }
+    const char *chosen = vortex_kernel_name(), *names[] = {"portable", "avx2", "avx512"};
+    double u[3][NP] = {{0}}, v[3][NP] = {{0}}, w[3][NP] = {{0}};
+    bool ran[3] = {false, false, false};
+    vortex_far_t *f = vortex_far_create(3 * SEGS, NP, 1.0, 0.5);
+    assert_non_null(f);
+    for (size_t k = 0; k < 3; k++) {
+        if (vortex_use_kernel(names[k]) != 0) {
+            print_message("no %s here: its expansions are not checked\n", names[k]);
+            continue;
+        }
+        assert_int_equal(vortex_far_induce(f, &s, NP, px, py, pz, 0.0, u[k], v[k], w[k]), 0);
+        size_t direct, expansions;
+        vortex_far_counts(f, &direct, &expansions);
+        assert_int_equal(direct, 0);
+        assert_true(expansions >= NP);
+        ran[k] = true;
+    }
+    assert_int_equal(vortex_use_kernel(chosen), 0);
+    double scale = 0.0;
+    for (size_t i = 0; i < NP; i++) {
+        scale = fmax(scale, fabs(u[0][i]) + fabs(v[0][i]) + fabs(w[0][i]));
+    }
+    assert_true(scale > 0.0);
+    for (size_t k = 1; k < 3; k++) {
+        double worst = 0.0;
+        for (size_t i = 0; i < NP && ran[k]; i++) {
+            worst = fmax(worst, fabs(u[k][i] - u[0][i]) + fabs(v[k][i] - v[0][i]) + fabs(w[k][i] - w[0][i]));
+        }
+        print_message("%s vs portable expansions: %.2e of the field\n", names[k], worst / scale);
+        assert_true(worst <= 1e-13 * scale);
+    }
+    vortex_far_destroy(f);
+    vortex_segs_free(&s);
+}
+
 static void test_sizes_past_the_room_are_refused(void **state)
 {
     (void)state;
@@ -211,6 +266,7 @@ int main(void)
         cmocka_unit_test(test_closed_loops_error_falls_as_distance_squared),
         cmocka_unit_test(test_the_sheet_near_and_far_against_the_direct_sum),
         cmocka_unit_test(test_the_answer_does_not_depend_on_the_threads),
+        cmocka_unit_test(test_every_kernel_forms_the_same_expansions),
         cmocka_unit_test(test_sizes_past_the_room_are_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
