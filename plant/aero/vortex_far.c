@@ -1,6 +1,7 @@
 #include "vortex_far.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -9,6 +10,7 @@
 #define INV_4PI 0.079577471545947667884
 #define FAR_MAX_CELLS 4096u /* a spread-out set grows the cells rather than the tables */
 #define FAR_BLOCK 64u       /* targets swept together: they stay in L1 */
+#define NEAR_ARRAYS 8u      /* a, b - a, |b - a|^2, gamma / 4 pi: near_single's copy of a segment */
 
 /* One cell's expansion, laid out for the evaluation below. */
 enum {
@@ -41,6 +43,8 @@ struct vortex_far {
     size_t tgt_cells;
     size_t *tgt_start;      /* FAR_MAX_CELLS + 1: ranges in the sorted targets */
     double *tgt;            /* FAR_MAX_CELLS * 4: centre, radius */
+    float *near;            /* 8 * max_segs: the sorted segments in single precision (near_single) */
+    bool single;            /* the near cells are summed in single precision (AVX-512) */
     size_t *pt_cell, *pt_order; /* max_points */
     double *tx, *ty, *tz;   /* the targets, cell by cell */
     size_t direct_evals, expansions;
@@ -69,7 +73,8 @@ vortex_far_t *vortex_far_create(size_t max_segs, size_t max_points, double cell,
     f->pt_cell = malloc(pts * sizeof *f->pt_cell);
     f->pt_order = malloc(pts * sizeof *f->pt_order);
     f->tx = malloc(3 * pts * sizeof *f->tx);
-    if (f->seg_cell == NULL || f->count == NULL || f->src_start == NULL || f->src == NULL || f->tgt_start == NULL ||
+    f->near = malloc(NEAR_ARRAYS * segs * sizeof *f->near);
+    if (f->near == NULL || f->seg_cell == NULL || f->count == NULL || f->src_start == NULL || f->src == NULL || f->tgt_start == NULL ||
         f->tgt == NULL || f->pt_cell == NULL || f->pt_order == NULL || f->tx == NULL ||
         vortex_segs_init(&f->sorted, segs) != 0 || vortex_segs_init(&f->direct, segs) != 0) {
         vortex_far_destroy(f);
@@ -94,6 +99,7 @@ void vortex_far_destroy(vortex_far_t *f)
     free(f->pt_cell);
     free(f->pt_order);
     free(f->tx);
+    free(f->near);
     vortex_segs_free(&f->sorted);
     vortex_segs_free(&f->direct);
     free(f);
@@ -237,6 +243,33 @@ static size_t cell_ranges(size_t *count, size_t cells, size_t *start)
     return n;
 }
 
+/*
+ * The sorted segments in single precision, each relative to its own cell's centre (so that the figures
+ * that reach single precision are a few cells across, not the wing's distance from its origin): start
+ * a, direction r0 = b - a, |r0|^2 and gamma / 4 pi, each array max_segs long.
+ */
+static void keep_single(vortex_far_t *f)
+{
+    const size_t cap = (f->max_segs > 0) ? f->max_segs : 1;
+    float *ax = f->near, *ay = ax + cap, *az = ay + cap, *rx = az + cap, *ry = rx + cap, *rz = ry + cap;
+    float *r0sq = rz + cap, *g = r0sq + cap;
+    const vortex_segs_t *s = &f->sorted;
+    for (size_t c = 0; c < f->src_cells; c++) {
+        const double *e = f->src + c * C_COUNT;
+        for (size_t k = f->src_start[c]; k < f->src_start[c + 1]; k++) {
+            const double dx = s->bx[k] - s->ax[k], dy = s->by[k] - s->ay[k], dz = s->bz[k] - s->az[k];
+            ax[k] = (float)(s->ax[k] - e[C_X]);
+            ay[k] = (float)(s->ay[k] - e[C_Y]);
+            az[k] = (float)(s->az[k] - e[C_Z]);
+            rx[k] = (float)dx;
+            ry[k] = (float)dy;
+            rz[k] = (float)dz;
+            r0sq[k] = (float)(dx * dx + dy * dy + dz * dz);
+            g[k] = (float)(INV_4PI * s->gamma[k]);
+        }
+    }
+}
+
 /* Bin the short segments by cell (counting sort into f->sorted) and form each cell's expansion. */
 static void bin_segments(vortex_far_t *f, const vortex_segs_t *s)
 {
@@ -269,6 +302,9 @@ static void bin_segments(vortex_far_t *f, const vortex_segs_t *s)
     }
     for (size_t c = 0; c < f->src_cells; c++) {
         cell_moments(&f->sorted, f->src_start[c], f->src_start[c + 1], f->src + c * C_COUNT);
+    }
+    if (f->single) {
+        keep_single(f);
     }
 }
 
@@ -442,6 +478,70 @@ FAR_AVX512_TARGET static void expansion_avx512(const double *restrict e, size_t 
         _mm256_storeu_pd(bw + i, _mm256_fmadd_pd(k, fw, _mm256_loadu_pd(bw + i)));
     }
 }
+
+/*
+ * The segments [first, last) of source cell e (keep_single's copies) at the m points of a block, in
+ * single precision, eight points a vector, added to (bu, bv, bw) once the cell is summed: the sum of
+ * one cell's few tens of terms is the only one kept in single precision.  1/sqrt and the reciprocal
+ * are the 14-bit estimates refined once (2^-28, below single precision's rounding).  A point on an
+ * end point (a wake node on its own edges) gives 0, as in double: both are the same doubles rounded.
+ */
+FAR_AVX512_TARGET static void near_single(const vortex_far_t *f, const double *e, size_t first, size_t last,
+                                          size_t m, const double *restrict qx, const double *restrict qy,
+                                          const double *restrict qz, double core2, double *restrict bu,
+                                          double *restrict bv, double *restrict bw)
+{
+    const size_t cap = (f->max_segs > 0) ? f->max_segs : 1;
+    const float *ax = f->near, *ay = ax + cap, *az = ay + cap, *rx = az + cap, *ry = rx + cap, *rz = ry + cap;
+    const float *r0sq = rz + cap, *g = r0sq + cap;
+    const size_t lanes = (m + 7u) & ~(size_t)7u; /* the block's arrays hold FAR_BLOCK, a multiple of 8 */
+    float px[FAR_BLOCK], py[FAR_BLOCK], pz[FAR_BLOCK];
+    float su[FAR_BLOCK] = {0}, sv[FAR_BLOCK] = {0}, sw[FAR_BLOCK] = {0};
+    for (size_t i = 0; i < lanes; i++) {
+        px[i] = (float)(qx[i] - e[C_X]);
+        py[i] = (float)(qy[i] - e[C_Y]);
+        pz[i] = (float)(qz[i] - e[C_Z]);
+    }
+    const __m256 zero = _mm256_setzero_ps(), half = _mm256_set1_ps(0.5f), three_halves = _mm256_set1_ps(1.5f);
+    const __m256 two = _mm256_set1_ps(2.0f);
+    const float core2f = (float)core2;
+    for (size_t k = first; k < last; k++) {
+        const __m256 sax = _mm256_set1_ps(ax[k]), say = _mm256_set1_ps(ay[k]), saz = _mm256_set1_ps(az[k]);
+        const __m256 r0x = _mm256_set1_ps(rx[k]), r0y = _mm256_set1_ps(ry[k]), r0z = _mm256_set1_ps(rz[k]);
+        const __m256 r0s = _mm256_set1_ps(r0sq[k]), eps = _mm256_set1_ps(core2f * r0sq[k]);
+        const __m256 gk = _mm256_set1_ps(g[k]);
+        for (size_t i = 0; i < lanes; i += 8) {
+            const __m256 r1x = _mm256_sub_ps(_mm256_loadu_ps(px + i), sax);
+            const __m256 r1y = _mm256_sub_ps(_mm256_loadu_ps(py + i), say);
+            const __m256 r1z = _mm256_sub_ps(_mm256_loadu_ps(pz + i), saz);
+            const __m256 r2x = _mm256_sub_ps(r1x, r0x), r2y = _mm256_sub_ps(r1y, r0y), r2z = _mm256_sub_ps(r1z, r0z);
+            const __m256 cx = _mm256_fmsub_ps(r1y, r2z, _mm256_mul_ps(r1z, r2y));
+            const __m256 cy = _mm256_fmsub_ps(r1z, r2x, _mm256_mul_ps(r1x, r2z));
+            const __m256 cz = _mm256_fmsub_ps(r1x, r2y, _mm256_mul_ps(r1y, r2x));
+            const __m256 c2 = _mm256_fmadd_ps(cx, cx, _mm256_fmadd_ps(cy, cy, _mm256_mul_ps(cz, cz)));
+            const __m256 r1s = _mm256_fmadd_ps(r1x, r1x, _mm256_fmadd_ps(r1y, r1y, _mm256_mul_ps(r1z, r1z)));
+            const __m256 r2s = _mm256_fmadd_ps(r2x, r2x, _mm256_fmadd_ps(r2y, r2y, _mm256_mul_ps(r2z, r2z)));
+            const __m256 d1 = _mm256_fmadd_ps(r0x, r1x, _mm256_fmadd_ps(r0y, r1y, _mm256_mul_ps(r0z, r1z)));
+            const __m256 den = _mm256_add_ps(c2, eps);
+            const __mmask8 ok = _mm256_cmp_ps_mask(r1s, zero, _CMP_GT_OQ) & _mm256_cmp_ps_mask(r2s, zero, _CMP_GT_OQ) &
+                                _mm256_cmp_ps_mask(den, zero, _CMP_GT_OQ);
+            __m256 y1 = _mm256_rsqrt14_ps(r1s), y2 = _mm256_rsqrt14_ps(r2s), rc = _mm256_rcp14_ps(den);
+            y1 = _mm256_mul_ps(y1, _mm256_fnmadd_ps(_mm256_mul_ps(half, r1s), _mm256_mul_ps(y1, y1), three_halves));
+            y2 = _mm256_mul_ps(y2, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2s), _mm256_mul_ps(y2, y2), three_halves));
+            rc = _mm256_mul_ps(rc, _mm256_fnmadd_ps(den, rc, two));
+            const __m256 dot = _mm256_fmsub_ps(d1, y1, _mm256_mul_ps(_mm256_sub_ps(d1, r0s), y2));
+            const __m256 kk = _mm256_maskz_mul_ps(ok, _mm256_mul_ps(gk, dot), rc);
+            _mm256_storeu_ps(su + i, _mm256_fmadd_ps(kk, cx, _mm256_loadu_ps(su + i)));
+            _mm256_storeu_ps(sv + i, _mm256_fmadd_ps(kk, cy, _mm256_loadu_ps(sv + i)));
+            _mm256_storeu_ps(sw + i, _mm256_fmadd_ps(kk, cz, _mm256_loadu_ps(sw + i)));
+        }
+    }
+    for (size_t i = 0; i < m; i++) {
+        bu[i] += (double)su[i];
+        bv[i] += (double)sv[i];
+        bw[i] += (double)sw[i];
+    }
+}
 #endif
 
 /* The expansion kernel of the Biot-Savart kernel vortex_induce runs (vortex_kernel_name()). */
@@ -467,6 +567,21 @@ static vortex_segs_t sorted_range(const vortex_segs_t *s, size_t first, size_t l
                            s->bx + first, s->by + first, s->bz + first, s->gamma + first};
 }
 
+/* Source cell sc's segments at a block's m points, one by one, added to (bu, bv, bw). */
+static void sum_near(const vortex_far_t *f, size_t sc, size_t m, const double *qx, const double *qy,
+                     const double *qz, double core2, double *bu, double *bv, double *bw)
+{
+    const size_t first = f->src_start[sc], last = f->src_start[sc + 1];
+#ifdef FAR_HAVE_X86
+    if (f->single) {
+        near_single(f, f->src + sc * C_COUNT, first, last, m, qx, qy, qz, core2, bu, bv, bw);
+        return;
+    }
+#endif
+    const vortex_segs_t near = sorted_range(&f->sorted, first, last);
+    vortex_sweep_block(&near, m, qx, qy, qz, core2, bu, bv, bw);
+}
+
 int vortex_far_induce(vortex_far_t *f, const vortex_segs_t *s, size_t np, const double *px, const double *py,
                       const double *pz, double core2, double *u, double *v, double *w)
 {
@@ -477,6 +592,7 @@ int vortex_far_induce(vortex_far_t *f, const vortex_segs_t *s, size_t np, const 
     if (np == 0 || s->n == 0) {
         return 0;
     }
+    f->single = (strcmp(vortex_kernel_name(), "avx512") == 0);
     lay_grid(f, s, np, px, py, pz);
     bin_segments(f, s);
     bin_targets(f, np, px, py, pz);
@@ -502,9 +618,8 @@ int vortex_far_induce(vortex_far_t *f, const vortex_segs_t *s, size_t np, const 
                     add_expansion(e, m, qx, qy, qz, bu, bv, bw);
                     expansions += m;
                 } else {
-                    const vortex_segs_t near = sorted_range(&f->sorted, f->src_start[sc], f->src_start[sc + 1]);
-                    vortex_sweep_block(&near, m, qx, qy, qz, core2, bu, bv, bw);
-                    direct += near.n * m;
+                    sum_near(f, sc, m, qx, qy, qz, core2, bu, bv, bw);
+                    direct += (f->src_start[sc + 1] - f->src_start[sc]) * m;
                 }
             }
             vortex_sweep_block(&f->direct, m, qx, qy, qz, core2, bu, bv, bw);
