@@ -44,7 +44,8 @@ struct vortex_far {
     size_t *tgt_start;      /* FAR_MAX_CELLS + 1: ranges in the sorted targets */
     double *tgt;            /* FAR_MAX_CELLS * 4: centre, radius */
     float *near;            /* 8 * max_segs: the sorted segments in single precision (near_single) */
-    bool single;            /* the near cells are summed in single precision (AVX-512) */
+    bool single;            /* the near cells are summed in single precision (the AVX2 and AVX-512 kernels) */
+    bool single_avx512;     /* ... with AVX-512VL's estimates */
     size_t *pt_cell, *pt_order; /* max_points */
     double *tx, *ty, *tz;   /* the targets, cell by cell */
     size_t direct_evals, expansions;
@@ -482,65 +483,117 @@ FAR_AVX512_TARGET static void expansion_avx512(const double *restrict e, size_t 
 /*
  * The segments [first, last) of source cell e (keep_single's copies) at the m points of a block, in
  * single precision, eight points a vector, added to (bu, bv, bw) once the cell is summed: the sum of
- * one cell's few tens of terms is the only one kept in single precision.  1/sqrt and the reciprocal
- * are the 14-bit estimates refined once (2^-28, below single precision's rounding).  A point on an
- * end point (a wake node on its own edges) gives 0, as in double: both are the same doubles rounded.
+ * one cell's few tens of terms is the only one kept in single precision.  RSQRT and RCP are 1/sqrt
+ * and the reciprocal to single precision's rounding.  A point on an end point (a wake node on its own
+ * edges) gives 0, as in double: both are the same doubles rounded.
  */
-FAR_AVX512_TARGET static void near_single(const vortex_far_t *f, const double *e, size_t first, size_t last,
-                                          size_t m, const double *restrict qx, const double *restrict qy,
-                                          const double *restrict qz, double core2, double *restrict bu,
-                                          double *restrict bv, double *restrict bw)
+#define NEAR_SINGLE_BODY(RSQRT, RCP)                                                                        \
+    const size_t cap = (f->max_segs > 0) ? f->max_segs : 1;                                                 \
+    const float *ax = f->near, *ay = ax + cap, *az = ay + cap, *rx = az + cap, *ry = rx + cap, *rz = ry + cap; \
+    const float *r0sq = rz + cap, *g = r0sq + cap;                                                          \
+    const size_t lanes = (m + 7u) & ~(size_t)7u; /* the block's arrays hold FAR_BLOCK, a multiple of 8 */  \
+    float px[FAR_BLOCK], py[FAR_BLOCK], pz[FAR_BLOCK];                                                      \
+    float su[FAR_BLOCK] = {0}, sv[FAR_BLOCK] = {0}, sw[FAR_BLOCK] = {0};                                    \
+    for (size_t i = 0; i < lanes; i++) {                                                                    \
+        px[i] = (float)(qx[i] - e[C_X]);                                                                    \
+        py[i] = (float)(qy[i] - e[C_Y]);                                                                    \
+        pz[i] = (float)(qz[i] - e[C_Z]);                                                                    \
+    }                                                                                                       \
+    const __m256 zero = _mm256_setzero_ps();                                                                \
+    const float core2f = (float)core2;                                                                      \
+    for (size_t k = first; k < last; k++) {                                                                 \
+        const __m256 sax = _mm256_set1_ps(ax[k]), say = _mm256_set1_ps(ay[k]), saz = _mm256_set1_ps(az[k]); \
+        const __m256 r0x = _mm256_set1_ps(rx[k]), r0y = _mm256_set1_ps(ry[k]), r0z = _mm256_set1_ps(rz[k]); \
+        const __m256 r0s = _mm256_set1_ps(r0sq[k]), eps = _mm256_set1_ps(core2f * r0sq[k]);                 \
+        const __m256 gk = _mm256_set1_ps(g[k]);                                                             \
+        for (size_t i = 0; i < lanes; i += 8) {                                                             \
+            const __m256 r1x = _mm256_sub_ps(_mm256_loadu_ps(px + i), sax);                                 \
+            const __m256 r1y = _mm256_sub_ps(_mm256_loadu_ps(py + i), say);                                 \
+            const __m256 r1z = _mm256_sub_ps(_mm256_loadu_ps(pz + i), saz);                                 \
+            const __m256 r2x = _mm256_sub_ps(r1x, r0x), r2y = _mm256_sub_ps(r1y, r0y);                      \
+            const __m256 r2z = _mm256_sub_ps(r1z, r0z);                                                     \
+            const __m256 cx = _mm256_fmsub_ps(r1y, r2z, _mm256_mul_ps(r1z, r2y));                           \
+            const __m256 cy = _mm256_fmsub_ps(r1z, r2x, _mm256_mul_ps(r1x, r2z));                           \
+            const __m256 cz = _mm256_fmsub_ps(r1x, r2y, _mm256_mul_ps(r1y, r2x));                           \
+            const __m256 c2 = _mm256_fmadd_ps(cx, cx, _mm256_fmadd_ps(cy, cy, _mm256_mul_ps(cz, cz)));      \
+            const __m256 r1s = _mm256_fmadd_ps(r1x, r1x, _mm256_fmadd_ps(r1y, r1y, _mm256_mul_ps(r1z, r1z))); \
+            const __m256 r2s = _mm256_fmadd_ps(r2x, r2x, _mm256_fmadd_ps(r2y, r2y, _mm256_mul_ps(r2z, r2z))); \
+            const __m256 d1 = _mm256_fmadd_ps(r0x, r1x, _mm256_fmadd_ps(r0y, r1y, _mm256_mul_ps(r0z, r1z))); \
+            const __m256 den = _mm256_add_ps(c2, eps);                                                      \
+            const __m256 ok = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(r1s, zero, _CMP_GT_OQ),             \
+                                                          _mm256_cmp_ps(r2s, zero, _CMP_GT_OQ)),            \
+                                            _mm256_cmp_ps(den, zero, _CMP_GT_OQ));                          \
+            const __m256 dot = _mm256_fmsub_ps(d1, RSQRT(r1s), _mm256_mul_ps(_mm256_sub_ps(d1, r0s), RSQRT(r2s))); \
+            /* a masked lane's 0 * inf or NaN becomes 0 */                                                  \
+            const __m256 kk = _mm256_and_ps(ok, _mm256_mul_ps(_mm256_mul_ps(gk, dot), RCP(den)));           \
+            _mm256_storeu_ps(su + i, _mm256_fmadd_ps(kk, cx, _mm256_loadu_ps(su + i)));                     \
+            _mm256_storeu_ps(sv + i, _mm256_fmadd_ps(kk, cy, _mm256_loadu_ps(sv + i)));                     \
+            _mm256_storeu_ps(sw + i, _mm256_fmadd_ps(kk, cz, _mm256_loadu_ps(sw + i)));                     \
+        }                                                                                                   \
+    }                                                                                                       \
+    for (size_t i = 0; i < m; i++) {                                                                        \
+        bu[i] += (double)su[i];                                                                             \
+        bv[i] += (double)sv[i];                                                                             \
+        bw[i] += (double)sw[i];                                                                             \
+    }
+
+#define FAR_AVX2_TARGET __attribute__((target("avx2,fma")))
+
+/* One Newton step for 1/sqrt(x) from y: the relative error e becomes 1.5 e^2. */
+FAR_AVX2_TARGET static inline __m256 rsqrt_step(__m256 x, __m256 y)
 {
-    const size_t cap = (f->max_segs > 0) ? f->max_segs : 1;
-    const float *ax = f->near, *ay = ax + cap, *az = ay + cap, *rx = az + cap, *ry = rx + cap, *rz = ry + cap;
-    const float *r0sq = rz + cap, *g = r0sq + cap;
-    const size_t lanes = (m + 7u) & ~(size_t)7u; /* the block's arrays hold FAR_BLOCK, a multiple of 8 */
-    float px[FAR_BLOCK], py[FAR_BLOCK], pz[FAR_BLOCK];
-    float su[FAR_BLOCK] = {0}, sv[FAR_BLOCK] = {0}, sw[FAR_BLOCK] = {0};
-    for (size_t i = 0; i < lanes; i++) {
-        px[i] = (float)(qx[i] - e[C_X]);
-        py[i] = (float)(qy[i] - e[C_Y]);
-        pz[i] = (float)(qz[i] - e[C_Z]);
-    }
-    const __m256 zero = _mm256_setzero_ps(), half = _mm256_set1_ps(0.5f), three_halves = _mm256_set1_ps(1.5f);
-    const __m256 two = _mm256_set1_ps(2.0f);
-    const float core2f = (float)core2;
-    for (size_t k = first; k < last; k++) {
-        const __m256 sax = _mm256_set1_ps(ax[k]), say = _mm256_set1_ps(ay[k]), saz = _mm256_set1_ps(az[k]);
-        const __m256 r0x = _mm256_set1_ps(rx[k]), r0y = _mm256_set1_ps(ry[k]), r0z = _mm256_set1_ps(rz[k]);
-        const __m256 r0s = _mm256_set1_ps(r0sq[k]), eps = _mm256_set1_ps(core2f * r0sq[k]);
-        const __m256 gk = _mm256_set1_ps(g[k]);
-        for (size_t i = 0; i < lanes; i += 8) {
-            const __m256 r1x = _mm256_sub_ps(_mm256_loadu_ps(px + i), sax);
-            const __m256 r1y = _mm256_sub_ps(_mm256_loadu_ps(py + i), say);
-            const __m256 r1z = _mm256_sub_ps(_mm256_loadu_ps(pz + i), saz);
-            const __m256 r2x = _mm256_sub_ps(r1x, r0x), r2y = _mm256_sub_ps(r1y, r0y), r2z = _mm256_sub_ps(r1z, r0z);
-            const __m256 cx = _mm256_fmsub_ps(r1y, r2z, _mm256_mul_ps(r1z, r2y));
-            const __m256 cy = _mm256_fmsub_ps(r1z, r2x, _mm256_mul_ps(r1x, r2z));
-            const __m256 cz = _mm256_fmsub_ps(r1x, r2y, _mm256_mul_ps(r1y, r2x));
-            const __m256 c2 = _mm256_fmadd_ps(cx, cx, _mm256_fmadd_ps(cy, cy, _mm256_mul_ps(cz, cz)));
-            const __m256 r1s = _mm256_fmadd_ps(r1x, r1x, _mm256_fmadd_ps(r1y, r1y, _mm256_mul_ps(r1z, r1z)));
-            const __m256 r2s = _mm256_fmadd_ps(r2x, r2x, _mm256_fmadd_ps(r2y, r2y, _mm256_mul_ps(r2z, r2z)));
-            const __m256 d1 = _mm256_fmadd_ps(r0x, r1x, _mm256_fmadd_ps(r0y, r1y, _mm256_mul_ps(r0z, r1z)));
-            const __m256 den = _mm256_add_ps(c2, eps);
-            const __mmask8 ok = _mm256_cmp_ps_mask(r1s, zero, _CMP_GT_OQ) & _mm256_cmp_ps_mask(r2s, zero, _CMP_GT_OQ) &
-                                _mm256_cmp_ps_mask(den, zero, _CMP_GT_OQ);
-            __m256 y1 = _mm256_rsqrt14_ps(r1s), y2 = _mm256_rsqrt14_ps(r2s), rc = _mm256_rcp14_ps(den);
-            y1 = _mm256_mul_ps(y1, _mm256_fnmadd_ps(_mm256_mul_ps(half, r1s), _mm256_mul_ps(y1, y1), three_halves));
-            y2 = _mm256_mul_ps(y2, _mm256_fnmadd_ps(_mm256_mul_ps(half, r2s), _mm256_mul_ps(y2, y2), three_halves));
-            rc = _mm256_mul_ps(rc, _mm256_fnmadd_ps(den, rc, two));
-            const __m256 dot = _mm256_fmsub_ps(d1, y1, _mm256_mul_ps(_mm256_sub_ps(d1, r0s), y2));
-            const __m256 kk = _mm256_maskz_mul_ps(ok, _mm256_mul_ps(gk, dot), rc);
-            _mm256_storeu_ps(su + i, _mm256_fmadd_ps(kk, cx, _mm256_loadu_ps(su + i)));
-            _mm256_storeu_ps(sv + i, _mm256_fmadd_ps(kk, cy, _mm256_loadu_ps(sv + i)));
-            _mm256_storeu_ps(sw + i, _mm256_fmadd_ps(kk, cz, _mm256_loadu_ps(sw + i)));
-        }
-    }
-    for (size_t i = 0; i < m; i++) {
-        bu[i] += (double)su[i];
-        bv[i] += (double)sv[i];
-        bw[i] += (double)sw[i];
-    }
+    return _mm256_mul_ps(y, _mm256_fnmadd_ps(_mm256_mul_ps(_mm256_set1_ps(0.5f), x), _mm256_mul_ps(y, y),
+                                             _mm256_set1_ps(1.5f)));
+}
+
+/* One Newton step for 1/x from r: e becomes e^2. */
+FAR_AVX2_TARGET static inline __m256 rcp_step(__m256 x, __m256 r)
+{
+    return _mm256_mul_ps(r, _mm256_fnmadd_ps(x, r, _mm256_set1_ps(2.0f)));
+}
+
+/* AVX's 12-bit estimates: two steps for 1/sqrt (one leaves 2e-7, which dot's cancellation between its two
+ * terms magnifies tens of times), one for the reciprocal. */
+FAR_AVX2_TARGET static inline __m256 rsqrt_avx2(__m256 x)
+{
+    return rsqrt_step(x, rsqrt_step(x, _mm256_rsqrt_ps(x)));
+}
+
+FAR_AVX2_TARGET static inline __m256 rcp_avx2(__m256 x)
+{
+    return rcp_step(x, _mm256_rcp_ps(x));
+}
+
+/* AVX-512VL's 14-bit estimates: one step each reaches single precision's rounding. */
+FAR_AVX512_TARGET static inline __m256 rsqrt_avx512(__m256 x)
+{
+    return rsqrt_step(x, _mm256_rsqrt14_ps(x));
+}
+
+FAR_AVX512_TARGET static inline __m256 rcp_avx512(__m256 x)
+{
+    return rcp_step(x, _mm256_rcp14_ps(x));
+}
+
+typedef void (*near_fn)(const vortex_far_t *f, const double *e, size_t first, size_t last, size_t m,
+                        const double *restrict qx, const double *restrict qy, const double *restrict qz,
+                        double core2, double *restrict bu, double *restrict bv, double *restrict bw);
+
+FAR_AVX2_TARGET static void near_single_avx2(const vortex_far_t *f, const double *e, size_t first, size_t last,
+                                             size_t m, const double *restrict qx, const double *restrict qy,
+                                             const double *restrict qz, double core2, double *restrict bu,
+                                             double *restrict bv, double *restrict bw)
+{
+    NEAR_SINGLE_BODY(rsqrt_avx2, rcp_avx2)
+}
+
+FAR_AVX512_TARGET static void near_single_avx512(const vortex_far_t *f, const double *e, size_t first,
+                                                 size_t last, size_t m, const double *restrict qx,
+                                                 const double *restrict qy, const double *restrict qz,
+                                                 double core2, double *restrict bu, double *restrict bv,
+                                                 double *restrict bw)
+{
+    NEAR_SINGLE_BODY(rsqrt_avx512, rcp_avx512)
 }
 #endif
 
@@ -574,7 +627,8 @@ static void sum_near(const vortex_far_t *f, size_t sc, size_t m, const double *q
     const size_t first = f->src_start[sc], last = f->src_start[sc + 1];
 #ifdef FAR_HAVE_X86
     if (f->single) {
-        near_single(f, f->src + sc * C_COUNT, first, last, m, qx, qy, qz, core2, bu, bv, bw);
+        const near_fn near = f->single_avx512 ? near_single_avx512 : near_single_avx2;
+        near(f, f->src + sc * C_COUNT, first, last, m, qx, qy, qz, core2, bu, bv, bw);
         return;
     }
 #endif
@@ -592,7 +646,8 @@ int vortex_far_induce(vortex_far_t *f, const vortex_segs_t *s, size_t np, const 
     if (np == 0 || s->n == 0) {
         return 0;
     }
-    f->single = (strcmp(vortex_kernel_name(), "avx512") == 0);
+    f->single_avx512 = (strcmp(vortex_kernel_name(), "avx512") == 0);
+    f->single = f->single_avx512 || strcmp(vortex_kernel_name(), "avx2") == 0;
     lay_grid(f, s, np, px, py, pz);
     bin_segments(f, s);
     bin_targets(f, np, px, py, pz);

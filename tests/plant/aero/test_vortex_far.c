@@ -238,11 +238,13 @@ static void test_every_kernel_forms_the_same_expansions(void **state)
 }
 
 /*
- * On AVX-512 the near cells are summed in single precision (relative to each cell's centre, each cell's
- * sum added in double).  Against the same sums in double (the AVX2 kernel: its expansions are the same
- * to the rounding, above): within 1e-6 of the field's scale, 1e-5 at every point that is not itself a
- * cancellation residue, far below the expansions' own error at this theta (1e-4 against the direct sum);
- * a target on a ring's corner, an end point of four segments, stays finite.
+ * With the AVX2 and AVX-512 kernels the near cells are summed in single precision (relative to each
+ * cell's centre, each cell's sum added in double).  Against the same sums in double (the portable
+ * kernel: its expansions are the same to the rounding, above): within 5e-7 of the field's scale and
+ * 6e-6 at every point that is not itself a cancellation residue (2.3e-7 and 3-4e-6 seen: single
+ * precision's 6e-8, magnified where the two ends' terms of a distant segment nearly cancel; one Newton
+ * step short on AVX2's 1/sqrt gives 9.5e-6), far below the expansions' own error at this theta (1e-4
+ * against the direct sum); a target on a ring's corner, an end point of four segments, stays finite.
  */
 static void test_single_precision_near_cells_agree_with_double(void **state)
 {
@@ -252,40 +254,43 @@ static void test_single_precision_near_cells_agree_with_double(void **state)
     size_t np;
     sheet(&s, px, py, pz, &np);
     px[0] = s.ax[40], py[0] = s.ay[40], pz[0] = s.az[40];
-    const char *chosen = vortex_kernel_name();
-    if (vortex_use_kernel("avx512") != 0 || vortex_use_kernel("avx2") != 0) {
-        print_message("no AVX-512 here: the near cells are summed in double\n");
-        vortex_segs_free(&s);
-        return;
-    }
-    double u[2][200] = {{0}}, v[2][200] = {{0}}, w[2][200] = {{0}};
-    const char *names[2] = {"avx2", "avx512"};
+    const char *chosen = vortex_kernel_name(), *names[3] = {"portable", "avx2", "avx512"};
+    double u[3][200] = {{0}}, v[3][200] = {{0}}, w[3][200] = {{0}};
+    bool ran[3] = {false, false, false};
     vortex_far_t *f = vortex_far_create(800, 200, 0.9, 0.3);
     assert_non_null(f);
-    size_t direct = 0, expansions = 0;
-    for (size_t k = 0; k < 2; k++) {
-        assert_int_equal(vortex_use_kernel(names[k]), 0);
+    for (size_t k = 0; k < 3; k++) {
+        if (vortex_use_kernel(names[k]) != 0) {
+            print_message("no %s here: its near cells are not checked\n", names[k]);
+            continue;
+        }
         assert_int_equal(vortex_far_induce(f, &s, np, px, py, pz, 1e-4, u[k], v[k], w[k]), 0);
+        size_t direct, expansions;
         vortex_far_counts(f, &direct, &expansions);
+        assert_true(direct > 0 && expansions > 0);
+        ran[k] = true;
     }
     assert_int_equal(vortex_use_kernel(chosen), 0);
-    assert_true(direct > 0 && expansions > 0);
-    double scale = 0.0, worst = 0.0, worst_point = 0.0;
+    double scale = 0.0;
     for (size_t i = 0; i < np; i++) {
         scale = fmax(scale, fabs(u[0][i]) + fabs(v[0][i]) + fabs(w[0][i]));
     }
-    for (size_t i = 0; i < np; i++) {
-        assert_true(isfinite(u[1][i]) && isfinite(v[1][i]) && isfinite(w[1][i]));
-        const double diff = fabs(u[1][i] - u[0][i]) + fabs(v[1][i] - v[0][i]) + fabs(w[1][i] - w[0][i]);
-        const double size = fabs(u[0][i]) + fabs(v[0][i]) + fabs(w[0][i]);
-        worst = fmax(worst, diff / scale);
-        if (size > 1e-3 * scale) {
-            worst_point = fmax(worst_point, diff / size);
+    for (size_t k = 1; k < 3; k++) {
+        double worst = 0.0, worst_point = 0.0;
+        for (size_t i = 0; i < np && ran[k]; i++) {
+            assert_true(isfinite(u[k][i]) && isfinite(v[k][i]) && isfinite(w[k][i]));
+            const double diff = fabs(u[k][i] - u[0][i]) + fabs(v[k][i] - v[0][i]) + fabs(w[k][i] - w[0][i]);
+            const double size = fabs(u[0][i]) + fabs(v[0][i]) + fabs(w[0][i]);
+            worst = fmax(worst, diff / scale);
+            if (size > 1e-3 * scale) {
+                worst_point = fmax(worst_point, diff / size);
+            }
         }
+        print_message("%s's single-precision near cells vs double: %.2e of the field, %.2e pointwise\n", names[k],
+                      worst, worst_point);
+        assert_true(worst <= 5e-7);
+        assert_true(worst_point <= 6e-6);
     }
-    print_message("single vs double near cells: %.2e of the field, %.2e pointwise\n", worst, worst_point);
-    assert_true(worst <= 1e-6);
-    assert_true(worst_point <= 1e-5);
     vortex_far_destroy(f);
     vortex_segs_free(&s);
 }
