@@ -316,7 +316,7 @@ static int parse_action(const reader_t *r, char **words, int n, scenario_action_
 
 /* ---- directives ---------------------------------------------------------------------- */
 
-enum { ONCE_CONFIG, ONCE_SPEED, ONCE_STEPS, ONCE_CLOCK, ONCE_JUDGED, ONCE_ON, ONCE_FLUTTER, ONCE_SPEEDS, ONCE_LOSS,
+enum { ONCE_CONFIG, ONCE_GUEST_CONFIG, ONCE_SPEED, ONCE_STEPS, ONCE_CLOCK, ONCE_JUDGED, ONCE_ON, ONCE_FLUTTER, ONCE_SPEEDS, ONCE_LOSS,
        ONCE_TURBULENCE, ONCE_COUNT };
 
 static const struct {
@@ -324,7 +324,8 @@ static const struct {
     int once;                /* ONCE_*, or -1 for a directive that repeats */
     int min_args, max_args;
 } directives[] = {
-    {"config", ONCE_CONFIG, 1, 1},      {"speed", ONCE_SPEED, 1, 1},
+    {"config", ONCE_CONFIG, 1, 1},      {"guest_config", ONCE_GUEST_CONFIG, 1, 1},
+    {"speed", ONCE_SPEED, 1, 1},
     {"steps", ONCE_STEPS, 1, 1},        {"clock", ONCE_CLOCK, 1, 1},
     {"judged", ONCE_JUDGED, 1, 1},      {"disturb", -1, 3, 3},
     {"at", -1, 2, WORDS_MAX - 1},       {"on", ONCE_ON, 1, 1},
@@ -374,7 +375,8 @@ static int directive(const reader_t *r, char **w, int n, int *first_line, scenar
         d++;
     }
     if (d == sizeof directives / sizeof directives[0]) {
-        return fail(r, "'%s' is not a directive (config, speed, steps, clock, judged, disturb, gust, turbulence, set, "
+        return fail(r, "'%s' is not a directive (config, guest_config, speed, steps, clock, judged, disturb, gust, "
+                       "turbulence, set, "
                        "at; hil/compare's on, law, flutter_speed, speeds, loss)",
                     w[0]);
     }
@@ -391,10 +393,13 @@ static int directive(const reader_t *r, char **w, int n, int *first_line, scenar
     }
     switch (once) {
     case ONCE_CONFIG:
-        if (snprintf(s->config, sizeof s->config, "%s", w[1]) >= (int)sizeof s->config) {
-            return fail(r, "config: a path longer than %zu bytes", sizeof s->config - 1);
+    case ONCE_GUEST_CONFIG: {
+        char *path = (once == ONCE_CONFIG) ? s->config : s->guest_config;
+        if (snprintf(path, SCENARIO_PATH_MAX, "%s", w[1]) >= SCENARIO_PATH_MAX) {
+            return fail(r, "%s: a path longer than %d bytes", w[0], SCENARIO_PATH_MAX - 1);
         }
         return 0;
+    }
     case ONCE_SPEED: return number(r, "speed", w[1], 0.0, true, SCENARIO_MAX_SPEED, &s->speed);
     case ONCE_STEPS: return whole(r, "steps", w[1], 1, SCENARIO_MAX_STEPS, &s->steps);
     case ONCE_CLOCK:

@@ -96,6 +96,7 @@ typedef struct {
 
 typedef struct {
     char config[SCENARIO_PATH_MAX];         /* "" when not written */
+    char guest_config[SCENARIO_PATH_MAX];   /* "guest_config": flown instead where the loop runs in the UML guest */
     double speed;                           /* m/s; 0 when not written */
     long steps;                             /* 0 when not written */
     bool realtime;                          /* "clock realtime" */

@@ -4,7 +4,8 @@
  *
  *   hil-scenario check FILE   "FILE: N actions, M disturbances" when it reads
  *   hil-scenario shell FILE   bash assignments for eval (hil/run, hil/loop,
- *                             hil/compare): scenario_config, scenario_speed,
+ *                             hil/compare): scenario_config,
+ *                             scenario_guest_config, scenario_speed,
  *                             scenario_steps, scenario_clock, the arrays
  *                             scenario_kicks (STEP:MODE:AMP, wingsim run's
  *                             --disturb), scenario_plant (wingsim run's
@@ -158,6 +159,8 @@ static void print_shell(const scenario_t *s)
     char n[32];
     fputs("scenario_config=", stdout);
     sh_quoted(s->config);
+    fputs("\nscenario_guest_config=", stdout);
+    sh_quoted(s->guest_config);
     printf("\nscenario_speed='%s'\n", (s->speed > 0.0) ? num(s->speed, n, sizeof n) : "");
     if (s->steps > 0) {
         printf("scenario_steps='%ld'\n", s->steps);
@@ -238,6 +241,12 @@ static void print_json(const scenario_t *s)
     fputs("{\"config\": ", stdout);
     if (s->config[0] != '\0') {
         json_string(s->config);
+    } else {
+        fputs("null", stdout);
+    }
+    fputs(", \"guest_config\": ", stdout);
+    if (s->guest_config[0] != '\0') {
+        json_string(s->guest_config);
     } else {
         fputs("null", stdout);
     }

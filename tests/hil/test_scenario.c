@@ -21,6 +21,7 @@ static void test_reads_a_whole_scenario(void **state)
     (void)state;
     assert_int_equal(parse("# a comment\n"
                            "config plant/configs/hale.ini\r\n"
+                           "guest_config plant/configs/hale_rt.ini\n"
                            "  speed\t65   # trailing\n"
                            "steps 7500\n"
                            "clock realtime\n"
@@ -41,6 +42,7 @@ static void test_reads_a_whole_scenario(void **state)
                            "judged reference"),
                      0);
     assert_string_equal(g_s.config, "plant/configs/hale.ini");
+    assert_string_equal(g_s.guest_config, "plant/configs/hale_rt.ini");
     assert_double_near(g_s.speed, 65.0, 0.0);
     assert_int_equal(g_s.steps, 7500);
     assert_true(g_s.realtime);
@@ -53,7 +55,7 @@ static void test_reads_a_whole_scenario(void **state)
     assert_int_equal(g_s.actions[0].verb, SCENARIO_MODE);
     assert_int_equal(g_s.actions[0].law.mode, SF_MODE_OFF);
     assert_string_equal(g_s.actions[0].text, "mode off"); /* blanks folded to one */
-    assert_int_equal(g_s.actions[0].line, 8);
+    assert_int_equal(g_s.actions[0].line, 9);
     const scenario_adapt_t *adapt = &g_s.actions[1].adapt;
     assert_int_equal(g_s.actions[1].verb, SCENARIO_ADAPT);
     assert_int_equal(adapt->given, 63u);
@@ -101,6 +103,7 @@ static void test_reads_hil_compares_study(void **state)
     assert_true(g_s.loss_pct < 0.0);
     assert_int_equal(g_s.steps, 0);
     assert_string_equal(g_s.config, "");
+    assert_string_equal(g_s.guest_config, "");
 }
 
 /* A scenario that must fail at its line with a message holding `says`. */
@@ -205,6 +208,7 @@ static void test_every_bad_line_is_an_error_at_its_line(void **state)
         {"speed 65abc\n", 1, "speed '65abc'"},
         {"sped 65\n", 1, "'sped' is not a directive"},
         {"config a b\n", 1, "'config' takes 1 to 1 words after it, not 2"},
+        {"guest_config a\nguest_config b\n", 2, "'guest_config' given twice (first at line 1)"},
         {"clock fast\n", 1, "clock: want lockstep or realtime"},
         {"judged plant\n", 1, "judged: want 'judged reference'"},
         {"disturb 1 2\n", 1, "'disturb' takes 3 to 3 words"},
