@@ -203,6 +203,38 @@ VORTEX_AVX512_TARGET static inline __m256d rcp_refined(__m256d d)
     return _mm256_mul_pd(r, _mm256_fnmadd_pd(d, r, _mm256_set1_pd(2.0)));
 }
 
+/*
+ * kernel() at four points p, written as above: r1 x r2 into (cx, cy, cz) and the returned factor
+ * scale * (d1 / |r1| - d2 / |r2|) / (|r1 x r2|^2 + core2 |r0|^2), 0 where kernel() gives 0.  The
+ * reciprocal is refined once (4e-9: the sweeps) or, with twice, to the rounding (the influence matrix).
+ */
+VORTEX_AVX512_TARGET static inline __m256d segment4(__m256d ax, __m256d ay, __m256d az, __m256d r0x, __m256d r0y,
+                                                    __m256d r0z, __m256d r0sq, __m256d eps, __m256d px, __m256d py,
+                                                    __m256d pz, __m256d scale, bool twice, __m256d *cx, __m256d *cy,
+                                                    __m256d *cz)
+{
+    const __m256d zero = _mm256_setzero_pd();
+    const __m256d r1x = _mm256_sub_pd(px, ax), r1y = _mm256_sub_pd(py, ay), r1z = _mm256_sub_pd(pz, az);
+    const __m256d r2x = _mm256_sub_pd(r1x, r0x), r2y = _mm256_sub_pd(r1y, r0y), r2z = _mm256_sub_pd(r1z, r0z);
+    *cx = _mm256_fmsub_pd(r1y, r2z, _mm256_mul_pd(r1z, r2y));
+    *cy = _mm256_fmsub_pd(r1z, r2x, _mm256_mul_pd(r1x, r2z));
+    *cz = _mm256_fmsub_pd(r1x, r2y, _mm256_mul_pd(r1y, r2x));
+    const __m256d c2 = _mm256_fmadd_pd(*cx, *cx, _mm256_fmadd_pd(*cy, *cy, _mm256_mul_pd(*cz, *cz)));
+    const __m256d r1s = _mm256_fmadd_pd(r1x, r1x, _mm256_fmadd_pd(r1y, r1y, _mm256_mul_pd(r1z, r1z)));
+    const __m256d r2s = _mm256_fmadd_pd(r2x, r2x, _mm256_fmadd_pd(r2y, r2y, _mm256_mul_pd(r2z, r2z)));
+    const __m256d d1 = _mm256_fmadd_pd(r0x, r1x, _mm256_fmadd_pd(r0y, r1y, _mm256_mul_pd(r0z, r1z)));
+    const __m256d e = _mm256_add_pd(c2, eps);
+    const __mmask8 ok = _mm256_cmp_pd_mask(r1s, zero, _CMP_GT_OQ) & _mm256_cmp_pd_mask(r2s, zero, _CMP_GT_OQ) &
+                        _mm256_cmp_pd_mask(e, zero, _CMP_GT_OQ);
+    const __m256d dot = _mm256_fmsub_pd(d1, rsqrt_refined(r1s),
+                                        _mm256_mul_pd(_mm256_sub_pd(d1, r0sq), rsqrt_refined(r2s)));
+    __m256d rcp = rcp_refined(e);
+    if (twice) {
+        rcp = _mm256_mul_pd(rcp, _mm256_fnmadd_pd(e, rcp, _mm256_set1_pd(2.0)));
+    }
+    return _mm256_maskz_mul_pd(ok, _mm256_mul_pd(scale, dot), rcp);
+}
+
 VORTEX_AVX512_TARGET static void sweep_avx512(const vortex_segs_t *s, size_t m, const double *restrict qx,
                                               const double *restrict qy, const double *restrict qz, double core2,
                                               double *restrict bu, double *restrict bv, double *restrict bw)
@@ -215,27 +247,11 @@ VORTEX_AVX512_TARGET static void sweep_avx512(const vortex_segs_t *s, size_t m, 
         const __m256d az = _mm256_set1_pd(s->az[k]);
         const __m256d r0x = _mm256_set1_pd(r0xs), r0y = _mm256_set1_pd(r0ys), r0z = _mm256_set1_pd(r0zs);
         const __m256d r0sq = _mm256_set1_pd(r0sqs), eps = _mm256_set1_pd(core2 * r0sqs);
-        const __m256d g = _mm256_set1_pd(INV_4PI * s->gamma[k]), zero = _mm256_setzero_pd();
+        const __m256d g = _mm256_set1_pd(INV_4PI * s->gamma[k]);
         for (size_t i = 0; i < lanes; i += 4) {
-            const __m256d r1x = _mm256_sub_pd(_mm256_loadu_pd(qx + i), ax);
-            const __m256d r1y = _mm256_sub_pd(_mm256_loadu_pd(qy + i), ay);
-            const __m256d r1z = _mm256_sub_pd(_mm256_loadu_pd(qz + i), az);
-            const __m256d r2x = _mm256_sub_pd(r1x, r0x), r2y = _mm256_sub_pd(r1y, r0y);
-            const __m256d r2z = _mm256_sub_pd(r1z, r0z);
-            const __m256d cx = _mm256_fmsub_pd(r1y, r2z, _mm256_mul_pd(r1z, r2y));
-            const __m256d cy = _mm256_fmsub_pd(r1z, r2x, _mm256_mul_pd(r1x, r2z));
-            const __m256d cz = _mm256_fmsub_pd(r1x, r2y, _mm256_mul_pd(r1y, r2x));
-            const __m256d c2 = _mm256_fmadd_pd(cx, cx, _mm256_fmadd_pd(cy, cy, _mm256_mul_pd(cz, cz)));
-            const __m256d r1s = _mm256_fmadd_pd(r1x, r1x, _mm256_fmadd_pd(r1y, r1y, _mm256_mul_pd(r1z, r1z)));
-            const __m256d r2s = _mm256_fmadd_pd(r2x, r2x, _mm256_fmadd_pd(r2y, r2y, _mm256_mul_pd(r2z, r2z)));
-            const __m256d d1 = _mm256_fmadd_pd(r0x, r1x, _mm256_fmadd_pd(r0y, r1y, _mm256_mul_pd(r0z, r1z)));
-            const __m256d e = _mm256_add_pd(c2, eps);
-            const __mmask8 ok = _mm256_cmp_pd_mask(r1s, zero, _CMP_GT_OQ) &
-                                _mm256_cmp_pd_mask(r2s, zero, _CMP_GT_OQ) &
-                                _mm256_cmp_pd_mask(e, zero, _CMP_GT_OQ);
-            const __m256d dot = _mm256_fmsub_pd(d1, rsqrt_refined(r1s),
-                                                _mm256_mul_pd(_mm256_sub_pd(d1, r0sq), rsqrt_refined(r2s)));
-            const __m256d kk = _mm256_maskz_mul_pd(ok, _mm256_mul_pd(g, dot), rcp_refined(e));
+            __m256d cx, cy, cz;
+            const __m256d kk = segment4(ax, ay, az, r0x, r0y, r0z, r0sq, eps, _mm256_loadu_pd(qx + i),
+                                        _mm256_loadu_pd(qy + i), _mm256_loadu_pd(qz + i), g, false, &cx, &cy, &cz);
             _mm256_storeu_pd(bu + i, _mm256_fmadd_pd(kk, cx, _mm256_loadu_pd(bu + i)));
             _mm256_storeu_pd(bv + i, _mm256_fmadd_pd(kk, cy, _mm256_loadu_pd(bv + i)));
             _mm256_storeu_pd(bw + i, _mm256_fmadd_pd(kk, cz, _mm256_loadu_pd(bw + i)));
@@ -291,39 +307,6 @@ __attribute__((target("avx2,fma"))) static void normal_avx2(const vortex_segs_t 
 #endif
 
 #ifdef VORTEX_HAVE_AVX512
-/*
- * kernel()'s velocity of a unit segment at four points, as sweep_avx512 forms it (estimates and Newton
- * steps instead of the divider), with the reciprocal refined twice: the influence matrix keeps double
- * precision (2^-14 squared twice is below the rounding), where one step would leave 4e-9 in every
- * coefficient.
- */
-VORTEX_AVX512_TARGET static inline void unit_velocity4(__m256d ax, __m256d ay, __m256d az, __m256d r0x, __m256d r0y,
-                                                       __m256d r0z, __m256d r0sq, __m256d eps, __m256d px,
-                                                       __m256d py, __m256d pz, __m256d *u, __m256d *v, __m256d *w)
-{
-    const __m256d zero = _mm256_setzero_pd();
-    const __m256d r1x = _mm256_sub_pd(px, ax), r1y = _mm256_sub_pd(py, ay), r1z = _mm256_sub_pd(pz, az);
-    const __m256d r2x = _mm256_sub_pd(r1x, r0x), r2y = _mm256_sub_pd(r1y, r0y), r2z = _mm256_sub_pd(r1z, r0z);
-    const __m256d cx = _mm256_fmsub_pd(r1y, r2z, _mm256_mul_pd(r1z, r2y));
-    const __m256d cy = _mm256_fmsub_pd(r1z, r2x, _mm256_mul_pd(r1x, r2z));
-    const __m256d cz = _mm256_fmsub_pd(r1x, r2y, _mm256_mul_pd(r1y, r2x));
-    const __m256d c2 = _mm256_fmadd_pd(cx, cx, _mm256_fmadd_pd(cy, cy, _mm256_mul_pd(cz, cz)));
-    const __m256d r1s = _mm256_fmadd_pd(r1x, r1x, _mm256_fmadd_pd(r1y, r1y, _mm256_mul_pd(r1z, r1z)));
-    const __m256d r2s = _mm256_fmadd_pd(r2x, r2x, _mm256_fmadd_pd(r2y, r2y, _mm256_mul_pd(r2z, r2z)));
-    const __m256d d1 = _mm256_fmadd_pd(r0x, r1x, _mm256_fmadd_pd(r0y, r1y, _mm256_mul_pd(r0z, r1z)));
-    const __m256d e = _mm256_add_pd(c2, eps);
-    const __mmask8 ok = _mm256_cmp_pd_mask(r1s, zero, _CMP_GT_OQ) & _mm256_cmp_pd_mask(r2s, zero, _CMP_GT_OQ) &
-                        _mm256_cmp_pd_mask(e, zero, _CMP_GT_OQ);
-    const __m256d dot = _mm256_fmsub_pd(d1, rsqrt_refined(r1s),
-                                        _mm256_mul_pd(_mm256_sub_pd(d1, r0sq), rsqrt_refined(r2s)));
-    const __m256d once = rcp_refined(e);
-    const __m256d twice = _mm256_mul_pd(once, _mm256_fnmadd_pd(e, once, _mm256_set1_pd(2.0)));
-    const __m256d k = _mm256_maskz_mul_pd(ok, _mm256_mul_pd(_mm256_set1_pd(INV_4PI), dot), twice);
-    *u = _mm256_mul_pd(k, cx);
-    *v = _mm256_mul_pd(k, cy);
-    *w = _mm256_mul_pd(k, cz);
-}
-
 /* VORTEX_NORMAL_BODY on four points a vector; the last vector's missing points are masked off, in and out. */
 VORTEX_AVX512_TARGET static void normal_avx512(const vortex_segs_t *s, size_t np, const double *restrict px,
                                                const double *restrict py, const double *restrict pz,
@@ -338,20 +321,21 @@ VORTEX_AVX512_TARGET static void normal_avx512(const vortex_segs_t *s, size_t np
         const __m256d ax = _mm256_set1_pd(s->ax[k]), ay = _mm256_set1_pd(s->ay[k]), az = _mm256_set1_pd(s->az[k]);
         const __m256d r0x = _mm256_set1_pd(r0xs), r0y = _mm256_set1_pd(r0ys), r0z = _mm256_set1_pd(r0zs);
         const __m256d r0sq = _mm256_set1_pd(r0sqs), eps = _mm256_set1_pd(core2 * r0sqs);
+        const __m256d unit = _mm256_set1_pd(INV_4PI);
         double *row = out + k * np;
         for (size_t i = 0; i < np; i += 4) {
             const __mmask8 in = (np - i >= 4) ? (__mmask8)0xF : (__mmask8)((1u << (np - i)) - 1u);
             const __m256d x = _mm256_maskz_loadu_pd(in, px + i), y = _mm256_maskz_loadu_pd(in, py + i);
             const __m256d z = _mm256_maskz_loadu_pd(in, pz + i);
-            __m256d vu, vv, vw;
-            unit_velocity4(ax, ay, az, r0x, r0y, r0z, r0sq, eps, x, y, z, &vu, &vv, &vw);
+            __m256d cx, cy, cz;
+            const __m256d f = segment4(ax, ay, az, r0x, r0y, r0z, r0sq, eps, x, y, z, unit, true, &cx, &cy, &cz);
+            __m256d vu = _mm256_mul_pd(f, cx), vv = _mm256_mul_pd(f, cy), vw = _mm256_mul_pd(f, cz);
             if (mirror) {
-                __m256d mu, mv, mw;
-                unit_velocity4(ax, ay, az, r0x, r0y, r0z, r0sq, eps, x, _mm256_sub_pd(_mm256_setzero_pd(), y), z,
-                               &mu, &mv, &mw);
-                vu = _mm256_add_pd(vu, mu);
-                vv = _mm256_sub_pd(vv, mv);
-                vw = _mm256_add_pd(vw, mw);
+                const __m256d km = segment4(ax, ay, az, r0x, r0y, r0z, r0sq, eps, x,
+                                            _mm256_sub_pd(_mm256_setzero_pd(), y), z, unit, true, &cx, &cy, &cz);
+                vu = _mm256_fmadd_pd(km, cx, vu);
+                vv = _mm256_fnmadd_pd(km, cy, vv);
+                vw = _mm256_fmadd_pd(km, cz, vw);
             }
             const __m256d dn = _mm256_fmadd_pd(vu, _mm256_maskz_loadu_pd(in, nx + i),
                                                _mm256_fmadd_pd(vv, _mm256_maskz_loadu_pd(in, ny + i),

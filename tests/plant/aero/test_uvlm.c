@@ -377,6 +377,49 @@ static void test_solve_leaves_the_wake_and_history_alone(void **state)
 }
 
 /*
+ * The solve_again tests' wing: a flat 8 x 3 wing after 20 steps, its surface (x0, z0) and the
+ * circulations of a uvlm_solve on it (g0); g0 has room for `arrays` sets of circulations.
+ */
+typedef struct {
+    uvlm_t *u;
+    double vinf[3], dt;
+    size_t n, nodes;
+    double *g0, *x0, *z0;
+} again_wing_t;
+
+static void again_wing(again_wing_t *w, size_t arrays)
+{
+    const wing_config_t cfg = flat_wing(8.0, 3, 8, true);
+    airfoil_t af;
+    airfoil_flat(&af);
+    char err[256];
+    assert_int_equal(uvlm_create(&cfg, &af, 40, &w->u, err, sizeof err), 0);
+    w->vinf[0] = 10.0 * cos(0.05), w->vinf[1] = 0.0, w->vinf[2] = 10.0 * sin(0.05);
+    w->dt = 0.1 / 3.0;
+    w->n = w->u->n;
+    w->nodes = (w->u->nc + 1) * (w->u->ns + 1);
+    w->g0 = malloc(arrays * w->n * sizeof *w->g0);
+    w->x0 = malloc(2 * w->nodes * sizeof *w->x0);
+    assert_non_null(w->g0);
+    assert_non_null(w->x0);
+    w->z0 = w->x0 + w->nodes;
+    for (int k = 0; k < 20; k++) {
+        assert_int_equal(uvlm_step(w->u, w->vinf, w->dt), 0);
+    }
+    memcpy(w->x0, w->u->sx, w->nodes * sizeof *w->x0);
+    memcpy(w->z0, w->u->sz, w->nodes * sizeof *w->z0);
+    assert_int_equal(uvlm_solve(w->u, w->vinf, w->dt), 0);
+    memcpy(w->g0, w->u->gamma, w->n * sizeof *w->g0);
+}
+
+static void again_wing_free(again_wing_t *w)
+{
+    free(w->g0);
+    free(w->x0);
+    uvlm_destroy(w->u);
+}
+
+/*
  * uvlm_solve_again keeps the velocity of the wake behind its first node row at the control points: on the
  * same surface it is uvlm_solve to roundoff; on a surface twisted by 1e-3 rad it takes nearly all of the
  * circulations' change (what it leaves is the kept rows' velocity gradient times the control points'
@@ -385,25 +428,12 @@ static void test_solve_leaves_the_wake_and_history_alone(void **state)
 static void test_solve_again_keeps_only_the_wake_behind_its_first_row(void **state)
 {
     (void)state;
-    const wing_config_t cfg = flat_wing(8.0, 3, 8, true);
-    airfoil_t af;
-    airfoil_flat(&af);
-    uvlm_t *u;
-    char err[256];
-    assert_int_equal(uvlm_create(&cfg, &af, 40, &u, err, sizeof err), 0);
-    const double vinf[3] = {10.0 * cos(0.05), 0.0, 10.0 * sin(0.05)}, dt = 0.1 / 3.0;
-    const size_t n = u->n, nodes = (u->nc + 1) * (u->ns + 1);
-    double *g0 = malloc(3 * n * sizeof *g0), *x0 = malloc(2 * nodes * sizeof *x0);
-    assert_non_null(g0);
-    assert_non_null(x0);
-    double *exact = g0 + n, *again = exact + n, *z0 = x0 + nodes;
-    for (int k = 0; k < 20; k++) {
-        assert_int_equal(uvlm_step(u, vinf, dt), 0);
-    }
-    memcpy(x0, u->sx, nodes * sizeof *x0);
-    memcpy(z0, u->sz, nodes * sizeof *z0);
-    assert_int_equal(uvlm_solve(u, vinf, dt), 0);
-    memcpy(g0, u->gamma, n * sizeof *g0);
+    again_wing_t w;
+    again_wing(&w, 3);
+    uvlm_t *u = w.u;
+    const double *vinf = w.vinf, dt = w.dt, *g0 = w.g0, *x0 = w.x0, *z0 = w.z0;
+    const size_t n = w.n, nodes = w.nodes;
+    double *exact = w.g0 + n, *again = exact + n;
     assert_int_equal(uvlm_solve_again(u, vinf, dt, UVLM_KEEP_WAKE), 0);
     for (size_t p = 0; p < n; p++) {
         assert_double_near(u->gamma[p], g0[p], 1e-13 * fabs(g0[p]) + 1e-15);
@@ -430,9 +460,7 @@ static void test_solve_again_keeps_only_the_wake_behind_its_first_row(void **sta
     for (size_t p = 0; p < n; p++) {
         assert_double_near(again[p], u->gamma[p], 1e-13 * fabs(u->gamma[p]) + 1e-15);
     }
-    free(g0);
-    free(x0);
-    uvlm_destroy(u);
+    again_wing_free(&w);
 }
 
 /*
@@ -444,25 +472,12 @@ static void test_solve_again_keeps_only_the_wake_behind_its_first_row(void **sta
 static void test_solve_again_on_the_kept_matrix(void **state)
 {
     (void)state;
-    const wing_config_t cfg = flat_wing(8.0, 3, 8, true);
-    airfoil_t af;
-    airfoil_flat(&af);
-    uvlm_t *u;
-    char err[256];
-    assert_int_equal(uvlm_create(&cfg, &af, 40, &u, err, sizeof err), 0);
-    const double vinf[3] = {10.0 * cos(0.05), 0.0, 10.0 * sin(0.05)}, dt = 0.1 / 3.0;
-    const size_t n = u->n, nodes = (u->nc + 1) * (u->ns + 1);
-    double *g0 = malloc(4 * n * sizeof *g0), *x0 = malloc(2 * nodes * sizeof *x0);
-    assert_non_null(g0);
-    assert_non_null(x0);
-    double *exact = g0 + n, *kept = exact + n, *rebuilt = kept + n, *z0 = x0 + nodes;
-    for (int k = 0; k < 20; k++) {
-        assert_int_equal(uvlm_step(u, vinf, dt), 0);
-    }
-    memcpy(x0, u->sx, nodes * sizeof *x0);
-    memcpy(z0, u->sz, nodes * sizeof *z0);
-    assert_int_equal(uvlm_solve(u, vinf, dt), 0);
-    memcpy(g0, u->gamma, n * sizeof *g0);
+    again_wing_t w;
+    again_wing(&w, 4);
+    uvlm_t *u = w.u;
+    const double *vinf = w.vinf, dt = w.dt, *g0 = w.g0, *x0 = w.x0, *z0 = w.z0;
+    const size_t n = w.n, nodes = w.nodes;
+    double *exact = w.g0 + n, *kept = exact + n, *rebuilt = kept + n;
     for (size_t k = 0; k < nodes; k++) {
         u->sz[k] = z0[k] - 1e-6 * (x0[k] - 0.025);
     }
@@ -493,9 +508,7 @@ static void test_solve_again_on_the_kept_matrix(void **state)
     for (size_t p = 0; p < n; p++) {
         assert_double_near(kept[p], u->gamma[p], 1e-13 * fabs(u->gamma[p]) + 1e-15);
     }
-    free(g0);
-    free(x0);
-    uvlm_destroy(u);
+    again_wing_free(&w);
 }
 
 static void test_diverging_input_is_reported_not_propagated(void **state)
