@@ -348,6 +348,13 @@ static int all_finite(const double *x, size_t n)
     return 1;
 }
 
+void uvlm_single_precision(uvlm_t *u, bool allowed)
+{
+    if (u->far != NULL) {
+        vortex_far_single(u->far, allowed);
+    }
+}
+
 void uvlm_set_gust(uvlm_t *u, uvlm_gust_t gust)
 {
     u->gust = gust;

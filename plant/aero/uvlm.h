@@ -215,6 +215,13 @@ int uvlm_solve_again(uvlm_t *u, const double vinf[3], double dt, uvlm_keep_t kee
  */
 int uvlm_resolve(uvlm_t *u, const double vinf[3], double dt, const double *dgamma);
 
+/*
+ * Whether the far wake's near cells may be summed in single precision (vortex_far_single; true after
+ * uvlm_create).  The linearisation's steady state, settled to 1e-10 a step, asks for double: single
+ * precision leaves a noise of a few 1e-10 a step in the settled wake.
+ */
+void uvlm_single_precision(uvlm_t *u, bool allowed);
+
 /* From the next solve on, the air carries this gust (gust.at NULL: still air again). */
 void uvlm_set_gust(uvlm_t *u, uvlm_gust_t gust);
 

@@ -354,7 +354,7 @@ typedef void (*normal_fn)(const vortex_segs_t *s, size_t np, const double *restr
 typedef struct {
     const char *name;
     sweep_fn sweep;
-    normal_fn normal;
+    normal_fn normal; /* cppcheck-suppress unusedStructMember ; read as chosen_kernel()->normal */
     bool (*usable)(void);
 } vortex_kernel_t;
 

@@ -44,6 +44,7 @@ struct vortex_far {
     size_t *tgt_start;      /* FAR_MAX_CELLS + 1: ranges in the sorted targets */
     double *tgt;            /* FAR_MAX_CELLS * 4: centre, radius */
     float *near;            /* 8 * max_segs: the sorted segments in single precision (near_single) */
+    bool single_allowed;    /* vortex_far_single; true after create */
     bool single;            /* the near cells are summed in single precision (the AVX2 and AVX-512 kernels) */
     bool single_avx512;     /* ... with AVX-512VL's estimates */
     size_t *pt_cell, *pt_order; /* max_points */
@@ -64,6 +65,7 @@ vortex_far_t *vortex_far_create(size_t max_segs, size_t max_points, double cell,
     f->max_points = max_points;
     f->cell = cell;
     f->theta = theta;
+    f->single_allowed = true;
     const size_t segs = (max_segs > 0) ? max_segs : 1, pts = (max_points > 0) ? max_points : 1;
     f->seg_cell = malloc(segs * sizeof *f->seg_cell);
     f->count = malloc((FAR_MAX_CELLS + 1) * sizeof *f->count);
@@ -104,6 +106,11 @@ void vortex_far_destroy(vortex_far_t *f)
     vortex_segs_free(&f->sorted);
     vortex_segs_free(&f->direct);
     free(f);
+}
+
+void vortex_far_single(vortex_far_t *f, bool allowed)
+{
+    f->single_allowed = allowed;
 }
 
 void vortex_far_counts(const vortex_far_t *f, size_t *direct, size_t *expansions)
@@ -647,7 +654,7 @@ int vortex_far_induce(vortex_far_t *f, const vortex_segs_t *s, size_t np, const 
         return 0;
     }
     f->single_avx512 = (strcmp(vortex_kernel_name(), "avx512") == 0);
-    f->single = f->single_avx512 || strcmp(vortex_kernel_name(), "avx2") == 0;
+    f->single = f->single_allowed && (f->single_avx512 || strcmp(vortex_kernel_name(), "avx2") == 0);
     lay_grid(f, s, np, px, py, pz);
     bin_segments(f, s);
     bin_targets(f, np, px, py, pz);

@@ -33,6 +33,7 @@
 #ifndef VORTEX_FAR_H
 #define VORTEX_FAR_H
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "vortex.h"
@@ -55,6 +56,13 @@ void vortex_far_destroy(vortex_far_t *f);
  */
 int vortex_far_induce(vortex_far_t *f, const vortex_segs_t *s, size_t np, const double *px, const double *py,
                       const double *pz, double core2, double *u, double *v, double *w);
+
+/*
+ * Whether the near cells may be summed in single precision where the kernel has it (AVX2, AVX-512: the
+ * default; each cell's sum relative to its centre, added in double, 2e-7 of the field).  false: in
+ * double, for a calculation that must settle below single precision's floor.
+ */
+void vortex_far_single(vortex_far_t *f, bool allowed);
 
 /* Segment evaluations the last call made directly, and cell expansions it evaluated instead. */
 void vortex_far_counts(const vortex_far_t *f, size_t *direct, size_t *expansions);

@@ -157,6 +157,7 @@ static int settle(lin_t *l, char *err, size_t err_size)
     const size_t m = l->m, n = l->n;
     const beam_t *beam = ae_beam(l->ae);
     uvlm_t *u = ae_lattice(l->ae);
+    uvlm_single_precision(u, false); /* its noise floor, a few 1e-10 a step, is above the tolerance */
     double *y = l->y, *f = l->f0, *g = l->g0, *g_before = l->g1;
     memset(y, 0, 2 * m * sizeof *y);
     memset(g_before, 0, n * sizeof *g_before);

@@ -291,6 +291,22 @@ static void test_single_precision_near_cells_agree_with_double(void **state)
         assert_true(worst <= 5e-7);
         assert_true(worst_point <= 6e-6);
     }
+    /* vortex_far_single(f, false): double on every kernel (AVX-512's double sweeps: 4e-9 at a point) */
+    vortex_far_single(f, false);
+    for (size_t k = 1; k < 3; k++) {
+        double ud[200] = {0}, vd[200] = {0}, wd[200] = {0}, worst = 0.0;
+        if (!ran[k]) {
+            continue;
+        }
+        assert_int_equal(vortex_use_kernel(names[k]), 0);
+        assert_int_equal(vortex_far_induce(f, &s, np, px, py, pz, 1e-4, ud, vd, wd), 0);
+        for (size_t i = 0; i < np; i++) {
+            worst = fmax(worst, (fabs(ud[i] - u[0][i]) + fabs(vd[i] - v[0][i]) + fabs(wd[i] - w[0][i])) / scale);
+        }
+        print_message("%s with single precision off: %.2e of the field\n", names[k], worst);
+        assert_true(worst <= 1e-8);
+    }
+    assert_int_equal(vortex_use_kernel(chosen), 0);
     vortex_far_destroy(f);
     vortex_segs_free(&s);
 }
