@@ -11,7 +11,7 @@ PLANT_INC     := $(PLANT_DIRS:%=-Iplant/%)
 PLANT_LIB_SRC := plant/wing/wing_config.c plant/wing/airfoil.c \
                  plant/structure/beam.c \
                  plant/numerics/linalg.c plant/numerics/hamming.c plant/numerics/rng.c \
-                 plant/aero/vortex.c plant/aero/vortex_far.c plant/aero/theodorsen.c plant/aero/uvlm.c plant/aero/steady.c plant/aero/vtk.c \
+                 plant/aero/vortex.c plant/aero/vortex_far.c plant/aero/vortex_far_kernels.c plant/aero/theodorsen.c plant/aero/uvlm.c plant/aero/steady.c plant/aero/vtk.c \
                  plant/coupling/transfer.c plant/coupling/aeroelastic.c \
                  plant/analysis/flutter.c plant/analysis/spectrum.c plant/analysis/pk.c plant/analysis/vg.c plant/analysis/linear.c \
                  plant/control/refctl.c plant/control/can_node.c \
@@ -42,7 +42,8 @@ $(WINGSIM): $(PLANT_CLI_SRC:%.c=$(BUILD)/%.o) $(PLANT_LIB_OBJ)
 # square roots vectorise.  Neither changes a result: nothing here reads errno
 # or unmasks floating-point traps (no -ffast-math: sums keep their order).
 $(BUILD)/plant/aero/vortex.o $(BUILD)/san/plant/aero/vortex.o $(BUILD)/plant/aero/vortex_far.o \
-$(BUILD)/san/plant/aero/vortex_far.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -ffp-contract=fast
+$(BUILD)/san/plant/aero/vortex_far.o $(BUILD)/plant/aero/vortex_far_kernels.o \
+$(BUILD)/san/plant/aero/vortex_far_kernels.o: CFLAGS += -O3 -fno-math-errno -fno-trapping-math -ffp-contract=fast
 
 BENCH_COUPLED := $(BUILD)/bench-coupled
 $(BENCH_COUPLED): $(BUILD)/plant/bench/bench_coupled.o $(PLANT_LIB_OBJ)

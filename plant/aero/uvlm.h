@@ -45,7 +45,9 @@
  *
  * Far wake ([aero] far_wake = theta > 0): the velocities that convect the
  * wake's nodes take distant cells of segments, UVLM_FAR_CELL panel chords
- * on a side, from their multipole expansion (vortex_far.h).  The wing's
+ * on a side, from their multipole expansion (vortex_far.h), and on AVX2 and
+ * AVX-512 the near cells' segments in single precision (2e-7 of the field;
+ * uvlm_single_precision).  The wing's
  * own solve (influence matrix, the wake's velocity at the control points)
  * stays exact: there an expansion's error enters the loads directly (CL
  * moved 1e-4 at theta 0.3), while in the wake it only moves distant nodes

@@ -324,7 +324,7 @@ VORTEX_AVX512_TARGET static void normal_avx512(const vortex_segs_t *s, size_t np
         const __m256d unit = _mm256_set1_pd(INV_4PI);
         double *row = out + k * np;
         for (size_t i = 0; i < np; i += 4) {
-            const __mmask8 in = (np - i >= 4) ? (__mmask8)0xF : (__mmask8)((1u << (np - i)) - 1u);
+            const __mmask8 in = (__mmask8)((np - i >= 4) ? 0xFu : (1u << (np - i)) - 1u);
             const __m256d x = _mm256_maskz_loadu_pd(in, px + i), y = _mm256_maskz_loadu_pd(in, py + i);
             const __m256d z = _mm256_maskz_loadu_pd(in, pz + i);
             __m256d cx, cy, cz;
