@@ -1,10 +1,13 @@
 #include "airfoil.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "sf_lines.h"
 
@@ -47,11 +50,36 @@ static double interp(const double *x, const double *z, size_t n, double xq)
     return (fabs(xq - x[0]) < fabs(xq - x[n - 1])) ? z[0] : z[n - 1];
 }
 
+/*
+ * The file at path for reading, if it is a regular file: a pipe, a terminal or a device could keep the
+ * reader waiting for ever (a fuzzed config's relative path, resolved under its own /proc/self/fd/N, once
+ * named the fuzzer's pipe to its symbolizer and took its answer).  Opened without blocking, so that a
+ * FIFO with no writer is refused too.  NULL with "PATH:0: why" in err.
+ */
+static FILE *open_regular(const char *path, char *err, size_t err_size)
+{
+    const int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
+        snprintf(err, err_size, "%s:0: cannot open: %s", path, strerror(errno));
+        return NULL;
+    }
+    struct stat st;
+    FILE *in = NULL;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        snprintf(err, err_size, "%s:0: not a regular file (a pipe, a device or a directory)", path);
+    } else if ((in = fdopen(fd, "r")) == NULL) {
+        snprintf(err, err_size, "%s:0: cannot open: %s", path, strerror(errno));
+    }
+    if (in == NULL) {
+        close(fd);
+    }
+    return in;
+}
+
 int airfoil_load_selig(airfoil_t *af, const char *path, char *err, size_t err_size)
 {
-    FILE *in = fopen(path, "r");
+    FILE *in = open_regular(path, err, err_size);
     if (in == NULL) {
-        snprintf(err, err_size, "%s:0: cannot open: %s", path, strerror(errno));
         return -1;
     }
     double xs[AIRFOIL_MAX_POINTS * 2], zs[AIRFOIL_MAX_POINTS * 2];

@@ -642,7 +642,7 @@ static void test_configs_are_read_whole(void **state)
     snprintf(cmd, sizeof cmd, "%s | sed 's|^airfoil = .*|airfoil = file:/dev/zero|' > " OUT "/zero.ini", base);
     assert_int_equal(system(cmd), 0);
     assert_int_equal(run("timeout 20 " WINGSIM " modes " OUT "/zero.ini", out, sizeof out), 2);
-    assert_non_null(strstr(out, "bad airfoil file: /dev/zero:1: a NUL byte: not a text file"));
+    assert_non_null(strstr(out, "bad airfoil file: /dev/zero:0: not a regular file"));
     assert_int_equal(run(WINGSIM " modes " OUT, out, sizeof out), 2);
     assert_non_null(strstr(out, OUT ":1: cannot be read: Is a directory"));
 }

@@ -3,6 +3,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "airfoil.h"
 
@@ -103,7 +104,19 @@ static void test_bad_files_are_refused_at_their_line(void **state)
     airfoil_t af;
     char err[1024];
     assert_int_equal(airfoil_load_selig(&af, "/dev/zero", err, sizeof err), -1); /* it never ended once */
-    assert_string_equal(err, "/dev/zero:1: a NUL byte: not a text file");
+    assert_string_equal(err, "/dev/zero:0: not a regular file (a pipe, a device or a directory)");
+    /* a pipe with a writer that never writes (as a fuzzed config's "file:N" under /proc/self/fd met the
+     * fuzzer's symbolizer): refused at once, not read for ever */
+    int ends[2];
+    assert_int_equal(pipe(ends), 0);
+    char pipe_path[64];
+    snprintf(pipe_path, sizeof pipe_path, "/proc/self/fd/%d", ends[0]);
+    assert_int_equal(airfoil_load_selig(&af, pipe_path, err, sizeof err), -1);
+    assert_non_null(strstr(err, "not a regular file"));
+    close(ends[0]);
+    close(ends[1]);
+    assert_int_equal(airfoil_load_selig(&af, SF_SOURCE_DIR "/plant/data", err, sizeof err), -1);
+    assert_non_null(strstr(err, "not a regular file"));
 }
 
 int main(void)
