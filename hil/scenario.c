@@ -316,8 +316,8 @@ static int parse_action(const reader_t *r, char **words, int n, scenario_action_
 
 /* ---- directives ---------------------------------------------------------------------- */
 
-enum { ONCE_CONFIG, ONCE_GUEST_CONFIG, ONCE_SPEED, ONCE_STEPS, ONCE_CLOCK, ONCE_JUDGED, ONCE_ON, ONCE_FLUTTER, ONCE_SPEEDS, ONCE_LOSS,
-       ONCE_TURBULENCE, ONCE_COUNT };
+enum { ONCE_CONFIG, ONCE_GUEST_CONFIG, ONCE_SPEED, ONCE_STEPS, ONCE_CLOCK, ONCE_JUDGED, ONCE_ON, ONCE_FLUTTER,
+       ONCE_SPEEDS, ONCE_LOSS, ONCE_TURBULENCE, ONCE_COUNT };
 
 static const struct {
     const char *name;

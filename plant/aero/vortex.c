@@ -203,16 +203,31 @@ VORTEX_AVX512_TARGET static inline __m256d rcp_refined(__m256d d)
     return _mm256_mul_pd(r, _mm256_fnmadd_pd(d, r, _mm256_set1_pd(2.0)));
 }
 
+/* Segment k of s broadcast to four lanes: its start a, r0 = b - a, |r0|^2 and core2 |r0|^2. */
+typedef struct {
+    __m256d ax, ay, az, r0x, r0y, r0z, r0sq, eps;
+} segment_lanes_t;
+
+VORTEX_AVX512_TARGET static inline segment_lanes_t segment_lanes(const vortex_segs_t *s, size_t k, double core2)
+{
+    const double r0x = s->bx[k] - s->ax[k], r0y = s->by[k] - s->ay[k], r0z = s->bz[k] - s->az[k];
+    const double r0sq = r0x * r0x + r0y * r0y + r0z * r0z;
+    return (segment_lanes_t){_mm256_set1_pd(s->ax[k]), _mm256_set1_pd(s->ay[k]), _mm256_set1_pd(s->az[k]),
+                             _mm256_set1_pd(r0x),      _mm256_set1_pd(r0y),      _mm256_set1_pd(r0z),
+                             _mm256_set1_pd(r0sq),     _mm256_set1_pd(core2 * r0sq)};
+}
+
 /*
- * kernel() at four points p, written as above: r1 x r2 into (cx, cy, cz) and the returned factor
- * scale * (d1 / |r1| - d2 / |r2|) / (|r1 x r2|^2 + core2 |r0|^2), 0 where kernel() gives 0.  The
+ * kernel() of segment g at four points p, written as above: r1 x r2 into (cx, cy, cz) and the returned
+ * factor scale * (d1 / |r1| - d2 / |r2|) / (|r1 x r2|^2 + core2 |r0|^2), 0 where kernel() gives 0.  The
  * reciprocal is refined once (4e-9: the sweeps) or, with twice, to the rounding (the influence matrix).
  */
-VORTEX_AVX512_TARGET static inline __m256d segment4(__m256d ax, __m256d ay, __m256d az, __m256d r0x, __m256d r0y,
-                                                    __m256d r0z, __m256d r0sq, __m256d eps, __m256d px, __m256d py,
-                                                    __m256d pz, __m256d scale, bool twice, __m256d *cx, __m256d *cy,
+VORTEX_AVX512_TARGET static inline __m256d segment4(const segment_lanes_t *g, __m256d px, __m256d py, __m256d pz,
+                                                    __m256d scale, bool twice, __m256d *cx, __m256d *cy,
                                                     __m256d *cz)
 {
+    const __m256d ax = g->ax, ay = g->ay, az = g->az, r0x = g->r0x, r0y = g->r0y, r0z = g->r0z;
+    const __m256d r0sq = g->r0sq, eps = g->eps;
     const __m256d zero = _mm256_setzero_pd();
     const __m256d r1x = _mm256_sub_pd(px, ax), r1y = _mm256_sub_pd(py, ay), r1z = _mm256_sub_pd(pz, az);
     const __m256d r2x = _mm256_sub_pd(r1x, r0x), r2y = _mm256_sub_pd(r1y, r0y), r2z = _mm256_sub_pd(r1z, r0z);
@@ -241,17 +256,12 @@ VORTEX_AVX512_TARGET static void sweep_avx512(const vortex_segs_t *s, size_t m, 
 {
     const size_t lanes = (m + 3u) & ~(size_t)3u; /* padding points at 0 give 0 or are dropped */
     for (size_t k = 0; k < s->n; k++) {
-        const double r0xs = s->bx[k] - s->ax[k], r0ys = s->by[k] - s->ay[k], r0zs = s->bz[k] - s->az[k];
-        const double r0sqs = r0xs * r0xs + r0ys * r0ys + r0zs * r0zs;
-        const __m256d ax = _mm256_set1_pd(s->ax[k]), ay = _mm256_set1_pd(s->ay[k]);
-        const __m256d az = _mm256_set1_pd(s->az[k]);
-        const __m256d r0x = _mm256_set1_pd(r0xs), r0y = _mm256_set1_pd(r0ys), r0z = _mm256_set1_pd(r0zs);
-        const __m256d r0sq = _mm256_set1_pd(r0sqs), eps = _mm256_set1_pd(core2 * r0sqs);
+        const segment_lanes_t seg = segment_lanes(s, k, core2);
         const __m256d g = _mm256_set1_pd(INV_4PI * s->gamma[k]);
         for (size_t i = 0; i < lanes; i += 4) {
             __m256d cx, cy, cz;
-            const __m256d kk = segment4(ax, ay, az, r0x, r0y, r0z, r0sq, eps, _mm256_loadu_pd(qx + i),
-                                        _mm256_loadu_pd(qy + i), _mm256_loadu_pd(qz + i), g, false, &cx, &cy, &cz);
+            const __m256d kk = segment4(&seg, _mm256_loadu_pd(qx + i), _mm256_loadu_pd(qy + i),
+                                        _mm256_loadu_pd(qz + i), g, false, &cx, &cy, &cz);
             _mm256_storeu_pd(bu + i, _mm256_fmadd_pd(kk, cx, _mm256_loadu_pd(bu + i)));
             _mm256_storeu_pd(bv + i, _mm256_fmadd_pd(kk, cy, _mm256_loadu_pd(bv + i)));
             _mm256_storeu_pd(bw + i, _mm256_fmadd_pd(kk, cz, _mm256_loadu_pd(bw + i)));
@@ -316,11 +326,7 @@ VORTEX_AVX512_TARGET static void normal_avx512(const vortex_segs_t *s, size_t np
 {
     _Pragma("omp parallel for schedule(static) if (np * s->n >= VORTEX_PARALLEL_MIN)")
     for (size_t k = 0; k < s->n; k++) {
-        const double r0xs = s->bx[k] - s->ax[k], r0ys = s->by[k] - s->ay[k], r0zs = s->bz[k] - s->az[k];
-        const double r0sqs = r0xs * r0xs + r0ys * r0ys + r0zs * r0zs;
-        const __m256d ax = _mm256_set1_pd(s->ax[k]), ay = _mm256_set1_pd(s->ay[k]), az = _mm256_set1_pd(s->az[k]);
-        const __m256d r0x = _mm256_set1_pd(r0xs), r0y = _mm256_set1_pd(r0ys), r0z = _mm256_set1_pd(r0zs);
-        const __m256d r0sq = _mm256_set1_pd(r0sqs), eps = _mm256_set1_pd(core2 * r0sqs);
+        const segment_lanes_t seg = segment_lanes(s, k, core2);
         const __m256d unit = _mm256_set1_pd(INV_4PI);
         double *row = out + k * np;
         for (size_t i = 0; i < np; i += 4) {
@@ -328,11 +334,11 @@ VORTEX_AVX512_TARGET static void normal_avx512(const vortex_segs_t *s, size_t np
             const __m256d x = _mm256_maskz_loadu_pd(in, px + i), y = _mm256_maskz_loadu_pd(in, py + i);
             const __m256d z = _mm256_maskz_loadu_pd(in, pz + i);
             __m256d cx, cy, cz;
-            const __m256d f = segment4(ax, ay, az, r0x, r0y, r0z, r0sq, eps, x, y, z, unit, true, &cx, &cy, &cz);
+            const __m256d f = segment4(&seg, x, y, z, unit, true, &cx, &cy, &cz);
             __m256d vu = _mm256_mul_pd(f, cx), vv = _mm256_mul_pd(f, cy), vw = _mm256_mul_pd(f, cz);
             if (mirror) {
-                const __m256d km = segment4(ax, ay, az, r0x, r0y, r0z, r0sq, eps, x,
-                                            _mm256_sub_pd(_mm256_setzero_pd(), y), z, unit, true, &cx, &cy, &cz);
+                const __m256d km = segment4(&seg, x, _mm256_sub_pd(_mm256_setzero_pd(), y), z, unit, true, &cx, &cy,
+                                            &cz);
                 vu = _mm256_fmadd_pd(km, cx, vu);
                 vv = _mm256_fnmadd_pd(km, cy, vv);
                 vw = _mm256_fmadd_pd(km, cz, vw);

@@ -11,7 +11,6 @@
 #define INV_4PI 0.079577471545947667884
 #define FAR_MAX_CELLS 4096u /* a spread-out set grows the cells rather than the tables */
 
-
 typedef struct {
     double x0, y0, z0, h;
     size_t nx, ny, nz;
@@ -33,11 +32,17 @@ struct vortex_far {
     double *tgt;            /* FAR_MAX_CELLS * 4: centre, radius */
     float *near;            /* FAR_NEAR_ARRAYS * max_segs: the sorted segments in single precision */
     bool single_allowed;    /* vortex_far_single; true after create */
-    far_near_fn near_kernel; /* the last call's single-precision near kernel; NULL: the near cells in double */
+    far_kernels_t kernels;  /* the last call's (vortex_kernel_name()); with single precision not allowed, no near */
     size_t *pt_cell, *pt_order; /* max_points */
     double *tx, *ty, *tz;   /* the targets, cell by cell */
     size_t direct_evals, expansions;
 };
+
+/* Entries in the per-segment arrays (at least one, so that an empty set still allocates). */
+static size_t seg_room(size_t max_segs)
+{
+    return (max_segs > 0) ? max_segs : 1;
+}
 
 vortex_far_t *vortex_far_create(size_t max_segs, size_t max_points, double cell, double theta)
 {
@@ -53,7 +58,7 @@ vortex_far_t *vortex_far_create(size_t max_segs, size_t max_points, double cell,
     f->cell = cell;
     f->theta = theta;
     f->single_allowed = true;
-    const size_t segs = (max_segs > 0) ? max_segs : 1, pts = (max_points > 0) ? max_points : 1;
+    const size_t segs = seg_room(max_segs), pts = (max_points > 0) ? max_points : 1;
     f->seg_cell = malloc(segs * sizeof *f->seg_cell);
     f->count = malloc((FAR_MAX_CELLS + 1) * sizeof *f->count);
     f->src_start = malloc((FAR_MAX_CELLS + 1) * sizeof *f->src_start);
@@ -241,13 +246,14 @@ static size_t cell_ranges(size_t *count, size_t cells, size_t *start)
 /*
  * The sorted segments in single precision, each relative to its own cell's centre (so that the figures
  * that reach single precision are a few cells across, not the wing's distance from its origin): start
- * a, direction r0 = b - a, |r0|^2 and gamma / 4 pi, each array max_segs long.
+ * a, direction r0 = b - a, |r0|^2 and gamma / 4 pi, laid out as vortex_far_kernels.h says.
  */
 static void keep_single(vortex_far_t *f)
 {
-    const size_t cap = (f->max_segs > 0) ? f->max_segs : 1;
-    float *ax = f->near, *ay = ax + cap, *az = ay + cap, *rx = az + cap, *ry = rx + cap, *rz = ry + cap;
-    float *r0sq = rz + cap, *g = r0sq + cap;
+    const size_t cap = seg_room(f->max_segs);
+    float *ax = f->near + FAR_NEAR_AX * cap, *ay = f->near + FAR_NEAR_AY * cap, *az = f->near + FAR_NEAR_AZ * cap;
+    float *rx = f->near + FAR_NEAR_RX * cap, *ry = f->near + FAR_NEAR_RY * cap, *rz = f->near + FAR_NEAR_RZ * cap;
+    float *r0sq = f->near + FAR_NEAR_R0SQ * cap, *g = f->near + FAR_NEAR_G * cap;
     const vortex_segs_t *s = &f->sorted;
     for (size_t c = 0; c < f->src_cells; c++) {
         const double *e = f->src + c * C_COUNT;
@@ -298,7 +304,7 @@ static void bin_segments(vortex_far_t *f, const vortex_segs_t *s)
     for (size_t c = 0; c < f->src_cells; c++) {
         cell_moments(&f->sorted, f->src_start[c], f->src_start[c + 1], f->src + c * C_COUNT);
     }
-    if (f->near_kernel != NULL) {
+    if (f->kernels.near != NULL) {
         keep_single(f);
     }
 }
@@ -354,9 +360,9 @@ static void sum_near(const vortex_far_t *f, size_t sc, size_t m, const double *q
                      const double *qz, double core2, double *bu, double *bv, double *bw)
 {
     const size_t first = f->src_start[sc], last = f->src_start[sc + 1];
-    if (f->near_kernel != NULL) {
-        const size_t cap = (f->max_segs > 0) ? f->max_segs : 1;
-        f->near_kernel(f->near, cap, f->src + sc * C_COUNT, first, last, m, qx, qy, qz, core2, bu, bv, bw);
+    if (f->kernels.near != NULL) {
+        f->kernels.near(f->near, seg_room(f->max_segs), f->src + sc * C_COUNT, first, last, m, qx, qy, qz, core2,
+                        bu, bv, bw);
         return;
     }
     const vortex_segs_t near = sorted_range(&f->sorted, first, last);
@@ -373,13 +379,15 @@ int vortex_far_induce(vortex_far_t *f, const vortex_segs_t *s, size_t np, const 
     if (np == 0 || s->n == 0) {
         return 0;
     }
-    f->near_kernel = f->single_allowed ? far_near_kernel(vortex_kernel_name()) : NULL;
+    f->kernels = far_kernels(vortex_kernel_name());
+    if (!f->single_allowed) {
+        f->kernels.near = NULL;
+    }
     lay_grid(f, s, np, px, py, pz);
     bin_segments(f, s);
     bin_targets(f, np, px, py, pz);
     size_t direct = 0, expansions = 0;
     const double inv_theta = 1.0 / f->theta;
-    const far_expansion_fn add_expansion = far_expansion_kernel(vortex_kernel_name());
     _Pragma("omp parallel for schedule(dynamic, 1) reduction(+ : direct, expansions)")
     for (size_t tc = 0; tc < f->tgt_cells; tc++) {
         const double *t = f->tgt + 4 * tc;
@@ -396,7 +404,7 @@ int vortex_far_induce(vortex_far_t *f, const vortex_segs_t *s, size_t np, const 
                 const double dx = e[C_X] - t[0], dy = e[C_Y] - t[1], dz = e[C_Z] - t[2];
                 const double gap = sqrt(dx * dx + dy * dy + dz * dz) - t[3];
                 if (gap > e[C_R] * inv_theta) {
-                    add_expansion(e, m, qx, qy, qz, bu, bv, bw);
+                    f->kernels.expansion(e, m, qx, qy, qz, bu, bv, bw);
                     expansions += m;
                 } else {
                     sum_near(f, sc, m, qx, qy, qz, core2, bu, bv, bw);

@@ -148,8 +148,9 @@ FAR_AVX512_TARGET static void expansion_avx512(const double *restrict e, size_t 
  * edges) gives 0, as in double: both are the same doubles rounded.
  */
 #define NEAR_SINGLE_BODY(RSQRT, RCP)                                                                        \
-    const float *ax = seg, *ay = ax + cap, *az = ay + cap, *rx = az + cap, *ry = rx + cap, *rz = ry + cap;   \
-    const float *r0sq = rz + cap, *g = r0sq + cap;                                                          \
+    const float *ax = seg + FAR_NEAR_AX * cap, *ay = seg + FAR_NEAR_AY * cap, *az = seg + FAR_NEAR_AZ * cap; \
+    const float *rx = seg + FAR_NEAR_RX * cap, *ry = seg + FAR_NEAR_RY * cap, *rz = seg + FAR_NEAR_RZ * cap; \
+    const float *r0sq = seg + FAR_NEAR_R0SQ * cap, *g = seg + FAR_NEAR_G * cap;                             \
     const size_t lanes = (m + 7u) & ~(size_t)7u; /* the block's arrays hold FAR_BLOCK, a multiple of 8 */  \
     float px[FAR_BLOCK], py[FAR_BLOCK], pz[FAR_BLOCK];                                                      \
     float su[FAR_BLOCK] = {0}, sv[FAR_BLOCK] = {0}, sw[FAR_BLOCK] = {0};                                    \
@@ -251,30 +252,23 @@ FAR_AVX512_TARGET static void near_single_avx512(const float *seg, size_t cap, c
 }
 #endif
 
-far_expansion_fn far_expansion_kernel(const char *kernel_name)
+far_kernels_t far_kernels(const char *kernel_name)
 {
+    static const struct {
+        const char *name;
+        far_kernels_t kernels;
+    } tiers[] = {
 #ifdef FAR_HAVE_X86
-    if (strcmp(kernel_name, "avx512") == 0) {
-        return expansion_avx512;
-    }
-    if (strcmp(kernel_name, "avx2") == 0) {
-        return expansion_avx2;
-    }
+        {"avx512", {expansion_avx512, near_single_avx512}},
+        {"avx2", {expansion_avx2, near_single_avx2}},
 #endif
-    (void)kernel_name;
-    return expansion_portable;
-}
-
-far_near_fn far_near_kernel(const char *kernel_name)
-{
-#ifdef FAR_HAVE_X86
-    if (strcmp(kernel_name, "avx512") == 0) {
-        return near_single_avx512;
+        {"portable", {expansion_portable, NULL}},
+    };
+    const size_t count = sizeof tiers / sizeof tiers[0];
+    for (size_t k = 0; k < count; k++) {
+        if (strcmp(tiers[k].name, kernel_name) == 0) {
+            return tiers[k].kernels;
+        }
     }
-    if (strcmp(kernel_name, "avx2") == 0) {
-        return near_single_avx2;
-    }
-#endif
-    (void)kernel_name;
-    return NULL;
+    return tiers[count - 1].kernels;
 }

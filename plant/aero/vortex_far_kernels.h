@@ -10,7 +10,15 @@
 #include <stddef.h>
 
 #define FAR_BLOCK 64u       /* targets swept together: they stay in L1 (a multiple of 8) */
-#define FAR_NEAR_ARRAYS 8u  /* a - centre, b - a, |b - a|^2, gamma / 4 pi: a segment's single-precision copy */
+
+/* A segment's single-precision copy for the near kernels: array k of cap entries at seg + k cap. */
+enum {
+    FAR_NEAR_AX, FAR_NEAR_AY, FAR_NEAR_AZ, /* the start, relative to its cell's centre */
+    FAR_NEAR_RX, FAR_NEAR_RY, FAR_NEAR_RZ, /* b - a */
+    FAR_NEAR_R0SQ,                         /* |b - a|^2 */
+    FAR_NEAR_G,                            /* gamma / 4 pi */
+    FAR_NEAR_ARRAYS
+};
 
 /* One cell's expansion, laid out for the evaluation (vortex_far.h's moments). */
 enum {
@@ -41,10 +49,13 @@ typedef void (*far_near_fn)(const float *seg, size_t cap, const double *e, size_
                             const double *restrict qx, const double *restrict qy, const double *restrict qz,
                             double core2, double *restrict bu, double *restrict bv, double *restrict bw);
 
-/* The expansion kernel of a tier (the portable one for a name this build lacks). */
-far_expansion_fn far_expansion_kernel(const char *kernel_name);
+/* A tier's kernels: its expansion (the portable one for a name this build lacks) and its single-precision
+ * near cells (NULL where there are none: on the portable tier the near cells stay in double). */
+typedef struct {
+    far_expansion_fn expansion;
+    far_near_fn near;
+} far_kernels_t;
 
-/* The single-precision near kernel of a tier; NULL where there is none (portable: the cells stay in double). */
-far_near_fn far_near_kernel(const char *kernel_name);
+far_kernels_t far_kernels(const char *kernel_name);
 
 #endif
